@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The dcurves command-line tool, built at build/dcurves.
+add_executable(dcurves_cli main.cpp cmd_document.cpp)
+set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dcurves_cli PRIVATE dcurves::format CLI11::CLI11)
+foreach(lib raster vectorize convert)
+  if(TARGET dcurves_${lib})
+    target_link_libraries(dcurves_cli PRIVATE dcurves::${lib})
+    target_compile_definitions(dcurves_cli PRIVATE DCURVES_HAVE_${lib})
+  endif()
+endforeach()
+if(TARGET dcurves_raster)
+  target_sources(dcurves_cli PRIVATE cmd_render.cpp)
+endif()

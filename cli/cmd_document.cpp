@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// info, validate and convert: the document-level subcommands.
+#include "commands.h"
+
+#include <dcurves/format/geometry.h>
+#include <dcurves/format/io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+namespace dcurves::cli {
+
+namespace {
+
+struct Bounds {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
+  double x1 = -x0, y1 = -x0;
+  void add(Vec2 p) {
+    x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  }
+  bool empty() const { return x0 > x1; }
+};
+
+// Tight bounds of a cubic: its end points and the points where a coordinate
+// of the derivative vanishes (roots of a quadratic per axis).
+void add_cubic_bounds(const Cubic& c, Bounds& b) {
+  b.add(c[0]);
+  b.add(c[3]);
+  for (int axis = 0; axis < 2; ++axis) {
+    double p0 = c[0][axis], p1 = c[1][axis], p2 = c[2][axis], p3 = c[3][axis];
+    // B'(t)/3 = a t^2 + b t + c
+    double qa = -p0 + 3 * p1 - 3 * p2 + p3, qb = 2 * (p0 - 2 * p1 + p2), qc = p1 - p0;
+    double roots[2];
+    int n = 0;
+    if (std::abs(qa) < 1e-12) {
+      if (std::abs(qb) > 1e-12) roots[n++] = -qc / qb;
+    } else {
+      double disc = qb * qb - 4 * qa * qc;
+      if (disc >= 0) {
+        double s = std::sqrt(disc);
+        roots[n++] = (-qb + s) / (2 * qa);
+        roots[n++] = (-qb - s) / (2 * qa);
+      }
+    }
+    for (int i = 0; i < n; ++i)
+      if (roots[i] > 0 && roots[i] < 1) b.add(bezier_point(c, roots[i]));
+  }
+}
+
+std::string json_string(const std::string& s) {
+  std::string r = "\"";
+  for (unsigned char ch : s) {
+    switch (ch) {
+      case '"': r += "\\\""; break;
+      case '\\': r += "\\\\"; break;
+      case '\n': r += "\\n"; break;
+      case '\t': r += "\\t"; break;
+      case '\r': r += "\\r"; break;
+      default:
+        if (ch < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+          r += buf;
+        } else {
+          r += static_cast<char>(ch);
+        }
+    }
+  }
+  return r + "\"";
+}
+
+struct Summary {
+  std::size_t curves = 0, closed = 0, segments = 0, left = 0, right = 0, blur = 0, with_lifetime = 0;
+  double min_lifetime = 0, max_lifetime = 0, max_sigma = 0;
+  Bounds bounds;
+};
+
+Summary summarize(const Document& doc) {
+  Summary s;
+  s.curves = doc.curves.size();
+  bool first_life = true;
+  for (const Curve& c : doc.curves) {
+    s.closed += c.closed;
+    s.segments += c.segment_count();
+    s.left += c.left.size();
+    s.right += c.right.size();
+    s.blur += c.blur.size();
+    for (const BlurStop& b : c.blur) s.max_sigma = std::max(s.max_sigma, b.sigma);
+    if (c.lifetime) {
+      ++s.with_lifetime;
+      s.min_lifetime = first_life ? *c.lifetime : std::min(s.min_lifetime, *c.lifetime);
+      s.max_lifetime = first_life ? *c.lifetime : std::max(s.max_lifetime, *c.lifetime);
+      first_life = false;
+    }
+    for (std::size_t i = 0; i < c.segment_count(); ++i) add_cubic_bounds(c.segment(i), s.bounds);
+  }
+  return s;
+}
+
+void print_info(const std::string& path, const Document& doc, bool json) {
+  Summary s = summarize(doc);
+  if (json) {
+    std::printf("{\n  \"file\": %s,\n", json_string(path).c_str());
+    std::printf("  \"canvas\": {\"width\": %.17g, \"height\": %.17g},\n", doc.canvas.width,
+                doc.canvas.height);
+    std::printf("  \"space\": \"%s\",\n", diffusion_space_name(doc.space));
+    std::printf("  \"curves\": %zu,\n  \"closed_curves\": %zu,\n  \"segments\": %zu,\n", s.curves,
+                s.closed, s.segments);
+    std::printf("  \"stops\": {\"left\": %zu, \"right\": %zu, \"blur\": %zu},\n", s.left, s.right,
+                s.blur);
+    std::printf("  \"max_blur\": %.17g,\n", s.max_sigma);
+    if (s.with_lifetime)
+      std::printf("  \"lifetime\": {\"curves\": %zu, \"min\": %.17g, \"max\": %.17g},\n",
+                  s.with_lifetime, s.min_lifetime, s.max_lifetime);
+    else
+      std::printf("  \"lifetime\": null,\n");
+    if (s.bounds.empty())
+      std::printf("  \"bounds\": null,\n");
+    else
+      std::printf("  \"bounds\": {\"x\": %.17g, \"y\": %.17g, \"width\": %.17g, \"height\": %.17g},\n",
+                  s.bounds.x0, s.bounds.y0, s.bounds.x1 - s.bounds.x0, s.bounds.y1 - s.bounds.y0);
+    std::printf("  \"preview\": %s\n}\n", doc.preview ? json_string(doc.preview->mime).c_str() : "null");
+    return;
+  }
+  std::printf("file:      %s\n", path.c_str());
+  std::printf("canvas:    %g x %g px\n", doc.canvas.width, doc.canvas.height);
+  std::printf("space:     %s\n", diffusion_space_name(doc.space));
+  std::printf("curves:    %zu (%zu closed)\n", s.curves, s.closed);
+  std::printf("segments:  %zu cubic Bezier\n", s.segments);
+  std::printf("stops:     %zu left, %zu right, %zu blur (max blur %g px)\n", s.left, s.right, s.blur,
+              s.max_sigma);
+  if (s.with_lifetime)
+    std::printf("lifetime:  %zu curves, %g .. %g\n", s.with_lifetime, s.min_lifetime, s.max_lifetime);
+  if (!s.bounds.empty())
+    std::printf("bounds:    x %g .. %g, y %g .. %g\n", s.bounds.x0, s.bounds.x1, s.bounds.y0,
+                s.bounds.y1);
+  std::printf("preview:   %s\n", doc.preview ? doc.preview->mime.c_str() : "none");
+}
+
+}  // namespace
+
+void add_info(CLI::App& app, int& status) {
+  struct Opts {
+    std::string file;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "info", "Print a summary of a diffusion-curve file: canvas, counts of curves, segments and\n"
+              "stops, tight bounds of the geometry.");
+  sub->add_option("file", o->file, "Input file (.svg in our format, or 2008 .xml)")->required();
+  sub->add_flag("--json", o->json, "Print the summary as a JSON object");
+  sub->callback([o, &status] {
+    auto doc = load_document(o->file);
+    if (!doc) {
+      status = report("info", doc.error());
+      return;
+    }
+    print_info(o->file, *doc, o->json);
+    status = 0;
+  });
+}
+
+void add_validate(CLI::App& app, int& status) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand(
+      "validate", "Check a file against the format (spec/format.md) and the input limits.\n"
+                  "Prints the first problem with its file, line and column; exit 1 if invalid.");
+  sub->add_option("file", *file, "Input file (.svg or 2008 .xml)")->required();
+  sub->callback([file, &status] {
+    auto doc = load_document(*file);
+    if (!doc) {
+      status = report("validate", doc.error());
+      return;
+    }
+    std::printf("%s: valid, %zu curves\n", file->c_str(), doc->curves.size());
+    status = 0;
+  });
+}
+
+void add_convert(CLI::App& app, int& status) {
+  struct Opts {
+    std::string in, out;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "convert", "Convert between formats, chosen by extension: our SVG (.svg) and the 2008\n"
+                 "prototype XML (.xml). The output is written atomically: on failure no file is left.");
+  sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
+  sub->add_option("output", o->out, "Output file (.svg or .xml)")->required();
+  sub->callback([o, &status] {
+    if (format_from_extension(o->out) == FileFormat::Unknown) {
+      status = report("convert", make_error(ErrorCode::Argument,
+                                            "unknown output format: use a .svg or .xml name", o->out));
+      return;
+    }
+    auto doc = load_document(o->in);
+    if (!doc) {
+      status = report("convert", doc.error());
+      return;
+    }
+    if (Status st = save_document(*doc, o->out); !st) {
+      status = report("convert", st.error());
+      return;
+    }
+    status = 0;
+  });
+}
+
+}  // namespace dcurves::cli

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Subcommand registration for the dcurves CLI. Each add_* creates its
+// subcommand on `app`, with --help text, and a callback that stores the
+// process exit status in `status` (0 ok, 1 bad input or failed work,
+// 2 usage error — CLI11's own).
+#pragma once
+
+#include <dcurves/format/result.h>
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace dcurves::cli {
+
+void add_info(CLI::App& app, int& status);
+void add_validate(CLI::App& app, int& status);
+void add_convert(CLI::App& app, int& status);
+#ifdef DCURVES_HAVE_raster
+void add_render(CLI::App& app, int& status);
+#endif
+
+// Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
+int report(const char* command, const Error& e);
+
+// A one-line progress display on stderr for long steps, drawn only when
+// stderr is a terminal (and not under --quiet). Thread-compatible, not safe.
+class Progress {
+ public:
+  Progress(std::string label, bool enabled);
+  ~Progress();
+  void update(double fraction);  // 0..1
+  void done();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  int last_ = -1;
+};
+
+}  // namespace dcurves::cli

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Cubic Bézier evaluation (de Casteljau) and arc-length parameterisation.
+// Stop positions are arc-length fractions (thesis ch. 3 §2.1 places colour and
+// blur control points along the curve; dcurves measures them by arc length).
+#include <dcurves/format/geometry.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace dcurves {
+
+namespace {
+
+Vec2 lerp(const Vec2& a, const Vec2& b, double t) { return a + (b - a) * t; }
+
+// 10-point Gauss-Legendre nodes (positive half) and weights on [-1, 1].
+constexpr double kNode[5] = {0.1488743389816312, 0.4333953941292472, 0.6794095682990244,
+                             0.8650633666889845, 0.9739065285171717};
+constexpr double kWeight[5] = {0.2955242247147529, 0.2692667193099963, 0.2190863625159820,
+                               0.1494513491505806, 0.0666713443086881};
+
+// Speed |B'(u)| from the derivative's quadratic control points d0, d1, d2.
+struct Speed {
+  Vec2 d0, d1, d2;
+  explicit Speed(const Cubic& c)
+      : d0(3.0 * (c[1] - c[0])), d1(3.0 * (c[2] - c[1])), d2(3.0 * (c[3] - c[2])) {}
+  double operator()(double u) const {
+    double v = 1 - u;
+    return glm::length(d0 * (v * v) + d1 * (2 * v * u) + d2 * (u * u));
+  }
+  // 10-point Gauss-Legendre estimate of the length on [a, b].
+  double gauss(double a, double b) const {
+    double h = 0.5 * (b - a), m = 0.5 * (a + b), s = 0;
+    for (int i = 0; i < 5; ++i)
+      s += kWeight[i] * ((*this)(m - h * kNode[i]) + (*this)(m + h * kNode[i]));
+    return s * h;
+  }
+};
+
+// Adaptive Gauss-Legendre: accept when the two halves agree with the whole to
+// within tol (halved per level). Recursion depth is bounded; no allocation.
+double adapt(const Speed& sp, double a, double b, double whole, double tol, int depth) {
+  double m = 0.5 * (a + b);
+  double l = sp.gauss(a, m), r = sp.gauss(m, b);
+  double diff = std::abs(l + r - whole);
+  if (depth >= 50 || diff <= tol || diff <= 1e-15 * std::abs(whole)) return l + r;
+  return adapt(sp, a, m, l, 0.5 * tol, depth + 1) + adapt(sp, m, b, r, 0.5 * tol, depth + 1);
+}
+
+// Length of c on [a, b], 0 <= a <= b <= 1. The tolerance is relative to the
+// control polygon's length (an upper bound of the arc length), so a
+// degenerate cubic (all points equal) returns 0 without any division.
+double length_between(const Cubic& c, double a, double b) {
+  double poly = glm::length(c[1] - c[0]) + glm::length(c[2] - c[1]) + glm::length(c[3] - c[2]);
+  if (poly == 0 || b <= a) return 0;
+  Speed sp(c);
+  return adapt(sp, a, b, sp.gauss(a, b), 1e-12 * poly, 0);
+}
+
+}  // namespace
+
+Vec2 bezier_point(const Cubic& c, double t) {
+  Vec2 a = lerp(c[0], c[1], t), b = lerp(c[1], c[2], t), d = lerp(c[2], c[3], t);
+  Vec2 e = lerp(a, b, t), f = lerp(b, d, t);
+  return lerp(e, f, t);
+}
+
+Vec2 bezier_derivative(const Cubic& c, double t) {
+  // B'(t) = 3 * quadratic Bézier of the control-point differences.
+  Vec2 d0 = c[1] - c[0], d1 = c[2] - c[1], d2 = c[3] - c[2];
+  return 3.0 * lerp(lerp(d0, d1, t), lerp(d1, d2, t), t);
+}
+
+std::pair<Cubic, Cubic> bezier_split(const Cubic& c, double t) {
+  Vec2 a = lerp(c[0], c[1], t), b = lerp(c[1], c[2], t), d = lerp(c[2], c[3], t);
+  Vec2 e = lerp(a, b, t), f = lerp(b, d, t);
+  Vec2 p = lerp(e, f, t);
+  return {Cubic{c[0], a, e, p}, Cubic{p, f, d, c[3]}};
+}
+
+double bezier_length(const Cubic& c, double t) {
+  return length_between(c, 0.0, std::clamp(t, 0.0, 1.0));
+}
+
+ArcLength::ArcLength(const Curve& c) {
+  const std::size_t n = c.segment_count();
+  segs_.reserve(n);
+  cum_.reserve(n + 1);
+  cum_.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    segs_.push_back(c.segment(i));
+    cum_.push_back(cum_.back() + bezier_length(segs_.back()));
+  }
+  total_ = cum_.back();
+}
+
+double ArcLength::fraction(CurveParam p) const {
+  if (!(total_ > 0)) return 0;
+  if (p.segment >= segs_.size()) return 1;
+  double s = (cum_[p.segment] + bezier_length(segs_[p.segment], p.t)) / total_;
+  return std::min(s, 1.0);
+}
+
+CurveParam ArcLength::param(double s) const {
+  if (!(total_ > 0) || !(s > 0)) return {0, 0};
+  const std::size_t n = segs_.size();
+  if (s >= 1) return {n - 1, 1};
+  const double target = s * total_;
+  // First segment whose end lies beyond the target (skips zero-length ones).
+  auto it = std::upper_bound(cum_.begin() + 1, cum_.end(), target);
+  if (it == cum_.end()) return {n - 1, 1};
+  const std::size_t i = static_cast<std::size_t>(it - cum_.begin()) - 1;
+  const Cubic& c = segs_[i];
+  const double r = target - cum_[i];        // length wanted inside segment i
+  const double seg_len = cum_[i + 1] - cum_[i];  // > 0 here
+  const double tol = 1e-12 * total_;
+  Speed sp(c);
+  // Solve L(t) = r on [lo, hi]: Newton steps, bisection when a step leaves
+  // the bracket. L is advanced incrementally from the last evaluated t.
+  double lo = 0, hi = 1;
+  double t = r / seg_len, t_prev = 0, len = 0;
+  for (int iter = 0; iter < 100; ++iter) {
+    len += t >= t_prev ? length_between(c, t_prev, t) : -length_between(c, t, t_prev);
+    t_prev = t;
+    double f = len - r;
+    if (std::abs(f) <= tol) break;
+    (f < 0 ? lo : hi) = t;
+    if (hi - lo <= 1e-16) break;
+    double speed = sp(t);
+    double next = speed > 0 ? t - f / speed : lo - 1;
+    t = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
+  }
+  return {i, t_prev};
+}
+
+double ArcLength::fraction_from_global(double g) const {
+  const std::size_t n = segs_.size();
+  if (n == 0 || !(g > 0)) return fraction({0, 0});
+  if (g >= static_cast<double>(n)) return fraction({n - 1, 1});
+  double seg = std::floor(g);
+  return fraction({static_cast<std::size_t>(seg), g - seg});
+}
+
+double ArcLength::global_from_fraction(double s) const {
+  CurveParam p = param(s);
+  return static_cast<double>(p.segment) + p.t;
+}
+
+}  // namespace dcurves

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// dcurves SVG writer: a fixed layout (2-space indent, '\n', fixed attribute
+// order, fixed precision), so equal documents give equal bytes and
+// write(read(write(d))) == write(d).
+#include <dcurves/format/io.h>
+#include <dcurves/format/svg.h>
+
+#include "base64.h"
+#include "number.h"
+#include "svg_color.h"
+
+#include <string>
+
+namespace dcurves {
+
+namespace {
+
+// Appends s as XML attribute text (quotes, markup and line breaks escaped).
+void append_escaped(std::string& out, std::string_view s) {
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\t': out += "&#9;"; break;
+      case '\n': out += "&#10;"; break;
+      case '\r': out += "&#13;"; break;
+      default: out += c;
+    }
+  }
+}
+
+void attr(std::string& out, const char* name, std::string_view value) {
+  out += ' ';
+  out += name;
+  out += "=\"";
+  append_escaped(out, value);
+  out += '"';
+}
+
+std::string number(double v, int precision) { return detail::format_number(v, precision); }
+
+void append_point(std::string& out, const Vec2& p, int precision) {
+  detail::append_number(out, p.x, precision);
+  out += ',';
+  detail::append_number(out, p.y, precision);
+}
+
+// "M x,y C x,y x,y x,y ..." with one C for all segments, then "Z" if closed.
+std::string path_data(const Curve& c, int precision) {
+  std::string d;
+  if (c.points.empty()) return d;
+  d += "M ";
+  append_point(d, c.points[0], precision);
+  if (c.points.size() > 1) d += " C";
+  for (std::size_t i = 1; i < c.points.size(); ++i) {
+    d += ' ';
+    append_point(d, c.points[i], precision);
+  }
+  if (c.closed) d += " Z";
+  return d;
+}
+
+std::string color_stops(const std::vector<ColorStop>& stops, int precision) {
+  std::string s;
+  for (std::size_t i = 0; i < stops.size(); ++i) {
+    if (i > 0) s += ';';
+    detail::append_number(s, stops[i].pos, precision);
+    s += ' ';
+    detail::append_color(s, stops[i].color, precision);
+  }
+  return s;
+}
+
+std::string blur_stops(const std::vector<BlurStop>& stops, int precision) {
+  std::string s;
+  for (std::size_t i = 0; i < stops.size(); ++i) {
+    if (i > 0) s += ';';
+    detail::append_number(s, stops[i].pos, precision);
+    s += ' ';
+    detail::append_number(s, stops[i].sigma, precision);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
+  const int cp = opt.coord_precision, ap = opt.attr_precision;
+  const std::string w = number(doc.canvas.width, cp), h = number(doc.canvas.height, cp);
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg";
+  attr(out, "xmlns", "http://www.w3.org/2000/svg");
+  attr(out, "xmlns:xlink", "http://www.w3.org/1999/xlink");
+  attr(out, "xmlns:dcv", kNamespaceUri);
+  attr(out, "dcv:version", kFormatVersion);
+  attr(out, "dcv:space", diffusion_space_name(doc.space));
+  attr(out, "width", w);
+  attr(out, "height", h);
+  attr(out, "viewBox", "0 0 " + w + " " + h);
+  out += ">\n";
+  if (doc.preview && opt.embed_preview) {
+    out += "  <image";
+    attr(out, "dcv:role", "preview");
+    attr(out, "x", "0");
+    attr(out, "y", "0");
+    attr(out, "width", w);
+    attr(out, "height", h);
+    attr(out, "preserveAspectRatio", "none");
+    attr(out, "xlink:href", "data:" + doc.preview->mime + ";base64," +
+                                detail::base64_encode(doc.preview->data));
+    out += "/>\n";
+  }
+  out += "  <g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+  for (const Curve& c : doc.curves) {
+    out += "    <path";
+    attr(out, "dcv:id", c.id);
+    attr(out, "d", path_data(c, cp));
+    attr(out, "dcv:left", color_stops(c.left, ap));
+    attr(out, "dcv:right", color_stops(c.right, ap));
+    if (!c.blur.empty()) attr(out, "dcv:blur", blur_stops(c.blur, ap));
+    if (c.lifetime) attr(out, "dcv:lifetime", number(*c.lifetime, ap));
+    if (opt.fallback_strokes) {
+      attr(out, "stroke", detail::hex_color((c.left_color(0.5) + c.right_color(0.5)) * 0.5));
+      attr(out, "stroke-width", number(opt.fallback_stroke_width, cp));
+    }
+    out += "/>\n";
+  }
+  out += "  </g>\n</svg>\n";
+  return out;
+}
+
+Status write_svg_file(const Document& doc, const std::string& path, const SvgWriteOptions& opt) {
+  return write_file_atomic(path, write_svg(doc, opt));
+}
+
+}  // namespace dcurves

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Reader and writer of the dcurves SVG format (spec/format.md, version 1.0).
+// The reader parses XML (pugixml) once and resolves it into a Document;
+// nothing downstream sees XML.
+#pragma once
+
+#include <dcurves/export.h>
+#include <dcurves/format/document.h>
+#include <dcurves/format/result.h>
+
+#include <string>
+#include <string_view>
+
+namespace dcurves {
+
+// The XML namespace of the extension. Elements and attributes are found by
+// this URI, never by prefix. The writer binds it to the prefix "dcv".
+inline constexpr const char* kNamespaceUri = "urn:dcurves:diffusion-curves";
+inline constexpr const char* kFormatVersion = "1.0";
+
+struct SvgReadOptions {
+  Limits limits{};
+  // Error messages name this file; set by read_svg_file().
+  std::string source_name = "<memory>";
+};
+
+DCURVES_API Result<Document> read_svg(std::string_view text, const SvgReadOptions& opt = {});
+DCURVES_API Result<Document> read_svg_file(const std::string& path, SvgReadOptions opt = {});
+
+struct SvgWriteOptions {
+  // Digits after the decimal point for coordinates (canvas pixels).
+  int coord_precision = 4;
+  // Digits after the decimal point for stop positions, colour components
+  // written as color(srgb ...), blur sigmas and lifetimes.
+  int attr_precision = 6;
+  // Emit each curve as a visible stroke for viewers without the extension.
+  bool fallback_strokes = true;
+  double fallback_stroke_width = 1.0;  // canvas pixels
+  // Embed doc.preview (if any) as an <image> under the strokes.
+  bool embed_preview = true;
+};
+
+// Deterministic: the same Document and options always give the same bytes,
+// and write(read(write(d))) == write(d).
+DCURVES_API std::string write_svg(const Document& doc, const SvgWriteOptions& opt = {});
+// Writes atomically (temporary file in the same folder, then rename).
+DCURVES_API Status write_svg_file(const Document& doc, const std::string& path,
+                                  const SvgWriteOptions& opt = {});
+
+}  // namespace dcurves

@@ -1,0 +1,39 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# One GoogleTest executable per tests/test_*.cpp, so each can be built alone
+# (cmake --build build --target test_svg_path). Shared helpers: testing.h.
+include(GoogleTest)
+
+add_library(dcurves_testing STATIC testing.cpp)
+target_include_directories(dcurves_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dcurves_testing PUBLIC
+  DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DCURVES_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
+
+set(DCURVES_TEST_LIBS dcurves::format)
+foreach(lib raster vectorize convert)
+  if(TARGET dcurves_${lib})
+    list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
+  endif()
+endforeach()
+
+set(DCURVES_SLOW_TESTS test_viewers)
+file(GLOB DCURVES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${DCURVES_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  # Tests may include private headers of the modules they test.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster)
+  target_link_libraries(${name} PRIVATE dcurves_testing ${DCURVES_TEST_LIBS} GTest::gtest_main
+    pugixml::pugixml Eigen3::Eigen Threads::Threads)
+  # Tests that drive external programs (Inkscape, rsvg-convert) or big direct
+  # solves are labelled "slow": CI's sanitizer pass skips them (-LE slow).
+  set(labels unit)
+  if(name IN_LIST DCURVES_SLOW_TESTS)
+    set(labels slow)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "DCURVES_CLI=$<TARGET_FILE:dcurves_cli>" LABELS ${labels})
+  add_dependencies(${name} dcurves_cli)
+endforeach()
+

@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The dcurves CLI end to end: subcommands, exit codes, messages, no partial
+// output on failure.
+#include <dcurves/format/io.h>
+
+#include "testing.h"
+
+#include <gtest/gtest.h>
+
+#include <pugixml.hpp>
+
+using namespace dcurves;
+using namespace dcurves::testing;
+
+namespace {
+
+std::string cli() { return quote(cli_path().string()); }
+
+const char* kSimple = R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:q="urn:dcurves:diffusion-curves"
+     width="200" height="100">
+  <path d="M 10 50 C 60 0 140 100 190 50" q:id="wave" q:left="0 #ff0000;1 #ffff00"
+        q:right="0 #0000ff" q:blur="0 0;1 4" q:lifetime="12"/>
+  <path d="M 100 20 h 20 v 20 h -20 z" q:left="0 #000000" q:right="0 #ffffff"/>
+</svg>
+)";
+
+fs::path simple_file() {
+  fs::path p = temp_dir() / "simple.svg";
+  write_text(p, kSimple);
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, HelpListsSubcommands) {
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " --help", &out), 0) << out;
+  for (const char* cmd : {"info", "validate", "convert"}) EXPECT_NE(out.find(cmd), std::string::npos) << cmd;
+}
+
+TEST(Cli, EachSubcommandHasHelp) {
+  for (const char* cmd : {"info", "validate", "convert"}) {
+    std::string out;
+    EXPECT_EQ(run_command(cli() + " " + cmd + " --help", &out), 0) << cmd;
+    EXPECT_NE(out.find("Usage"), std::string::npos) << out;
+  }
+}
+
+TEST(Cli, NoSubcommandIsAUsageError) {
+  std::string out;
+  EXPECT_EQ(run_command(cli(), &out), 2) << out;
+  EXPECT_EQ(run_command(cli() + " frobnicate", &out), 2) << out;
+}
+
+TEST(Cli, InfoSummarizes) {
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " info " + quote(simple_file().string()), &out), 0) << out;
+  EXPECT_NE(out.find("canvas:    200 x 100 px"), std::string::npos) << out;
+  EXPECT_NE(out.find("curves:    2 (1 closed)"), std::string::npos) << out;
+  EXPECT_NE(out.find("segments:  5 cubic"), std::string::npos) << out;
+}
+
+TEST(Cli, InfoJsonIsValidAndExact) {
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " info --json " + quote(simple_file().string()) + " 2>/dev/null", &out), 0);
+  // pugixml cannot read JSON; check the fields textually and the bounds of
+  // the square path exactly: x 100..120, y 20..40 joined with the wave.
+  EXPECT_NE(out.find("\"curves\": 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"stops\": {\"left\": 3, \"right\": 2, \"blur\": 2}"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"lifetime\": {\"curves\": 1, \"min\": 12, \"max\": 12}"), std::string::npos) << out;
+  // The wave's tight bounds: x 10..190; its y extremes are inside the control polygon.
+  EXPECT_NE(out.find("\"x\": 10,"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"width\": 180,"), std::string::npos) << out;
+}
+
+TEST(Cli, ValidateReportsFileLineColumn) {
+  fs::path p = temp_dir() / "bad.svg";
+  write_text(p, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\">\n"
+                "  <path d=\"M 0 0 L\" xmlns:q=\"urn:dcurves:diffusion-curves\"\n"
+                "        q:left=\"0 #000\" q:right=\"0 #fff\"/>\n</svg>\n");
+  std::string out;
+  EXPECT_EQ(run_command(cli() + " validate " + quote(p.string()), &out), 1);
+  EXPECT_NE(out.find(p.string() + ":2:3: error:"), std::string::npos) << out;
+}
+
+TEST(Cli, ValidateMissingFile) {
+  std::string out;
+  EXPECT_EQ(run_command(cli() + " validate /no/such/file.svg", &out), 1);
+  EXPECT_NE(out.find("/no/such/file.svg: error: cannot open"), std::string::npos) << out;
+}
+
+TEST(Cli, ConvertSvgToXmlAndBack) {
+  fs::path dir = temp_dir();
+  fs::path in = simple_file();
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " convert " + quote(in.string()) + " " + quote((dir / "a.xml").string()), &out), 0) << out;
+  ASSERT_EQ(run_command(cli() + " convert " + quote((dir / "a.xml").string()) + " " + quote((dir / "b.svg").string()), &out), 0) << out;
+  auto a = load_document(in.string());
+  auto b = load_document((dir / "b.svg").string());
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->curves.size(), b->curves.size());
+  for (std::size_t i = 0; i < a->curves.size(); ++i) {
+    ASSERT_EQ(a->curves[i].points.size(), b->curves[i].points.size());
+    for (std::size_t k = 0; k < a->curves[i].points.size(); ++k) {
+      EXPECT_NEAR(a->curves[i].points[k].x, b->curves[i].points[k].x, 1e-3);
+      EXPECT_NEAR(a->curves[i].points[k].y, b->curves[i].points[k].y, 1e-3);
+    }
+    // 8-bit colours survive the 2008 format exactly.
+    EXPECT_NEAR(a->curves[i].left_color(0.5).r, b->curves[i].left_color(0.5).r, 0.5 / 255);
+  }
+}
+
+TEST(Cli, FailedConvertLeavesNoOutput) {
+  fs::path dir = temp_dir();
+  fs::path bad = dir / "bad.svg";
+  write_text(bad, "<svg xmlns=\"http://www.w3.org/2000/svg\"><path");
+  std::string out;
+  EXPECT_EQ(run_command(cli() + " convert " + quote(bad.string()) + " " + quote((dir / "o.svg").string()), &out), 1);
+  EXPECT_FALSE(fs::exists(dir / "o.svg"));
+  int n = 0;
+  for (auto& e : fs::directory_iterator(dir)) n += e.path() != bad;
+  EXPECT_EQ(n, 0) << "a temporary file was left behind";
+}
+
+TEST(Cli, ConvertRejectsUnknownOutputExtension) {
+  std::string out;
+  EXPECT_EQ(run_command(cli() + " convert " + quote(simple_file().string()) + " /tmp/x.foo", &out), 1);
+  EXPECT_NE(out.find("unknown output format"), std::string::npos) << out;
+}

@@ -1,0 +1,501 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The dcurves SVG reader (include/dcurves/format/svg.h): root attributes,
+// namespaces, curves, ids, subpath splitting, previews, limits and errors.
+#include <dcurves/format/svg.h>
+
+#include "testing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace dcurves {
+namespace {
+
+constexpr const char* kHead =
+    "<svg xmlns='http://www.w3.org/2000/svg' xmlns:dcv='urn:dcurves:diffusion-curves'";
+
+// A document: root attributes, then body lines (line 2 onwards).
+std::string doc(const std::string& root_attrs, const std::string& body) {
+  return std::string(kHead) + " " + root_attrs + ">\n" + body + "\n</svg>\n";
+}
+std::string body_doc(const std::string& body) { return doc("width='100' height='50'", body); }
+
+const std::string kCurveAttrs = "dcv:left='0 #ff0000' dcv:right='0 #0000ff'";
+std::string curve(const std::string& extra = "", const std::string& d = "M 0 0 L 10 0") {
+  return "<path d='" + d + "' " + kCurveAttrs + (extra.empty() ? "" : " " + extra) + "/>";
+}
+
+Document read(const std::string& text, const SvgReadOptions& opt = {}) {
+  auto r = read_svg(text, opt);
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().to_string()) << "\n" << text;
+  return r.ok() ? *r : Document{};
+}
+
+// Checks code, location and the exact message (or a substring with '~' first).
+void expect_error(const std::string& text, ErrorCode code, int line, int column,
+                  const std::string& message, const SvgReadOptions& opt = {}) {
+  auto r = read_svg(text, opt);
+  ASSERT_FALSE(r.ok()) << text;
+  const Error& e = r.error();
+  EXPECT_EQ(error_code_name(e.code), std::string(error_code_name(code))) << e.to_string();
+  EXPECT_EQ(e.file, opt.source_name);
+  EXPECT_EQ(e.line, line) << e.to_string();
+  EXPECT_EQ(e.column, column) << e.to_string();
+  if (!message.empty() && message[0] == '~')
+    EXPECT_NE(e.message.find(message.substr(1)), std::string::npos) << e.message;
+  else
+    EXPECT_EQ(e.message, message);
+}
+
+TEST(SvgReader, MinimalDocument) {
+  Document d = read(body_doc(curve()));
+  EXPECT_EQ(d.canvas.width, 100);
+  EXPECT_EQ(d.canvas.height, 50);
+  EXPECT_EQ(d.space, DiffusionSpace::Srgb);
+  ASSERT_EQ(d.curves.size(), 1u);
+  const Curve& c = d.curves[0];
+  EXPECT_EQ(c.id, "c0");
+  EXPECT_EQ(c.points.size(), 4u);
+  EXPECT_FALSE(c.closed);
+  EXPECT_EQ(c.left, (std::vector<ColorStop>{{0, {1, 0, 0}}}));
+  EXPECT_EQ(c.right, (std::vector<ColorStop>{{0, {0, 0, 1}}}));
+  EXPECT_TRUE(c.blur.empty());
+  EXPECT_FALSE(c.lifetime.has_value());
+  EXPECT_FALSE(d.preview.has_value());
+}
+
+TEST(SvgReader, AllCurveAttributes) {
+  Document d = read(body_doc(
+      "<path d='M 0 0 L 10 0 L 10 10 Z' dcv:id='edge-1' dcv:blur='0 0;1 2.5' dcv:lifetime='13' "
+      "dcv:left='0 #ff0000;0.5 color(srgb 0.5 0.5 0.5);1 rgb(0,255,0)' dcv:right='0 #00f'/>"));
+  ASSERT_EQ(d.curves.size(), 1u);
+  const Curve& c = d.curves[0];
+  EXPECT_EQ(c.id, "edge-1");
+  EXPECT_TRUE(c.closed);
+  EXPECT_EQ(c.points.front(), c.points.back());
+  ASSERT_EQ(c.left.size(), 3u);
+  EXPECT_EQ(c.left[1].color, Rgb(0.5));
+  EXPECT_EQ(c.blur, (std::vector<BlurStop>{{0, 0}, {1, 2.5}}));
+  EXPECT_EQ(c.lifetime, 13.0);
+}
+
+TEST(SvgReader, NotSvg) {
+  expect_error("<svg width='1' height='1'/>", ErrorCode::Parse, 1, 1,
+               "not an SVG file (the root must be <svg> in the namespace http://www.w3.org/2000/svg)");
+  expect_error("<?xml version='1.0'?>\n<html xmlns='http://www.w3.org/2000/svg'/>", ErrorCode::Parse,
+               2, 1, "~not an SVG file");
+}
+
+TEST(SvgReader, MalformedXml) {
+  expect_error(std::string(kHead) + ">\n<path d='M 0 0'>\n</svg>", ErrorCode::Parse, 3, 3,
+               "~XML: ");
+}
+
+TEST(SvgReader, LengthUnits) {
+  struct Case {
+    const char* w;
+    double px;
+  } cases[] = {{"10", 10},          {"10px", 10},         {" 2in ", 192},  {"2.54cm", 96},
+               {"25.4mm", 96},      {"72pt", 96},         {"6pc", 96},     {"1e2", 100}};
+  for (const Case& c : cases) {
+    Document d = read(doc(std::string("width='") + c.w + "' height='10'", ""));
+    EXPECT_NEAR(d.canvas.width, c.px, 1e-12) << c.w;
+  }
+}
+
+TEST(SvgReader, LengthErrors) {
+  expect_error(doc("width='50%' height='10'", ""), ErrorCode::Unsupported, 1, 1,
+               "attribute width: unit '%' is not supported (use px, in, cm, mm, pt or pc)");
+  expect_error(doc("width='10' height='3em'", ""), ErrorCode::Unsupported, 1, 1,
+               "attribute height: unit 'em' is not supported (use px, in, cm, mm, pt or pc)");
+  expect_error(doc("width='10furlong' height='3'", ""), ErrorCode::Parse, 1, 1,
+               "attribute width: unknown unit 'furlong'");
+  expect_error(doc("width='1e999' height='3'", ""), ErrorCode::Parse, 1, 1,
+               "attribute width: expected a length (a number with an optional unit)");
+  expect_error(doc("width='0' height='3'", ""), ErrorCode::Invalid, 1, 1, "attribute width: must be > 0");
+  expect_error(doc("width='-4' height='3'", ""), ErrorCode::Invalid, 1, 1, "attribute width: must be > 0");
+}
+
+TEST(SvgReader, SizeNeedsWidthHeightOrViewBox) {
+  expect_error(doc("", ""), ErrorCode::Invalid, 1, 1, "the root <svg> needs width or a viewBox");
+  expect_error(doc("width='3'", ""), ErrorCode::Invalid, 1, 1, "the root <svg> needs height or a viewBox");
+  Document d = read(doc("height='20' viewBox='0 0 10 10'", ""));
+  EXPECT_EQ(d.canvas.width, 10);
+  EXPECT_EQ(d.canvas.height, 20);
+}
+
+TEST(SvgReader, ViewBoxErrors) {
+  expect_error(doc("viewBox='0 0 10'", ""), ErrorCode::Parse, 1, 1,
+               "attribute viewBox: expected 4 numbers (min-x min-y width height)");
+  expect_error(doc("viewBox='0 0 10 10 1'", ""), ErrorCode::Parse, 1, 1,
+               "attribute viewBox: unexpected text after 4 numbers");
+  expect_error(doc("viewBox='0 0 10 0'", ""), ErrorCode::Invalid, 1, 1,
+               "attribute viewBox: width and height must be > 0");
+}
+
+TEST(SvgReader, Version) {
+  EXPECT_EQ(read(doc("width='1' height='1' dcv:version='1.0'", "")).canvas.width, 1);
+  EXPECT_EQ(read(doc("width='1' height='1' dcv:version='1.7'", "")).canvas.width, 1);
+  expect_error(doc("width='1' height='1' dcv:version='2.0'", ""), ErrorCode::Unsupported, 1, 1,
+               "format version 2.0 is not supported (this reader implements 1.0)");
+  expect_error(doc("width='1' height='1' dcv:version='1'", ""), ErrorCode::Parse, 1, 1,
+               "attribute dcv:version: '1' is not a version M.N");
+  expect_error(doc("width='1' height='1' dcv:version='1.x'", ""), ErrorCode::Parse, 1, 1,
+               "attribute dcv:version: '1.x' is not a version M.N");
+}
+
+TEST(SvgReader, Space) {
+  EXPECT_EQ(read(doc("width='1' height='1' dcv:space='srgb'", "")).space, DiffusionSpace::Srgb);
+  EXPECT_EQ(read(doc("width='1' height='1' dcv:space='linear-srgb'", "")).space,
+            DiffusionSpace::LinearSrgb);
+  EXPECT_EQ(read(doc("width='1' height='1' dcv:space='oklab'", "")).space, DiffusionSpace::Oklab);
+  expect_error(doc("width='1' height='1' dcv:space='cmyk'", ""), ErrorCode::Invalid, 1, 1,
+               "attribute dcv:space: 'cmyk' is not srgb, linear-srgb or oklab");
+}
+
+TEST(SvgReader, UnknownAttributeInOurNamespace) {
+  expect_error(body_doc("<g>\n  " + curve("dcv:lefty='1'") + "</g>"), ErrorCode::Invalid, 3, 3,
+               "unknown attribute dcv:lefty in the namespace urn:dcurves:diffusion-curves");
+  // Even where nothing is read (inside <defs>).
+  expect_error(body_doc("<defs><rect dcv:colour='1'/></defs>"), ErrorCode::Invalid, 2, 7,
+               "~unknown attribute dcv:colour");
+}
+
+TEST(SvgReader, MisplacedAttribute) {
+  expect_error(body_doc("<g dcv:left='0 #000'/>"), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:left is not allowed on <g>");
+  expect_error(body_doc(curve("dcv:version='1.0'")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:version is not allowed on <path>");
+  expect_error(body_doc("<f:path xmlns:f='urn:x' d='M 0 0 L 1 1' " + kCurveAttrs + "/>"),
+               ErrorCode::Invalid, 2, 1, "attribute dcv:left is not allowed on <f:path>");
+}
+
+TEST(SvgReader, AttributeTwiceUnderTwoPrefixes) {
+  expect_error(doc("xmlns:x='urn:dcurves:diffusion-curves' width='1' height='1'",
+                   curve("x:left='0 #000'")),
+               ErrorCode::Invalid, 2, 1, "attribute x:left given twice");
+}
+
+TEST(SvgReader, NamespaceFoundByUriWithAnyPrefix) {
+  std::string text =
+      "<svg xmlns='http://www.w3.org/2000/svg' xmlns:q7z='urn:dcurves:diffusion-curves' "
+      "width='10' height='10' q7z:space='oklab'>\n"
+      "<path d='M 0 0 L 1 1' q7z:left='0 #fff' q7z:right='0 #000' q7z:id='a'/>\n</svg>";
+  Document d = read(text);
+  EXPECT_EQ(d.space, DiffusionSpace::Oklab);
+  ASSERT_EQ(d.curves.size(), 1u);
+  EXPECT_EQ(d.curves[0].id, "a");
+  // Bound on the element itself.
+  Document e = read(doc("width='10' height='10'",
+                        "<path xmlns:k='urn:dcurves:diffusion-curves' d='M 0 0 L 1 1' "
+                        "k:left='0 #fff' k:right='0 #000'/>"));
+  EXPECT_EQ(e.curves.size(), 1u);
+}
+
+TEST(SvgReader, PrefixBoundToAnotherUriIsNotOurs) {
+  std::string text =
+      "<svg xmlns='http://www.w3.org/2000/svg' xmlns:dcv='urn:example:other' width='10' "
+      "height='10' dcv:version='9.9' dcv:bogus='1'>\n"
+      "<path d='M 0 0 L 1 1' dcv:left='0 #fff' dcv:right='0 #000'/>\n</svg>";
+  Document d = read(text);
+  EXPECT_TRUE(d.curves.empty());  // an ordinary path: its attributes are not ours
+  // A rebinding on an inner element hides ours there.
+  Document e = read(body_doc("<g xmlns:dcv='urn:example:other'>" + curve() + "</g>" + curve()));
+  EXPECT_EQ(e.curves.size(), 1u);
+}
+
+TEST(SvgReader, InkscapeLikeFile) {
+  std::string text = R"(<?xml version="1.0" encoding="UTF-8" standalone="no"?>
+<!-- Created with Inkscape (http://www.inkscape.org/) -->
+<svg
+   xmlns:dc="http://purl.org/dc/elements/1.1/"
+   xmlns:cc="http://creativecommons.org/ns#"
+   xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
+   xmlns:svg="http://www.w3.org/2000/svg"
+   xmlns="http://www.w3.org/2000/svg"
+   xmlns:sodipodi="http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"
+   xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape"
+   xmlns:ns1="urn:dcurves:diffusion-curves"
+   width="210mm" height="297mm" viewBox="0 0 210 297" version="1.1" id="svg8"
+   inkscape:version="0.92.4" sodipodi:docname="drawing.svg" ns1:version="1.0">
+  <sodipodi:namedview id="base" pagecolor="#ffffff" inkscape:zoom="0.35"/>
+  <metadata id="metadata5">
+    <rdf:RDF><cc:Work rdf:about=""><dc:format>image/svg+xml</dc:format><dc:title>t</dc:title></cc:Work></rdf:RDF>
+  </metadata>
+  <g inkscape:label="Layer 1" inkscape:groupmode="layer" id="layer1" ns1:layer="base">
+    <svg:path style="fill:none;stroke:#000000" d="m 10,10 c 20,0 40,20 60,20" id="path815"
+       ns1:left="0 #ff0000" ns1:right="0 #00ff00" inkscape:connector-curvature="0"/>
+    <path d="M 5,5 H 20" id="ordinary"/>
+  </g>
+</svg>)";
+  Document d = read(text);
+  ASSERT_EQ(d.curves.size(), 1u);
+  EXPECT_EQ(d.curves[0].id, "path815");
+  EXPECT_NEAR(d.canvas.width, 210 * 96 / 25.4, 1e-9);
+  const double s = 96 / 25.4;
+  EXPECT_NEAR(d.curves[0].points[0].x, 10 * s, 1e-9);
+  EXPECT_NEAR(d.curves[0].points[3].y, 30 * s, 1e-9);
+}
+
+TEST(SvgReader, OnlyOneSideIsInvalid) {
+  expect_error(body_doc("<path d='M 0 0 L 1 1' dcv:left='0 #000'/>"), ErrorCode::Invalid, 2, 1,
+               "a diffusion curve needs both dcv:left and dcv:right (dcv:right is missing)");
+  expect_error(body_doc("\n  <path d='M 0 0 L 1 1' dcv:right='0 #000'/>"), ErrorCode::Invalid, 3, 3,
+               "a diffusion curve needs both dcv:left and dcv:right (dcv:left is missing)");
+}
+
+TEST(SvgReader, OrdinaryAndHiddenPathsAreIgnored) {
+  std::string body = "<path d='M 0 0 L 5 5'/>\n";
+  for (const char* hide : {"defs", "symbol", "clipPath", "mask", "pattern", "marker"})
+    body += std::string("<") + hide + ">" + curve() + "</" + hide + ">\n";
+  body += "<use href='#x'/><rect width='3' height='3'/>\n";
+  body += "<svg width='5' height='5'><rect width='1' height='1'/></svg>\n";
+  Document d = read(body_doc(body));
+  EXPECT_TRUE(d.curves.empty());
+}
+
+TEST(SvgReader, GroupsAnchorsAndSwitchesAreTraversed) {
+  Document d = read(body_doc("<g>" + curve() + "<a>" + curve() + "</a><switch>" + curve() +
+                             curve() + "</switch></g>"));
+  EXPECT_EQ(d.curves.size(), 4u);
+}
+
+TEST(SvgReader, NestedSvgWithCurvesIsUnsupported) {
+  expect_error(body_doc("<svg width='5' height='5'>\n<g>" + curve() + "</g></svg>"),
+               ErrorCode::Unsupported, 3, 4, "diffusion curves inside a nested <svg> are not supported");
+}
+
+TEST(SvgReader, Ids) {
+  Document d = read(body_doc(curve("dcv:id='mine' id='svgid'") + curve("id='svgid2'") + curve()));
+  ASSERT_EQ(d.curves.size(), 3u);
+  EXPECT_EQ(d.curves[0].id, "mine");
+  EXPECT_EQ(d.curves[1].id, "svgid2");
+  EXPECT_EQ(d.curves[2].id, "c2");
+}
+
+TEST(SvgReader, BadIds) {
+  expect_error(body_doc(curve("dcv:id='a b'")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:id: 'a b' is not an id ([A-Za-z0-9_.:-]+)");
+  expect_error(body_doc(curve("id='x/y'")), ErrorCode::Invalid, 2, 1,
+               "attribute id: 'x/y' is not a curve id ([A-Za-z0-9_.:-]+); set dcv:id");
+}
+
+TEST(SvgReader, DuplicateIdsNameBoth) {
+  expect_error(body_doc(curve("dcv:id='x'") + "\n  " + curve("id='x'")), ErrorCode::Invalid, 3, 3,
+               "duplicate curve id 'x' (first used by the element at line 2, column 1)");
+  // A generated id may collide too.
+  expect_error(body_doc(curve("dcv:id='c1'") + "\n" + curve()), ErrorCode::Invalid, 3, 1,
+               "duplicate curve id 'c1' (first used by the element at line 2, column 1)");
+}
+
+TEST(SvgReader, KeyframesAreUnsupported) {
+  expect_error(body_doc(curve() + "\n <dcv:keyframes/>"), ErrorCode::Unsupported, 3, 2,
+               "animation (keyframes) is not supported by this version");
+  expect_error(body_doc("<g><keyframe xmlns='urn:dcurves:diffusion-curves'/></g>"),
+               ErrorCode::Unsupported, 2, 4, "animation (keyframes) is not supported by this version");
+  expect_error(body_doc("<dcv:frame/>"), ErrorCode::Invalid, 2, 1,
+               "unknown element <dcv:frame> in the namespace urn:dcurves:diffusion-curves");
+}
+
+TEST(SvgReader, LayerIsAccepted) {
+  Document d = read(body_doc("<g dcv:layer='background'>" + curve() + "</g>"));
+  EXPECT_EQ(d.curves.size(), 1u);
+}
+
+TEST(SvgReader, PathDataErrorIsLocated) {
+  expect_error(body_doc("<g>\n    " + curve("", "M 10 20 L 30 40 L 50") + "</g>"),
+               ErrorCode::Parse, 3, 5, "attribute d: path data: expected a number at character 20");
+}
+
+TEST(SvgReader, NoSegments) {
+  expect_error(body_doc(curve("", "M 10 20")), ErrorCode::Invalid, 2, 1, "path has no segments");
+  expect_error(body_doc("<path " + kCurveAttrs + "/>"), ErrorCode::Invalid, 2, 1, "path has no segments");
+}
+
+TEST(SvgReader, StopErrors) {
+  auto path = [](const std::string& left, const std::string& rest = "dcv:right='0 #000'") {
+    return "<path d='M 0 0 L 1 0' dcv:left='" + left + "' " + rest + "/>";
+  };
+  expect_error(body_doc(path("0.5 #000;0.2 #fff")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:left: stops not sorted: position 0.2 after 0.5");
+  expect_error(body_doc(path("2 #000")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:left: stop position 2 is outside [0,1]");
+  expect_error(body_doc(path("0 #00")), ErrorCode::Parse, 2, 1,
+               "attribute dcv:left: expected 3 or 6 hexadecimal digits after '#' at character 3");
+  expect_error(body_doc(path("0 color(srgb 2 0 0)")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:left: color(srgb) component 2 is outside [0,1]");
+  expect_error(body_doc(path("0 #000", "dcv:right='0 rgb(300,0,0)'")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:right: rgb() component 300 is outside [0,255]");
+  expect_error(body_doc(path("0 #000", "dcv:right='0 #000' dcv:blur='0 -2'")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:blur: blur sigma -2 is negative");
+  expect_error(body_doc(path("0 #000", "dcv:right='0 #000' dcv:lifetime='x'")), ErrorCode::Parse, 2, 1,
+               "attribute dcv:lifetime: expected a number");
+  expect_error(body_doc(path("0 #000", "dcv:right='0 #000' dcv:lifetime='-1'")), ErrorCode::Invalid, 2,
+               1, "attribute dcv:lifetime: must be >= 0");
+  expect_error(body_doc(path("0 #000", "dcv:right='0 #000' dcv:lifetime='1e999'")), ErrorCode::Parse, 2,
+               1, "attribute dcv:lifetime: expected a number");
+}
+
+TEST(SvgReader, CoordinateOverflowIsInvalid) {
+  expect_error(body_doc(curve("transform='matrix(1e300 0 0 1e-300 0 0)'", "M 0 0 L 1e300 0")), ErrorCode::Invalid, 2, 1,
+               "attribute d: a coordinate overflows after the transform");
+}
+
+// Multiple subpaths: one curve each; stops are fractions of the whole path.
+TEST(SvgReader, SubpathsSplitIntoCurves) {
+  Document d = read(body_doc(
+      "<path dcv:id='p' d='M 0 0 L 10 0 M 0 10 L 30 10 M 7 7 M 0 20 L 0 30 Z' "
+      "dcv:left='0 #000000;0.5 #ffffff;1 #000000' dcv:right='0 #ff0000' dcv:blur='0 0;1 10' "
+      "dcv:lifetime='3'/>"));
+  ASSERT_EQ(d.curves.size(), 3u);
+  EXPECT_EQ(d.curves[0].id, "p");
+  EXPECT_EQ(d.curves[1].id, "p.2");
+  EXPECT_EQ(d.curves[2].id, "p.3");
+  EXPECT_FALSE(d.curves[1].closed);
+  EXPECT_TRUE(d.curves[2].closed);
+  for (const Curve& c : d.curves) EXPECT_EQ(c.lifetime, 3.0);
+  // Lengths 10, 30, 20 (closed: 10 + 10): intervals [0,1/6], [1/6,2/3], [2/3,1].
+  // Whole reading: left black -> white at 0.5 -> black; blur 0 -> 10.
+  auto whole_left = [](double s) { return s <= 0.5 ? Rgb(2 * s) : Rgb(2 - 2 * s); };
+  const double lo[3] = {0, 1.0 / 6, 2.0 / 3}, hi[3] = {1.0 / 6, 2.0 / 3, 1};
+  for (int k = 0; k < 3; ++k)
+    for (double u = 0; u <= 1.0 + 1e-12; u += 0.125) {
+      double s = lo[k] + u * (hi[k] - lo[k]);
+      Rgb got = d.curves[k].left_color(u), want = whole_left(s);
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(got[j], want[j], 1e-9) << "piece " << k << " u " << u;
+      EXPECT_NEAR(d.curves[k].blur_sigma(u), 10 * s, 1e-9);
+      EXPECT_EQ(d.curves[k].right_color(u), Rgb(1, 0, 0));
+    }
+  // The interior stop at 0.5 is kept in the second piece at (0.5 - 1/6) / (1/2).
+  ASSERT_EQ(d.curves[1].left.size(), 3u);
+  EXPECT_NEAR(d.curves[1].left[1].pos, 2.0 / 3, 1e-12);
+  EXPECT_EQ(d.curves[1].left[1].color, Rgb(1));
+}
+
+TEST(SvgReader, SubpathSplitWorkedExample) {
+  // spec/format.md §16.5.
+  Document d = read(doc("width='400' height='100'",
+                        "<path dcv:id='X' d='M 0,0 H 100 M 0,50 H 300' "
+                        "dcv:left='0 #000000;0.5 #ffffff' dcv:right='0 #808080'/>"));
+  std::string w = write_svg(d);
+  EXPECT_NE(w.find("dcv:id=\"X\" d=\"M 0,0 C 33.3333,0 66.6667,0 100,0\" "
+                   "dcv:left=\"0 #000000;1 color(srgb 0.5 0.5 0.5)\" "
+                   "dcv:right=\"0 #808080;1 #808080\""),
+            std::string::npos) << w;
+  EXPECT_NE(w.find("dcv:id=\"X.2\" d=\"M 0,50 C 100,50 200,50 300,50\" "
+                   "dcv:left=\"0 color(srgb 0.5 0.5 0.5);0.333333 #ffffff;1 #ffffff\" "
+                   "dcv:right=\"0 #808080;1 #808080\""),
+            std::string::npos) << w;
+}
+
+TEST(SvgReader, SubpathSplitKeepsSteps) {
+  // A step exactly at the joint: the first piece ends black, the second starts white.
+  Document d = read(body_doc(
+      "<path d='M 0 0 L 10 0 M 0 5 L 10 5' dcv:left='0 #000;0.5 #000;0.5 #fff;1 #fff' "
+      "dcv:right='0 #000'/>"));
+  ASSERT_EQ(d.curves.size(), 2u);
+  EXPECT_EQ(d.curves[0].left_color(1), Rgb(0));
+  EXPECT_EQ(d.curves[1].left_color(0), Rgb(1));
+}
+
+TEST(SvgReader, Preview) {
+  // "iVBORw0KGgo=" is the PNG signature's first 8 bytes.
+  Document d = read(body_doc(
+      "<image dcv:role='preview' xmlns:xl='http://www.w3.org/1999/xlink' "
+      "xl:href='data:image/png;base64,iVBORw0KGgo='/><image href='other.png'/>"));
+  ASSERT_TRUE(d.preview.has_value());
+  EXPECT_EQ(d.preview->mime, "image/png");
+  EXPECT_EQ(d.preview->data, (std::vector<std::uint8_t>{0x89, 'P', 'N', 'G', 13, 10, 26, 10}));
+  Document j = read(body_doc("<image dcv:role='preview' href='data:image/jpeg;base64,/9j/4A=='/>"));
+  ASSERT_TRUE(j.preview.has_value());
+  EXPECT_EQ(j.preview->mime, "image/jpeg");
+  EXPECT_EQ(j.preview->data.size(), 4u);
+}
+
+TEST(SvgReader, PreviewErrors) {
+  expect_error(body_doc("<image dcv:role='preview' href='data:image/png;base64,iV*='/>"),
+               ErrorCode::Parse, 2, 1, "attribute href: bad base64 data");
+  expect_error(body_doc("<image dcv:role='preview' href='data:image/gif;base64,R0lG'/>"),
+               ErrorCode::Unsupported, 2, 1,
+               "attribute href: the preview must be a data:image/png;base64 or data:image/jpeg;base64 URI");
+  expect_error(body_doc("<image dcv:role='thumbnail' href='x.png'/>"), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:role: 'thumbnail' is not 'preview'");
+  expect_error(body_doc("<image dcv:role='preview'/>"), ErrorCode::Invalid, 2, 1,
+               "the preview image has no href");
+  expect_error(body_doc("<image dcv:role='preview' href='data:image/png;base64,AAAA'/>\n"
+                        "<image dcv:role='preview' href='data:image/png;base64,AAAA'/>"),
+               ErrorCode::Invalid, 3, 1, "more than one preview image");
+}
+
+TEST(SvgReader, CurveLimit) {
+  SvgReadOptions opt;
+  opt.limits.max_curves = 2;
+  EXPECT_TRUE(read_svg(body_doc(curve() + curve()), opt).ok());
+  expect_error(body_doc(curve() + curve() + "\n" + curve()), ErrorCode::Limit, 3, 1,
+               "more than 2 curves (the limit)", opt);
+  // Split subpaths count as curves.
+  expect_error(body_doc("<path d='M 0 0 L 1 1 M 2 2 L 3 3 M 4 4 L 5 5' " + kCurveAttrs + "/>"),
+               ErrorCode::Limit, 2, 1, "more than 2 curves (the limit)", opt);
+}
+
+TEST(SvgReader, CanvasLimit) {
+  expect_error(doc("width='70000' height='10'", ""), ErrorCode::Limit, 1, 1,
+               "canvas 70000x10 exceeds the limits (65536 per side, 268435456 pixels)");
+  expect_error(doc("width='20000' height='20000'", ""), ErrorCode::Limit, 1, 1, "~exceeds the limits");
+  expect_error(doc("viewBox='0 0 1e9 1'", ""), ErrorCode::Limit, 1, 1, "~exceeds the limits");
+}
+
+TEST(SvgReader, FileSizeLimit) {
+  SvgReadOptions opt;
+  opt.limits.max_file_bytes = 100;
+  std::string text = body_doc(curve() + curve());
+  ASSERT_GT(text.size(), 100u);
+  auto r = read_svg(text, opt);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit);
+  EXPECT_EQ(r.error().message, "file is larger than the limit of 100 bytes");
+}
+
+TEST(SvgReader, StopAndSegmentLimits) {
+  SvgReadOptions opt;
+  opt.limits.max_stops_per_curve = 2;
+  opt.limits.max_segments_per_curve = 2;
+  expect_error(body_doc(curve("dcv:blur='0 0;0.5 1;1 2'")), ErrorCode::Limit, 2, 1,
+               "attribute dcv:blur: more than 2 stops (the limit)", opt);
+  expect_error(body_doc(curve("", "M 0 0 L 1 0 L 2 0 L 3 0")), ErrorCode::Limit, 2, 1,
+               "~attribute d: path data: a subpath has more than 2 segments", opt);
+}
+
+TEST(SvgReader, DeepNestingIsALimit) {
+  std::string open, close;
+  for (int i = 0; i < 300; ++i) open += "<g>", close += "</g>";
+  expect_error(body_doc(open + close), ErrorCode::Limit, 2, 1 + 3 * 255,
+               "elements are nested deeper than 256 levels");
+}
+
+TEST(SvgReader, SourceNameInErrors) {
+  SvgReadOptions opt;
+  opt.source_name = "drawing.svg";
+  expect_error(body_doc(curve("dcv:left='x'")), ErrorCode::Invalid, 2, 1, "~given twice", opt);
+}
+
+TEST(SvgReader, ReadFile) {
+  auto dir = testing::temp_dir();
+  std::string path = (dir / "a.svg").string();
+  testing::write_text(path, body_doc("\n" + curve("dcv:left='0 #zzzzzz'")));
+  auto r = read_svg_file(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, path);
+  EXPECT_EQ(r.error().line, 3);
+  testing::write_text(path, body_doc(curve()));
+  auto ok = read_svg_file(path);
+  ASSERT_TRUE(ok.ok()) << ok.error().to_string();
+  EXPECT_EQ(ok->curves.size(), 1u);
+  auto missing = read_svg_file((dir / "none.svg").string());
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().code, ErrorCode::Io);
+}
+
+}  // namespace
+}  // namespace dcurves

@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The dcurves SVG writer: exact layout, options, escaping, the round-trip
+// invariants, atomic file writes, and the golden files in tests/golden/.
+#include <dcurves/format/svg.h>
+
+#include "testing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace dcurves {
+namespace {
+
+Document sample() {
+  Document d;
+  d.canvas = {512, 256.5};
+  Curve a;
+  a.id = "c0";
+  a.points = {{10, 20}, {30, 40}, {50, 60}, {10, 20}};
+  a.closed = true;
+  a.left = {{0, {1, 0, 0}}, {1, {0, 1, 0}}};
+  a.right = {{0, {0, 0, 1}}};
+  a.blur = {{0, 0}, {1, 2.5}};
+  a.lifetime = 13;
+  Curve b;
+  b.id = "c1";
+  b.points = {{0.123456, -1}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}, {6.00004, 6.00006}};
+  b.left = {{0, {0.5, 0.25, 1.0 / 3}}};
+  b.right = {{0.25, {0, 0, 0}}, {0.75, {1, 1, 1}}};
+  d.curves = {a, b};
+  return d;
+}
+
+TEST(SvgWriter, ExactLayout) {
+  Document d = sample();
+  d.preview = Preview{"image/png", {'a', 'b', 'c'}};
+  const std::string want =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
+      "xmlns:dcv=\"urn:dcurves:diffusion-curves\" dcv:version=\"1.0\" dcv:space=\"srgb\" "
+      "width=\"512\" height=\"256.5\" viewBox=\"0 0 512 256.5\">\n"
+      "  <image dcv:role=\"preview\" x=\"0\" y=\"0\" width=\"512\" height=\"256.5\" "
+      "preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,YWJj\"/>\n"
+      "  <g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n"
+      "    <path dcv:id=\"c0\" d=\"M 10,20 C 30,40 50,60 10,20 Z\" dcv:left=\"0 #ff0000;1 #00ff00\" "
+      "dcv:right=\"0 #0000ff\" dcv:blur=\"0 0;1 2.5\" dcv:lifetime=\"13\" stroke=\"#404080\" "
+      "stroke-width=\"1\"/>\n"
+      "    <path dcv:id=\"c1\" d=\"M 0.1235,-1 C 1,1 2,2 3,3 4,4 5,5 6,6.0001\" "
+      "dcv:left=\"0 color(srgb 0.5 0.25 0.333333)\" dcv:right=\"0.25 #000000;0.75 #ffffff\" "
+      "stroke=\"#80606a\" stroke-width=\"1\"/>\n"
+      "  </g>\n"
+      "</svg>\n";
+  EXPECT_EQ(write_svg(d), want);
+}
+
+TEST(SvgWriter, Options) {
+  Document d = sample();
+  d.preview = Preview{"image/jpeg", {1, 2, 3}};
+  SvgWriteOptions opt;
+  opt.fallback_strokes = false;
+  opt.embed_preview = false;
+  opt.coord_precision = 1;
+  opt.attr_precision = 2;
+  std::string s = write_svg(d, opt);
+  EXPECT_EQ(s.find("<image"), std::string::npos);
+  EXPECT_EQ(s.find("stroke="), std::string::npos);
+  EXPECT_NE(s.find("d=\"M 0.1,-1 C 1,1 2,2 3,3 4,4 5,5 6,6\""), std::string::npos) << s;
+  // At 2 digits every value reads as some k/255 (1/255 < 0.01): hex.
+  EXPECT_NE(s.find("dcv:left=\"0 #804055\""), std::string::npos) << s;
+  d.curves[1].left[0].pos = 0.123456;
+  EXPECT_NE(write_svg(d, opt).find("dcv:left=\"0.12 #804055\""), std::string::npos);
+  opt.embed_preview = true;
+  opt.fallback_strokes = true;
+  opt.fallback_stroke_width = 2.5;
+  s = write_svg(d, opt);
+  EXPECT_NE(s.find("data:image/jpeg;base64,AQID"), std::string::npos);
+  EXPECT_NE(s.find("stroke-width=\"2.5\""), std::string::npos);
+}
+
+TEST(SvgWriter, SpaceAndOptionalAttributes) {
+  Document d = sample();
+  d.space = DiffusionSpace::LinearSrgb;
+  d.curves[0].blur.clear();
+  d.curves[0].lifetime.reset();
+  std::string s = write_svg(d);
+  EXPECT_NE(s.find("dcv:space=\"linear-srgb\""), std::string::npos);
+  EXPECT_EQ(s.find("dcv:blur"), std::string::npos);
+  EXPECT_EQ(s.find("dcv:lifetime"), std::string::npos);
+}
+
+TEST(SvgWriter, EscapesAttributeValues) {
+  Document d = sample();
+  d.curves[0].id = "a&b\"<c>";
+  std::string s = write_svg(d);
+  EXPECT_NE(s.find("dcv:id=\"a&amp;b&quot;&lt;c&gt;\""), std::string::npos) << s;
+}
+
+// read(write(d)) == d within the written precision; write(read(write(d))) == write(d).
+void expect_round_trip(const Document& d) {
+  const std::string w1 = write_svg(d);
+  auto r = read_svg(w1);
+  ASSERT_TRUE(r.ok()) << r.error().to_string() << "\n" << w1;
+  EXPECT_EQ(write_svg(*r), w1);
+  const Document& e = *r;
+  EXPECT_EQ(e.space, d.space);
+  EXPECT_NEAR(e.canvas.width, d.canvas.width, 5e-5);
+  EXPECT_NEAR(e.canvas.height, d.canvas.height, 5e-5);
+  EXPECT_EQ(e.preview, d.preview);
+  ASSERT_EQ(e.curves.size(), d.curves.size());
+  for (std::size_t i = 0; i < d.curves.size(); ++i) {
+    const Curve &a = d.curves[i], &b = e.curves[i];
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.closed, b.closed);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (std::size_t k = 0; k < a.points.size(); ++k) {
+      EXPECT_NEAR(a.points[k].x, b.points[k].x, 5e-5);
+      EXPECT_NEAR(a.points[k].y, b.points[k].y, 5e-5);
+    }
+    ASSERT_EQ(a.left.size(), b.left.size());
+    ASSERT_EQ(a.right.size(), b.right.size());
+    ASSERT_EQ(a.blur.size(), b.blur.size());
+    for (std::size_t k = 0; k < a.left.size(); ++k) {
+      EXPECT_NEAR(a.left[k].pos, b.left[k].pos, 5e-7);
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(a.left[k].color[j], b.left[k].color[j], 5e-7);
+    }
+    for (std::size_t k = 0; k < a.blur.size(); ++k)
+      EXPECT_NEAR(a.blur[k].sigma, b.blur[k].sigma, 5e-7);
+    EXPECT_EQ(a.lifetime.has_value(), b.lifetime.has_value());
+  }
+}
+
+TEST(SvgWriter, RoundTripSample) { expect_round_trip(sample()); }
+
+TEST(SvgWriter, RoundTripAwkwardValues) {
+  Document d = sample();
+  d.space = DiffusionSpace::Oklab;
+  d.canvas = {1234.56789, 0.98765};
+  d.preview = Preview{"image/png", {0, 255, 7, 8, 9}};
+  Curve& c = d.curves[1];
+  c.points[0] = {-0.00004, 1e7 / 3};
+  c.left = {{1.0 / 3, {0.2000001, 1.0 / 255, 0.99999999}}, {1.0 / 3 + 1e-9, {0.5, 0.5, 0.5}}};
+  c.blur = {{0, 1e-9}, {0.5, 123456.7891234}};
+  c.lifetime = 1.0 / 7;
+  expect_round_trip(d);
+}
+
+TEST(SvgWriter, EmptyDocumentRoundTrips) {
+  Document d;
+  d.canvas = {1, 1};
+  expect_round_trip(d);
+}
+
+TEST(SvgWriter, Deterministic) { EXPECT_EQ(write_svg(sample()), write_svg(sample())); }
+
+TEST(SvgWriter, WriteFile) {
+  auto dir = testing::temp_dir();
+  std::string path = (dir / "out.svg").string();
+  ASSERT_TRUE(write_svg_file(sample(), path).ok());
+  EXPECT_EQ(testing::read_text(path), write_svg(sample()));
+  auto r = read_svg_file(path);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  EXPECT_EQ(r->curves.size(), 2u);
+  auto bad = write_svg_file(sample(), (dir / "no" / "such" / "dir.svg").string());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().code, ErrorCode::Io);
+}
+
+// tests/golden/<name>.in.svg -> write(read(in)) must equal <name>.out.svg,
+// and the output must be a fixed point.
+class SvgGolden : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SvgGolden, MatchesCheckedInOutput) {
+  auto dir = testing::source_dir() / "tests" / "golden";
+  std::string in = testing::read_text(dir / (GetParam() + ".in.svg"));
+  std::string out = testing::read_text(dir / (GetParam() + ".out.svg"));
+  ASSERT_FALSE(in.empty());
+  ASSERT_FALSE(out.empty());
+  auto d = read_svg(in);
+  ASSERT_TRUE(d.ok()) << d.error().to_string();
+  EXPECT_EQ(write_svg(*d), out);
+  auto again = read_svg(out);
+  ASSERT_TRUE(again.ok()) << again.error().to_string();
+  EXPECT_EQ(write_svg(*again), out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Golden, SvgGolden,
+                         ::testing::Values("basic", "arcs_transforms", "preview"));
+
+}  // namespace
+}  // namespace dcurves
