@@ -56,6 +56,7 @@ if(NOT TARGET glm::glm AND TARGET glm)
   add_library(glm::glm ALIAS glm)
 endif()
 
+include(cmake/DcurvesModule.cmake)
 add_subdirectory(format)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raster/CMakeLists.txt)
   add_subdirectory(raster)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The dcurves command-line tool, built at build/dcurves.
-add_executable(dcurves_cli main.cpp cmd_document.cpp)
+add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_animate.cpp)
 set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}")
@@ -13,4 +13,6 @@ foreach(lib raster vectorize convert)
 endforeach()
 if(TARGET dcurves_raster)
   target_sources(dcurves_cli PRIVATE cmd_render.cpp)
+  # animate writes video through OpenCV's VideoWriter.
+  target_link_libraries(dcurves_cli PRIVATE opencv_core opencv_videoio)
 endif()

@@ -2,8 +2,13 @@
 // info, validate and convert: the document-level subcommands.
 #include "commands.h"
 
+#include <dcurves/format/animation.h>
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
+#include <dcurves/format/svg.h>
+#ifdef DCURVES_HAVE_raster
+#include <dcurves/raster/render.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -141,6 +146,19 @@ void print_info(const std::string& path, const Document& doc, bool json) {
   std::printf("preview:   %s\n", doc.preview ? doc.preview->mime.c_str() : "none");
 }
 
+// A file as an animation: our SVG may hold keyframes (spec §17); every other
+// input is one keyframe at time 0.
+Result<Animation> load_animation(const std::string& path) {
+  if (format_from_extension(path) == FileFormat::Svg) return read_animation_file(path);
+  auto doc = load_document(path);
+  if (!doc) return doc.error();
+  Animation a;
+  a.canvas = doc->canvas;
+  a.space = doc->space;
+  a.keyframes.push_back(Keyframe{0, Easing{}, std::move(doc->curves)});
+  return a;
+}
+
 }  // namespace
 
 void add_info(CLI::App& app, int& status) {
@@ -156,6 +174,31 @@ void add_info(CLI::App& app, int& status) {
   sub->add_flag("--json", o->json, "Print the summary as a JSON object");
   sub->callback([o, &status] {
     auto doc = load_document(o->file);
+    if (!doc && doc.error().code == ErrorCode::Unsupported) {
+      // An animation: summarize each keyframe.
+      auto anim = load_animation(o->file);
+      if (!anim) {
+        status = report("info", anim.error());
+        return;
+      }
+      const std::size_t n = anim->keyframes.size();
+      if (o->json) std::printf("{\n\"file\": %s,\n\"keyframes\": [\n", json_string(o->file).c_str());
+      for (std::size_t k = 0; k < n; ++k) {
+        const Keyframe& kf = anim->keyframes[k];
+        if (o->json) {
+          std::printf("{\"time\": %.17g, \"easing\": %s, \"document\":\n", kf.time,
+                      json_string(format_easing(kf.easing)).c_str());
+        } else {
+          std::printf("%skeyframe:  %zu of %zu, time %g s, easing %s\n", k ? "\n" : "", k + 1, n,
+                      kf.time, format_easing(kf.easing).c_str());
+        }
+        print_info(o->file, keyframe_document(*anim, k), o->json);
+        if (o->json) std::printf("}%s\n", k + 1 < n ? "," : "");
+      }
+      if (o->json) std::printf("]\n}\n");
+      status = 0;
+      return;
+    }
     if (!doc) {
       status = report("info", doc.error());
       return;
@@ -172,12 +215,16 @@ void add_validate(CLI::App& app, int& status) {
                   "Prints the first problem with its file, line and column; exit 1 if invalid.");
   sub->add_option("file", *file, "Input file (.svg or 2008 .xml)")->required();
   sub->callback([file, &status] {
-    auto doc = load_document(*file);
-    if (!doc) {
-      status = report("validate", doc.error());
+    auto anim = load_animation(*file);
+    if (!anim) {
+      status = report("validate", anim.error());
       return;
     }
-    std::printf("%s: valid, %zu curves\n", file->c_str(), doc->curves.size());
+    if (anim->keyframes.size() == 1)
+      std::printf("%s: valid, %zu curves\n", file->c_str(), anim->keyframes[0].curves.size());
+    else
+      std::printf("%s: valid animation, %zu keyframes from %g s to %g s\n", file->c_str(),
+                  anim->keyframes.size(), anim->keyframes.front().time, anim->keyframes.back().time);
     status = 0;
   });
 }
@@ -185,6 +232,8 @@ void add_validate(CLI::App& app, int& status) {
 void add_convert(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out;
+    bool preview = false, no_preview = false;
+    int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -192,17 +241,69 @@ void add_convert(CLI::App& app, int& status) {
                  "prototype XML (.xml). The output is written atomically: on failure no file is left.");
   sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
   sub->add_option("output", o->out, "Output file (.svg or .xml)")->required();
+#ifdef DCURVES_HAVE_raster
+  sub->add_flag("--preview", o->preview,
+                "SVG output: render the image and embed it as a PNG preview under the curves'\n"
+                "fallback strokes, so viewers without the extension show the picture (spec §10)");
+  sub->add_option("--preview-size", o->preview_size,
+                  "Longest side of the embedded preview in pixels (default 1024; never larger\n"
+                  "than the canvas)")
+      ->check(CLI::Range(16, 8192));
+#endif
+  sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
   sub->callback([o, &status] {
-    if (format_from_extension(o->out) == FileFormat::Unknown) {
+    const FileFormat fmt = format_from_extension(o->out);
+    if (fmt == FileFormat::Unknown) {
       status = report("convert", make_error(ErrorCode::Argument,
                                             "unknown output format: use a .svg or .xml name", o->out));
       return;
     }
+    if ((o->preview || o->no_preview) && fmt != FileFormat::Svg) {
+      status = report("convert", make_error(ErrorCode::Argument,
+                                            "--preview and --no-preview apply to .svg output only", o->out));
+      return;
+    }
     auto doc = load_document(o->in);
+    if (!doc && doc.error().code == ErrorCode::Unsupported && fmt == FileFormat::Svg &&
+        !o->preview) {
+      // An animation: SVG to SVG keeps every keyframe (format 1.1).
+      auto anim = load_animation(o->in);
+      if (!anim) {
+        status = report("convert", anim.error());
+        return;
+      }
+      if (Status st = write_animation_file(*anim, o->out); !st) {
+        status = report("convert", st.error());
+        return;
+      }
+      status = 0;
+      return;
+    }
     if (!doc) {
       status = report("convert", doc.error());
       return;
     }
+    if (o->no_preview) doc->preview.reset();
+#ifdef DCURVES_HAVE_raster
+    if (o->preview) {
+      // The preview is the full render (blur on) at most preview_size on
+      // its longest side, never upscaled beyond the canvas.
+      RenderOptions ro;
+      const double longest = std::max(doc->canvas.width, doc->canvas.height);
+      ro.scale = std::min(1.0, o->preview_size / longest);
+      auto img = render(*doc, ro);
+      if (!img) {
+        status = report("convert", img.error());
+        return;
+      }
+      auto png = encode_png(*img, 8);
+      if (!png) {
+        status = report("convert", png.error());
+        return;
+      }
+      doc->preview = Preview{"image/png", std::move(*png)};
+    }
+#endif
     if (Status st = save_document(*doc, o->out); !st) {
       status = report("convert", st.error());
       return;

@@ -16,8 +16,10 @@ namespace dcurves::cli {
 void add_info(CLI::App& app, int& status);
 void add_validate(CLI::App& app, int& status);
 void add_convert(CLI::App& app, int& status);
+void add_keyframe(CLI::App& app, int& status);
 #ifdef DCURVES_HAVE_raster
 void add_render(CLI::App& app, int& status);
+void add_animate(CLI::App& app, int& status);
 #endif
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.

@@ -57,8 +57,10 @@ int main(int argc, char** argv) {
   dcurves::cli::add_info(app, status);
   dcurves::cli::add_validate(app, status);
   dcurves::cli::add_convert(app, status);
+  dcurves::cli::add_keyframe(app, status);
 #ifdef DCURVES_HAVE_raster
   dcurves::cli::add_render(app, status);
+  dcurves::cli::add_animate(app, status);
 #endif
   try {
     app.parse(argc, argv);

@@ -7,8 +7,10 @@
 //     of our namespace (found by URI, never by prefix) are errors;
 //  4. the tree walk: <g>/<a>/<switch> compose transforms, <path> elements
 //     with dcv:left and dcv:right become curves (resolved to canvas pixels),
-//     an <image dcv:role="preview"> becomes the preview;
+//     an <image dcv:role="preview"> becomes the preview, a
+//     <g dcv:keyframe="TIME"> starts a keyframe (format 1.1, spec §17);
 //  5. validate() on the result.
+#include <dcurves/format/animation.h>
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
@@ -103,7 +105,41 @@ class Reader {
   Reader(std::string_view text, const SvgReadOptions& opt)
       : text_(text), opt_(opt), map_(text, opt.source_name) {}
 
+  // A static document; a file with keyframe groups is Unsupported here.
   Result<Document> run() {
+    if (auto st = parse(); !st) return st.error();
+    if (!frames_.empty())
+      return err(frames_.front().node, ErrorCode::Unsupported,
+                 "the file is an animation of " + std::to_string(frames_.size()) +
+                     " keyframes (spec §17): read it as an animation (dcurves animate)");
+    doc_.curves = std::move(loose_.kf.curves);
+    if (auto st = validate(doc_, opt_.limits); !st) {
+      Error e = st.error();
+      e.file = opt_.source_name;
+      return e;
+    }
+    return std::move(doc_);
+  }
+
+  // An animation; a file without keyframe groups is one keyframe at time 0.
+  Result<Animation> run_animation() {
+    if (auto st = parse(); !st) return st.error();
+    Animation a;
+    a.canvas = doc_.canvas;
+    a.space = doc_.space;
+    if (frames_.empty()) frames_.push_back(std::move(loose_));
+    for (Frame& f : frames_) a.keyframes.push_back(std::move(f.kf));
+    if (auto st = validate(a, opt_.limits); !st) {
+      Error e = st.error();
+      e.file = opt_.source_name;
+      return e;
+    }
+    return a;
+  }
+
+ private:
+  // Stages 1-4.
+  Status parse() {
     const Limits& lim = opt_.limits;
     if (text_.size() > lim.max_file_bytes)
       return make_error(ErrorCode::Limit,
@@ -121,15 +157,13 @@ class Reader {
     Affine view;
     if (auto st = read_root(root, view); !st) return st.error();
     if (auto st = walk(root, view); !st) return st.error();
-    if (auto st = validate(doc_, lim); !st) {
-      Error e = st.error();
-      e.file = opt_.source_name;
-      return e;
-    }
-    return std::move(doc_);
+    if (!frames_.empty() && !loose_.kf.curves.empty())
+      return err(loose_.node, ErrorCode::Invalid,
+                 "a curve outside the keyframe groups (in a file with <g dcv:keyframe> groups "
+                 "every curve belongs to one)");
+    return Ok{};
   }
 
- private:
   Error err(const pugi::xml_node& n, ErrorCode code, const std::string& msg) const {
     return map_.error_at(n, code, msg);
   }
@@ -166,8 +200,9 @@ class Reader {
         if (!is_ours(n, a)) continue;
         std::string_view name = detail::local_name(a.name());
         if (!allowed(n == root, svg ? local : std::string_view(), name)) {
-          static constexpr std::string_view kKnown[] = {"version", "space", "id", "left", "right",
-                                                        "blur", "lifetime", "layer", "role"};
+          static constexpr std::string_view kKnown[] = {"version", "space", "id",     "left",
+                                                        "right",   "blur",  "lifetime", "layer",
+                                                        "role",    "keyframe", "easing"};
           bool known = std::find(std::begin(kKnown), std::end(kKnown), name) != std::end(kKnown);
           return err(n, ErrorCode::Invalid,
                      known ? "attribute " + std::string(a.name()) + " is not allowed on <" +
@@ -191,7 +226,7 @@ class Reader {
     if (attr == "version" || attr == "space") return is_root;
     if (attr == "id" || attr == "left" || attr == "right" || attr == "blur" || attr == "lifetime")
       return svg_local == "path";
-    if (attr == "layer") return svg_local == "g";
+    if (attr == "layer" || attr == "keyframe" || attr == "easing") return svg_local == "g";
     if (attr == "role") return svg_local == "image";
     return false;
   }
@@ -359,7 +394,10 @@ class Reader {
       if (local == "g" || local == "a" || local == "switch") {
         auto t = transform_of(c);
         if (!t) return t.error();
+        const int outer = cur_;
+        if (auto st = begin_keyframe(c); !st) return st;
         if (auto st = walk(c, m * *t); !st) return st;
+        cur_ = outer;
       } else if (local == "path") {
         if (auto st = read_path(c, m); !st) return st;
       } else if (local == "image") {
@@ -371,6 +409,37 @@ class Reader {
       }
       // defs, symbol, clipPath, mask, pattern, marker, use and the rest: ignored.
     }
+    return Ok{};
+  }
+
+  // A <g dcv:keyframe="TIME" [dcv:easing="E"]> opens a keyframe: the curves
+  // under it belong to it (spec §17 "Animation").
+  Status begin_keyframe(const pugi::xml_node& g) {
+    pugi::xml_attribute time = ext_attr(g, "keyframe"), easing = ext_attr(g, "easing");
+    if (!time) {
+      if (easing)
+        return err(g, ErrorCode::Invalid,
+                   "attribute " + std::string(easing.name()) + " needs dcv:keyframe on the same element");
+      return Ok{};
+    }
+    if (cur_ >= 0)
+      return err(g, ErrorCode::Invalid, "a keyframe group inside another keyframe group");
+    Frame f;
+    f.node = g;
+    auto t = detail::parse_number_full(time.value());
+    if (!t) return err(g, ErrorCode::Parse, "attribute " + std::string(time.name()) + ": expected a time (a number)");
+    f.kf.time = *t;
+    if (!frames_.empty() && !(f.kf.time > frames_.back().kf.time))
+      return err(g, ErrorCode::Invalid,
+                 "keyframe times must increase: " + detail::format_number(f.kf.time, 6) + " after " +
+                     detail::format_number(frames_.back().kf.time, 6));
+    if (easing) {
+      auto e = parse_easing(easing.value());
+      if (!e) return attr_err(g, easing, e.error());
+      f.kf.easing = *e;
+    }
+    frames_.push_back(std::move(f));
+    cur_ = int(frames_.size()) - 1;
     return Ok{};
   }
 
@@ -436,33 +505,45 @@ class Reader {
       if (*v < 0) return err(n, ErrorCode::Invalid, "attribute " + std::string(a.name()) + ": must be >= 0");
       proto.lifetime = *v;
     }
+    Frame& frame = cur_ >= 0 ? frames_[std::size_t(cur_)] : loose_;
+    std::map<std::string, std::pair<int, int>>& ids = frame.ids;
+    std::vector<Curve>& curves_out = frame.kf.curves;  // this frame's curves
+    if (cur_ < 0 && curves_out.empty()) loose_.node = n;
     std::string id;
     if (pugi::xml_attribute a = ext_attr(n, "id")) {
       id = trim(a.value());
       if (!is_id_token(id))
         return err(n, ErrorCode::Invalid,
                    "attribute " + std::string(a.name()) + ": '" + id + "' is not an id ([A-Za-z0-9_.:-]+)");
+      // An editor's duplicate (Inkscape copies dcv:id verbatim but gives the
+      // copy a fresh SVG id): a repeated dcv:id yields to an unused SVG id
+      // (spec §9 rule 3).
+      if (ids.count(id))
+        if (pugi::xml_attribute s = plain_attr(n, "id")) {
+          std::string alt = trim(s.value());
+          if (is_id_token(alt) && !ids.count(alt)) id = alt;
+        }
     } else if (pugi::xml_attribute a = plain_attr(n, "id")) {
       id = trim(a.value());
       if (!is_id_token(id))
         return err(n, ErrorCode::Invalid,
                    "attribute id: '" + id + "' is not a curve id ([A-Za-z0-9_.:-]+); set dcv:id");
     } else {
-      id = "c" + std::to_string(doc_.curves.size());
+      id = "c" + std::to_string(curves_out.size());
     }
 
     std::vector<Curve> curves = split(std::move(*pieces), proto, id);
     for (Curve& c : curves) {
-      auto [it, fresh] = ids_.emplace(c.id, map_.locate(n.offset_debug() - 1));
+      auto [it, fresh] = ids.emplace(c.id, map_.locate(n.offset_debug() - 1));
       if (!fresh)
         return err(n, ErrorCode::Invalid,
                    "duplicate curve id '" + c.id + "' (first used by the element at line " +
                        std::to_string(it->second.first) + ", column " +
                        std::to_string(it->second.second) + ")");
-      if (doc_.curves.size() == lim.max_curves)
+      if (curves_out.size() == lim.max_curves)
         return err(n, ErrorCode::Limit,
                    "more than " + std::to_string(lim.max_curves) + " curves (the limit)");
-      doc_.curves.push_back(std::move(c));
+      curves_out.push_back(std::move(c));
     }
     return Ok{};
   }
@@ -579,8 +660,16 @@ class Reader {
   std::string_view text_;
   const SvgReadOptions& opt_;
   detail::SourceMap map_;
-  Document doc_;
-  std::map<std::string, std::pair<int, int>> ids_;  // curve id -> line, column
+  Document doc_;  // canvas, space, preview; the curves are in the frames
+  // The curves of one keyframe group, or the loose curves outside any.
+  struct Frame {
+    Keyframe kf;
+    std::map<std::string, std::pair<int, int>> ids;  // curve id -> line, column
+    pugi::xml_node node;  // the group; for the loose curves, the first one
+  };
+  std::vector<Frame> frames_;
+  Frame loose_;
+  int cur_ = -1;  // the open keyframe group (index into frames_), -1: none
 };
 
 }  // namespace
@@ -594,6 +683,17 @@ Result<Document> read_svg_file(const std::string& path, SvgReadOptions opt) {
   if (!text) return text.error();
   opt.source_name = path;
   return read_svg(*text, opt);
+}
+
+Result<Animation> read_animation(std::string_view text, const SvgReadOptions& opt) {
+  return Reader(text, opt).run_animation();
+}
+
+Result<Animation> read_animation_file(const std::string& path, SvgReadOptions opt) {
+  auto text = read_file(path, opt.limits.max_file_bytes);
+  if (!text) return text.error();
+  opt.source_name = path;
+  return read_animation(*text, opt);
 }
 
 }  // namespace dcurves

@@ -2,6 +2,7 @@
 // dcurves SVG writer: a fixed layout (2-space indent, '\n', fixed attribute
 // order, fixed precision), so equal documents give equal bytes and
 // write(read(write(d))) == write(d).
+#include <dcurves/format/animation.h>
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
 
@@ -84,35 +85,33 @@ std::string blur_stops(const std::vector<BlurStop>& stops, int precision) {
   return s;
 }
 
-}  // namespace
-
-std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
-  const int cp = opt.coord_precision, ap = opt.attr_precision;
-  const std::string w = number(doc.canvas.width, cp), h = number(doc.canvas.height, cp);
+// The XML declaration and the root start tag (spec §12).
+std::string root_start(const Canvas& canvas, DiffusionSpace space, const char* version, int cp) {
+  const std::string w = number(canvas.width, cp), h = number(canvas.height, cp);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg";
   attr(out, "xmlns", "http://www.w3.org/2000/svg");
   attr(out, "xmlns:xlink", "http://www.w3.org/1999/xlink");
   attr(out, "xmlns:dcv", kNamespaceUri);
-  attr(out, "dcv:version", kFormatVersion);
-  attr(out, "dcv:space", diffusion_space_name(doc.space));
+  attr(out, "dcv:version", version);
+  attr(out, "dcv:space", diffusion_space_name(space));
   attr(out, "width", w);
   attr(out, "height", h);
   attr(out, "viewBox", "0 0 " + w + " " + h);
   out += ">\n";
-  if (doc.preview && opt.embed_preview) {
-    out += "  <image";
-    attr(out, "dcv:role", "preview");
-    attr(out, "x", "0");
-    attr(out, "y", "0");
-    attr(out, "width", w);
-    attr(out, "height", h);
-    attr(out, "preserveAspectRatio", "none");
-    attr(out, "xlink:href", "data:" + doc.preview->mime + ";base64," +
-                                detail::base64_encode(doc.preview->data));
-    out += "/>\n";
-  }
-  out += "  <g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-  for (const Curve& c : doc.curves) {
+  return out;
+}
+
+// The fallback-stroke group's attributes (spec §10).
+void stroke_group_attrs(std::string& out) {
+  attr(out, "fill", "none");
+  attr(out, "stroke-linecap", "round");
+  attr(out, "stroke-linejoin", "round");
+}
+
+// One <path> per curve, indented by four spaces.
+void append_curves(std::string& out, const std::vector<Curve>& curves, const SvgWriteOptions& opt) {
+  const int cp = opt.coord_precision, ap = opt.attr_precision;
+  for (const Curve& c : curves) {
     out += "    <path";
     attr(out, "dcv:id", c.id);
     attr(out, "d", path_data(c, cp));
@@ -126,8 +125,56 @@ std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
     }
     out += "/>\n";
   }
+}
+
+}  // namespace
+
+std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
+  const int cp = opt.coord_precision;
+  const std::string w = number(doc.canvas.width, cp), h = number(doc.canvas.height, cp);
+  std::string out = root_start(doc.canvas, doc.space, kFormatVersion, cp);
+  if (doc.preview && opt.embed_preview) {
+    out += "  <image";
+    attr(out, "dcv:role", "preview");
+    attr(out, "x", "0");
+    attr(out, "y", "0");
+    attr(out, "width", w);
+    attr(out, "height", h);
+    attr(out, "preserveAspectRatio", "none");
+    attr(out, "xlink:href", "data:" + doc.preview->mime + ";base64," +
+                                detail::base64_encode(doc.preview->data));
+    out += "/>\n";
+  }
+  out += "  <g";
+  stroke_group_attrs(out);
+  out += ">\n";
+  append_curves(out, doc.curves, opt);
   out += "  </g>\n</svg>\n";
   return out;
+}
+
+// One <g dcv:keyframe> per keyframe; all but the first display="none", so
+// plain viewers show the first keyframe (spec §17 "Animation").
+std::string write_animation(const Animation& anim, const SvgWriteOptions& opt) {
+  std::string out = root_start(anim.canvas, anim.space, kAnimationFormatVersion, opt.coord_precision);
+  for (std::size_t k = 0; k < anim.keyframes.size(); ++k) {
+    const Keyframe& kf = anim.keyframes[k];
+    out += "  <g";
+    attr(out, "dcv:keyframe", number(kf.time, opt.attr_precision));
+    if (kf.easing.kind != Easing::Linear)
+      attr(out, "dcv:easing", format_easing(kf.easing, opt.attr_precision));
+    if (k > 0) attr(out, "display", "none");
+    stroke_group_attrs(out);
+    out += ">\n";
+    append_curves(out, kf.curves, opt);
+    out += "  </g>\n";
+  }
+  out += "</svg>\n";
+  return out;
+}
+
+Status write_animation_file(const Animation& anim, const std::string& path, const SvgWriteOptions& opt) {
+  return write_file_atomic(path, write_animation(anim, opt));
 }
 
 Status write_svg_file(const Document& doc, const std::string& path, const SvgWriteOptions& opt) {

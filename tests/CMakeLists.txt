@@ -37,3 +37,8 @@ foreach(src ${DCURVES_TEST_SOURCES})
   add_dependencies(${name} dcurves_cli)
 endforeach()
 
+
+# The animate CLI test reads its videos back with OpenCV.
+if(TARGET test_animate_cli)
+  target_link_libraries(test_animate_cli PRIVATE opencv_core opencv_videoio)
+endif()

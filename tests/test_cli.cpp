@@ -127,3 +127,20 @@ TEST(Cli, ConvertRejectsUnknownOutputExtension) {
   EXPECT_EQ(run_command(cli() + " convert " + quote(simple_file().string()) + " /tmp/x.foo", &out), 1);
   EXPECT_NE(out.find("unknown output format"), std::string::npos) << out;
 }
+
+TEST(Cli, InfoValidateAndConvertReadAnimations) {
+  const fs::path anim = source_dir() / "samples" / "animation" / "sunrise.svg";
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " validate " + quote(anim.string()), &out), 0) << out;
+  EXPECT_NE(out.find("valid animation"), std::string::npos) << out;
+  ASSERT_EQ(run_command(cli() + " info " + quote(anim.string()), &out), 0) << out;
+  EXPECT_NE(out.find("keyframe:  1 of"), std::string::npos) << out;
+  const fs::path copy = temp_dir() / "copy.svg";
+  ASSERT_EQ(run_command(cli() + " convert " + quote(anim.string()) + " " + quote(copy.string()), &out), 0) << out;
+  ASSERT_EQ(run_command(cli() + " validate " + quote(copy.string()), &out), 0) << out;
+  EXPECT_NE(out.find("valid animation"), std::string::npos) << out;
+  // The 2008 format holds one drawing: converting an animation to it fails.
+  EXPECT_EQ(run_command(cli() + " convert " + quote(anim.string()) + " " +
+                            quote((temp_dir() / "x.xml").string()), &out), 1);
+  EXPECT_NE(out.find("animation"), std::string::npos) << out;
+}

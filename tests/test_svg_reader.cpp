@@ -289,6 +289,21 @@ TEST(SvgReader, DuplicateIdsNameBoth) {
                "duplicate curve id 'c1' (first used by the element at line 2, column 1)");
 }
 
+TEST(SvgReader, EditorDuplicateTakesItsSvgId) {
+  // Inkscape's Duplicate: same dcv:id, fresh SVG id on the copy.
+  Document d = read(body_doc(curve("dcv:id='s' id='path1'") + curve("dcv:id='s' id='path2'")));
+  ASSERT_EQ(d.curves.size(), 2u);
+  EXPECT_EQ(d.curves[0].id, "s");
+  EXPECT_EQ(d.curves[1].id, "path2");
+  // No SVG id on the copy, or one that is taken too: still a duplicate.
+  expect_error(body_doc(curve("dcv:id='s' id='p'") + "\n" + curve("dcv:id='s'")),
+               ErrorCode::Invalid, 3, 1,
+               "duplicate curve id 's' (first used by the element at line 2, column 1)");
+  expect_error(body_doc(curve("dcv:id='s'") + "\n" + curve("dcv:id='s' id='s'")),
+               ErrorCode::Invalid, 3, 1,
+               "duplicate curve id 's' (first used by the element at line 2, column 1)");
+}
+
 TEST(SvgReader, KeyframesAreUnsupported) {
   expect_error(body_doc(curve() + "\n <dcv:keyframes/>"), ErrorCode::Unsupported, 3, 2,
                "animation (keyframes) is not supported by this version");

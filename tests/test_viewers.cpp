@@ -604,3 +604,47 @@ TEST(Chromium, RendersSoftShape) {
 }
 
 }  // namespace
+
+// --------------------------------------------------------------- preview --
+
+// `convert --preview` embeds our render under the strokes (spec §10): a viewer
+// that knows nothing of the extension then shows the picture itself. rsvg's
+// rendering of such a file must match our own render but for the 1-px strokes.
+TEST(Rsvg, ShowsTheEmbeddedPreview) {
+  if (!dt::have_program("rsvg-convert")) GTEST_SKIP() << "rsvg-convert not on PATH";
+  const fs::path dir = dt::temp_dir();
+  const fs::path in = sample_path("soft-shape");
+  const std::string cli = dt::quote(dt::cli_path().string());
+  std::string out;
+  ASSERT_EQ(dt::run_command(cli + " convert --preview " + dt::quote(in.string()) + " " +
+                                dt::quote((dir / "p.svg").string()), &out), 0) << out;
+  ASSERT_EQ(dt::run_command(cli + " render " + dt::quote(in.string()) + " -o " +
+                                dt::quote((dir / "ours.png").string()), &out), 0) << out;
+  ASSERT_EQ(dt::run_command(timeout_prefix() + "rsvg-convert -f png -o " +
+                                dt::quote((dir / "rsvg.png").string()) + " " +
+                                dt::quote((dir / "p.svg").string()), &out), 0) << out;
+  Document doc = read_or_fail(dir / "p.svg");
+  ASSERT_TRUE(doc.preview.has_value());
+  EXPECT_EQ(doc.preview->mime, "image/png");
+  std::string err;
+  auto ours = read_image(dir / "ours.png", &err);
+  ASSERT_TRUE(ours) << err;
+  auto theirs = read_image(dir / "rsvg.png", &err);
+  ASSERT_TRUE(theirs) << err;
+  ASSERT_EQ(ours->width, theirs->width);
+  ASSERT_EQ(ours->height, theirs->height);
+  // Fraction of pixels within 4/255 of ours in every channel (strokes and
+  // rsvg's image resampling account for the rest).
+  std::size_t close = 0, n = static_cast<std::size_t>(ours->width) * ours->height;
+  for (int y = 0; y < ours->height; ++y)
+    for (int x = 0; x < ours->width; ++x) {
+      bool ok = true;
+      for (int c = 0; c < 3; ++c) ok &= std::fabs(ours->at(x, y, c) - theirs->at(x, y, c)) <= 4.f / 255;
+      close += ok;
+    }
+  EXPECT_GT(static_cast<double>(close) / n, 0.95) << "rsvg's view of the preview differs from our render";
+  // Writing again keeps the preview byte for byte (round trip).
+  ASSERT_EQ(dt::run_command(cli + " convert " + dt::quote((dir / "p.svg").string()) + " " +
+                                dt::quote((dir / "q.svg").string()), &out), 0) << out;
+  EXPECT_EQ(dt::read_text(dir / "p.svg"), dt::read_text(dir / "q.svg"));
+}

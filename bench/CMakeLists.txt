@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Google Benchmark programs (figures in docs/PERFORMANCE.md; scripts/bench).
+if(TARGET dcurves_raster)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  add_executable(bench_raster bench_raster.cpp)
+  target_compile_definitions(bench_raster PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::format benchmark::benchmark
+    OpenMP::OpenMP_CXX)
+endif()

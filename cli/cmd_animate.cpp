@@ -1,0 +1,371 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// keyframe and animate: keyframe animation (thesis ch. 3 §4, Fig. 3.10;
+// spec §17 "Animation"). keyframe assembles drawings into one animation file;
+// animate renders its frames, each warm-started from the previous solution.
+#include "commands.h"
+
+#include <dcurves/format/animation.h>
+#include <dcurves/format/io.h>
+#ifdef DCURVES_HAVE_raster
+#include <dcurves/raster/render.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#endif
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace dcurves::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// "0,0.5,2" -> numbers (strictly increasing), or an Argument error.
+Result<std::vector<double>> parse_times(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+      return make_error(ErrorCode::Argument, "--times: '" + item + "' is not a number");
+    if (!out.empty() && !(v > out.back()))
+      return make_error(ErrorCode::Argument, "--times: times must increase (" + fmt(v) + " after " +
+                                                 fmt(out.back()) + ")");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string join_ids(const std::vector<std::string>& ids) {
+  std::string s;
+  for (const std::string& id : ids) s += (s.empty() ? "'" : ", '") + id + "'";
+  return s;
+}
+
+}  // namespace
+
+void add_keyframe(CLI::App& app, int& status) {
+  struct Opts {
+    std::vector<std::string> in;
+    std::string out, times, easing = "linear";
+    bool fade = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "keyframe",
+      "Assemble drawings (.svg or 2008 .xml, one per keyframe) into one animation file:\n"
+      "curves are matched by id, and geometry, colours and blur are interpolated between\n"
+      "keyframes (thesis ch. 3 §4). All inputs share one canvas; their curve ids must match\n"
+      "unless --fade.");
+  sub->add_option("inputs", o->in, "Keyframe drawings, in time order")->required();
+  sub->add_option("-o,--output", o->out, "Output animation (.svg, format 1.1); written atomically")
+      ->required();
+  sub->add_option("--times", o->times,
+                  "T0,T1,...: keyframe times in seconds, increasing, one per input (default\n"
+                  "0,1,2,...)");
+  sub->add_option("--easing", o->easing,
+                  "Easing of every interval: linear (default), hold, or cubic-bezier(x1 y1 x2 y2)\n"
+                  "as CSS, e.g. 'cubic-bezier(0.42 0 0.58 1)'");
+  sub->add_flag("--fade", o->fade,
+                "Allow curves missing from some keyframes: they fade (their two sides converge\n"
+                "to their mean) instead of being an error");
+  sub->callback([o, &status] {
+    auto fail = [&status](const Error& e) { status = report("keyframe", e); };
+    auto easing = parse_easing(o->easing);
+    if (!easing) return fail(make_error(ErrorCode::Argument, "--easing: " + easing.error().message));
+    std::vector<double> times;
+    if (!o->times.empty()) {
+      auto t = parse_times(o->times);
+      if (!t) return fail(t.error());
+      if (t->size() != o->in.size())
+        return fail(make_error(ErrorCode::Argument, "--times gives " + std::to_string(t->size()) +
+                                                        " times for " + std::to_string(o->in.size()) +
+                                                        " inputs"));
+      times = *t;
+    } else {
+      for (std::size_t k = 0; k < o->in.size(); ++k) times.push_back(double(k));
+    }
+    Animation anim;
+    std::string problems;  // unmatched ids, all files
+    std::set<std::string> first_ids;
+    for (std::size_t k = 0; k < o->in.size(); ++k) {
+      auto doc = load_document(o->in[k]);
+      if (!doc) return fail(doc.error());
+      std::set<std::string> ids;
+      for (const Curve& c : doc->curves) ids.insert(c.id);
+      if (k == 0) {
+        anim.canvas = doc->canvas;
+        anim.space = doc->space;
+        first_ids = ids;
+      } else {
+        if (doc->canvas != anim.canvas)
+          return fail(make_error(ErrorCode::Invalid,
+                                 "canvas " + fmt(doc->canvas.width) + "x" + fmt(doc->canvas.height) +
+                                     " differs from " + o->in[0] + "'s " + fmt(anim.canvas.width) +
+                                     "x" + fmt(anim.canvas.height) + " (keyframes share one canvas)",
+                                 o->in[k]));
+        if (doc->space != anim.space)
+          return fail(make_error(ErrorCode::Invalid,
+                                 std::string("dcv:space ") + diffusion_space_name(doc->space) +
+                                     " differs from " + o->in[0] + "'s " +
+                                     diffusion_space_name(anim.space),
+                                 o->in[k]));
+        std::vector<std::string> missing, extra;
+        std::set_difference(first_ids.begin(), first_ids.end(), ids.begin(), ids.end(),
+                            std::back_inserter(missing));
+        std::set_difference(ids.begin(), ids.end(), first_ids.begin(), first_ids.end(),
+                            std::back_inserter(extra));
+        if (!missing.empty())
+          problems += "\n  " + o->in[k] + " lacks " + join_ids(missing) + " of " + o->in[0];
+        if (!extra.empty())
+          problems += "\n  " + o->in[k] + " has " + join_ids(extra) + ", unknown in " + o->in[0];
+      }
+      anim.keyframes.push_back({times[k], *easing, std::move(doc->curves)});
+    }
+    if (!problems.empty() && !o->fade)
+      return fail(make_error(ErrorCode::Invalid,
+                             "curve ids differ between keyframes (use --fade to let such curves "
+                             "fade in and out):" + problems));
+    if (Status st = validate(anim); !st) return fail(st.error());
+    if (Status st = write_animation_file(anim, o->out); !st) return fail(st.error());
+    status = 0;
+  });
+}
+
+#ifdef DCURVES_HAVE_raster
+
+namespace {
+
+// A frame-name pattern: text with one %d, %Nd or %0Nd (and %% for '%').
+struct Pattern {
+  std::string head, tail;
+  int width = 0;
+  bool zero = false;
+  std::string name(int k) const {
+    std::string n = std::to_string(k);
+    if (int(n.size()) < width) n.insert(0, std::size_t(width - int(n.size())), zero ? '0' : ' ');
+    return head + n + tail;
+  }
+};
+
+Result<Pattern> parse_pattern(const std::string& s) {
+  Pattern p;
+  int conversions = 0;
+  std::string* cur = &p.head;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') {
+      *cur += s[i];
+      continue;
+    }
+    if (i + 1 < s.size() && s[i + 1] == '%') {
+      *cur += '%';
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    if (j < s.size() && s[j] == '0') p.zero = true, ++j;
+    int w = 0;
+    while (j < s.size() && s[j] >= '0' && s[j] <= '9' && w < 100) w = 10 * w + (s[j++] - '0');
+    if (j >= s.size() || s[j] != 'd' || w >= 100)
+      return make_error(ErrorCode::Argument,
+                        "-o " + s + ": a frame pattern takes one %d, %Nd or %0Nd (and %% for '%')");
+    p.width = w;
+    cur = &p.tail;
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1)
+    return make_error(ErrorCode::Argument,
+                      "-o " + s + ": a frame pattern takes exactly one %d, %Nd or %0Nd");
+  return p;
+}
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// Float sRGB -> 8-bit BGR, round(clamp(v)·255).
+cv::Mat to_bgr8(const Image& img) {
+  cv::Mat m(img.height, img.width, CV_8UC3);
+  for (int i = 0; i < img.height; ++i) {
+    auto* row = m.ptr<unsigned char>(i);
+    for (int j = 0; j < img.width; ++j) {
+      const float* p = img.pixel(i, j);
+      for (int c = 0; c < 3; ++c)
+        row[3 * j + 2 - c] = static_cast<unsigned char>(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+void add_animate(CLI::App& app, int& status) {
+  struct Opts {
+    std::string in, out;
+    double fps = 24;
+    int width = 0, threads = 0;
+    bool cold = false, verbose = false, quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "animate",
+      "Render the frames of an animation file (spec §17 'Animation'; a static drawing is one\n"
+      "frame). Frame k is at time t0 + k/fps, from the first keyframe to the last inclusive,\n"
+      "numbered from 0. Every frame is a multigrid render warm-started from the previous\n"
+      "frame's solution (--cold: without). Output: numbered images (a pattern such as\n"
+      "frames/%04d.png; .png, .tif, .tiff or .exr) or a video (.mp4: mp4v, .avi: MJPG).");
+  sub->add_option("input", o->in, "Animation file (.svg)")->required();
+  sub->add_option("-o,--output", o->out,
+                  "frames/%04d.png (one image per frame, each written atomically) or OUT.mp4 /\n"
+                  "OUT.avi (written to a temporary file, renamed when complete)")
+      ->required();
+  sub->add_option("--fps", o->fps, "Frames per second (default 24)")->check(CLI::Range(1e-3, 1000.0));
+  sub->add_option("--width", o->width, "Output width in pixels; the height keeps the aspect ratio")
+      ->check(CLI::Range(1, 16384));
+  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores, default)")
+      ->check(CLI::Range(0, 1024));
+  sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
+  sub->add_flag("-v,--verbose", o->verbose,
+                "Print the frame count, total V-cycles and times to stderr");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  sub->callback([o, &status] {
+    auto fail = [&status](const Error& e) { status = report("animate", e); };
+    const auto start = std::chrono::steady_clock::now();
+    // Everything is checked before the first file is created.
+    const bool pattern = o->out.find('%') != std::string::npos;
+    const std::string ext = lower_ext(o->out);
+    Pattern pat;
+    if (pattern) {
+      auto p = parse_pattern(o->out);
+      if (!p) return fail(p.error());
+      pat = *p;
+      if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
+        return fail(make_error(ErrorCode::Argument,
+                               "-o " + o->out + ": frames are .png, .tif, .tiff or .exr images"));
+    } else if (ext != ".mp4" && ext != ".avi") {
+      return fail(make_error(ErrorCode::Argument, "-o " + o->out +
+                                                      ": expected a frame pattern such as "
+                                                      "frames/%04d.png, or a .mp4 or .avi video"));
+    }
+    const fs::path folder = fs::path(pattern ? pat.name(0) : o->out).parent_path();
+    if (!folder.empty() && !fs::is_directory(folder))
+      return fail(make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist"));
+    auto anim = read_animation_file(o->in);
+    if (!anim) return fail(anim.error());
+    const double t0 = anim->keyframes.front().time, t1 = anim->keyframes.back().time;
+    const double span = (t1 - t0) * o->fps;
+    constexpr double kMaxFrames = 1e6;
+    if (!(span < kMaxFrames))
+      return fail(make_error(ErrorCode::Limit, "more than " + fmt(kMaxFrames) + " frames (" +
+                                                   fmt(t1 - t0) + " s at " + fmt(o->fps) + " fps)"));
+    const int frames = int(std::floor(span + 1e-9)) + 1;
+    RenderOptions ro;
+    ro.width = o->width;
+    ro.threads = o->threads;
+    auto size = output_size(frame_at(*anim, t0), ro);
+    if (!size) return fail(size.error());
+
+    std::vector<std::string> written;  // removed again on failure
+    const fs::path video_tmp =
+        pattern ? fs::path() : fs::path(o->out).parent_path() / ("." + fs::path(o->out).stem().string() +
+                                                                 ".partial" + fs::path(o->out).extension().string());
+    cv::VideoWriter video;
+    if (!pattern) {
+      const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                       : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+      video.open(video_tmp.string(), fourcc, o->fps, cv::Size(size->width, size->height), true);
+      if (!video.isOpened()) {
+        std::error_code ec;
+        fs::remove(video_tmp, ec);
+        return fail(make_error(ErrorCode::Unsupported,
+                               std::string("cannot open a video writer (OpenCV has no ") +
+                                   (ext == ".mp4" ? "mp4v encoder for .mp4" : "MJPG encoder for .avi") +
+                                   " here; write frames with a pattern such as frames/%04d.png)",
+                               o->out));
+      }
+      written.push_back(video_tmp.string());
+    }
+    auto cleanup = [&written] {
+      std::error_code ec;
+      for (const std::string& p : written) fs::remove(p, ec);
+    };
+
+    Renderer r;
+    r.warm_start = !o->cold;
+    Progress progress("animate", !o->quiet);
+    long cycles = 0, blur_cycles = 0;
+    double solve_s = 0, render_s = 0;
+    for (int k = 0; k < frames; ++k) {
+      const auto f0 = std::chrono::steady_clock::now();
+      auto img = r.render(frame_at(*anim, t0 + double(k) / o->fps), ro);
+      if (!img) {
+        cleanup();
+        return fail(img.error());
+      }
+      render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count();
+      cycles += r.stats().cycles;
+      blur_cycles += r.stats().blur_cycles;
+      solve_s += r.stats().seconds_solve;
+      if (pattern) {
+        const std::string name = pat.name(k);
+        if (Status st = write_image(*img, name); !st) {
+          cleanup();
+          return fail(st.error());
+        }
+        written.push_back(name);
+      } else {
+        video.write(to_bgr8(*img));
+      }
+      progress.update(double(k + 1) / frames);
+    }
+    progress.done();
+    if (!pattern) {
+      video.release();
+      std::error_code ec;
+      fs::rename(video_tmp, o->out, ec);
+      if (ec) {
+        cleanup();
+        return fail(make_error(ErrorCode::Io, "cannot rename " + video_tmp.string() + ": " + ec.message(),
+                               o->out));
+      }
+    }
+    if (o->verbose) {
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr,
+                   "animate: %d frames, %dx%d px, %g fps, %s start: %ld V-cycles (%.2f per frame), "
+                   "%ld blur cycles; diffusion %.3f s, render %.3f s, total %.3f s\n",
+                   frames, size->width, size->height, o->fps, o->cold ? "cold" : "warm", cycles,
+                   double(cycles) / frames, blur_cycles, solve_s, render_s, total);
+    }
+    status = 0;
+  });
+}
+
+#endif
+
+}  // namespace dcurves::cli

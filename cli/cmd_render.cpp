@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// render: rasterize a diffusion-curve file (thesis ch. 3 §2.2).
+#include "commands.h"
+
+#include <dcurves/format/io.h>
+#include <dcurves/raster/render.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+namespace dcurves::cli {
+
+void add_render(CLI::App& app, int& status) {
+  struct Opts {
+    std::string in, out, viewport, renderer = "multigrid";
+    int width = 0, height = 0, threads = 0, bits = 0;
+    double scale = 0, tolerance = 0.5, offset = 3;
+    bool no_blur = false, preview = false, verbose = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "render",
+      "Render a diffusion-curve file (.svg or 2008 .xml) to an image: colour sources beside\n"
+      "each curve, the Poisson diffusion between them, then the curves' blur. The output\n"
+      "format follows the extension: .png (8/16-bit), .tif/.tiff (8/16-bit), .exr (half or\n"
+      "float, linear values). Default size: the canvas size in pixels.");
+  sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
+  sub->add_option("-o,--output", o->out, "Output image (.png, .tif, .tiff or .exr); written atomically")
+      ->required();
+  auto* w = sub->add_option("--width", o->width,
+                            "Output width in pixels; the height keeps the aspect ratio")
+                ->check(CLI::Range(1, 65536));
+  auto* h = sub->add_option("--height", o->height,
+                            "Output height in pixels; the width keeps the aspect ratio")
+                ->check(CLI::Range(1, 65536));
+  auto* s = sub->add_option("--scale", o->scale,
+                            "Output pixels per canvas pixel (e.g. 2 doubles the canvas size)")
+                ->check(CLI::Range(1e-6, 65536.0));
+  w->excludes(h)->excludes(s);
+  h->excludes(s);
+  sub->add_option("--viewport", o->viewport,
+                  "X,Y,W,H: render only this rectangle of the canvas (canvas pixels, y down),\n"
+                  "at the requested size; boundary values come from a coarse solve of the\n"
+                  "whole canvas (thesis §2.2.4)");
+  sub->add_flag("--no-blur", o->no_blur, "Skip the blur of the curves (sharp transitions)");
+  sub->add_option("--renderer", o->renderer,
+                  "multigrid (default): iterative, to the tolerance; direct: exact sparse\n"
+                  "solve (Eigen), slow, the reference")
+      ->check(CLI::IsMember({"multigrid", "direct"}));
+  sub->add_option("--tolerance", o->tolerance,
+                  "Multigrid stops when every pixel is estimated within T/255 of the exact\n"
+                  "solution (default 0.5)")
+      ->check(CLI::Range(1e-4, 255.0));
+  sub->add_option("--offset", o->offset,
+                  "Distance d of the colour sources from the curve, output pixels (default 3)")
+      ->check(CLI::Range(0.0, 1000.0));
+  sub->add_option("--threads", o->threads, "Worker threads (0 = the OpenMP default: all cores, or OMP_NUM_THREADS;\n"
+                  "the default); the image does not depend on it")
+      ->check(CLI::Range(0, 1024));
+  sub->add_option("--bits", o->bits,
+                  "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
+      ->check(CLI::IsMember({8, 16, 32}));
+  sub->add_flag("--preview", o->preview, "Fast preview: stop the solver after its full-multigrid start and two steps\n(no convergence test; typically within 2/255 of the converged image)");
+  sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
+                "and solver statistics to stderr");
+  sub->callback([o, &status] {
+    const auto t0 = std::chrono::steady_clock::now();
+    RenderOptions ro;
+    ro.width = o->width;
+    ro.height = o->height;
+    ro.scale = o->scale;
+    ro.blur = !o->no_blur;
+    ro.solver = o->renderer == "direct" ? Solver::Direct : Solver::Multigrid;
+    ro.tolerance = o->tolerance / 255.0;
+    ro.offset = o->offset;
+    ro.threads = o->threads;
+    ro.preview = o->preview;
+    if (!o->viewport.empty()) {
+      std::vector<double> v;
+      std::stringstream ss(o->viewport);
+      std::string item;
+      bool bad = false;
+      while (std::getline(ss, item, ',')) {
+        try {
+          std::size_t used = 0;
+          v.push_back(std::stod(item, &used));
+          if (used != item.size()) bad = true;
+        } catch (...) {
+          bad = true;
+        }
+      }
+      if (bad || v.size() != 4 || !(v[2] > 0) || !(v[3] > 0)) {
+        status = report("render", make_error(ErrorCode::Argument,
+                                             "--viewport takes X,Y,W,H with W and H > 0, not '" +
+                                                 o->viewport + "'"));
+        return;
+      }
+      ro.viewport = Viewport{v[0], v[1], v[2], v[3]};
+    }
+    // The output format is checked before the input is read and rendered.
+    std::string ext = std::filesystem::path(o->out).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr") {
+      status = report("render", make_error(ErrorCode::Argument, "unknown output extension '" + ext +
+                                                                    "' (use .png, .tif, .tiff or .exr)"));
+      return;
+    }
+    const bool exr = ext == ".exr";
+    ImageWriteOptions wo;
+    wo.bits = o->bits ? o->bits : (exr ? 16 : 8);
+    if (!exr && wo.bits == 32) {
+      status = report("render", make_error(ErrorCode::Argument, "--bits 32 is for .exr output only"));
+      return;
+    }
+    if (exr && wo.bits == 8) {
+      status = report("render", make_error(ErrorCode::Argument, "EXR output takes --bits 16 or 32"));
+      return;
+    }
+    auto doc = load_document(o->in);
+    if (!doc) {
+      status = report("render", doc.error());
+      return;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    Renderer r;
+    r.warm_start = false;
+    auto img = r.render(*doc, ro);
+    if (!img) {
+      status = report("render", img.error());
+      return;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    if (Status st = write_image(*img, o->out, wo); !st) {
+      status = report("render", st.error());
+      return;
+    }
+    if (o->verbose) {
+      const auto t3 = std::chrono::steady_clock::now();
+      auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+      const RenderStats& st = r.stats();
+      std::fprintf(stderr,
+                   "render: %dx%d px, %zu curves; read %.1f ms, render %.1f ms (constraints %.1f, "
+                   "diffusion %.1f, blur %.1f), write %.1f ms\n"
+                   "render: %d V-cycles, rho %.3f, estimated max error %.3f/255%s; %zu colour-source "
+                   "pixels, %zu samples dropped by the stencil test\n",
+                   img->width, img->height, doc->curves.size(), ms(t0, t1), ms(t1, t2),
+                   st.seconds_raster * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3, ms(t2, t3),
+                   st.cycles, st.rho, st.error_estimate * 255, st.converged ? "" : " (NOT converged)",
+                   st.sources, st.dropped);
+    }
+    status = 0;
+  });
+}
+
+}  // namespace dcurves::cli

@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# dcurves_add_module(NAME SOURCES...): the library target dcurves_NAME with its
+# alias dcurves::NAME. Public headers live in include/dcurves/NAME/, private
+# ones next to the sources; symbols are hidden unless marked DCURVES_API
+# (DCURVES_BUILDING while compiling the library, DCURVES_STATIC for users of a
+# static build).
+function(dcurves_add_module name)
+  add_library(dcurves_${name} ${ARGN})
+  add_library(dcurves::${name} ALIAS dcurves_${name})
+  set_target_properties(dcurves_${name} PROPERTIES OUTPUT_NAME dcurves_${name})
+  target_include_directories(dcurves_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(dcurves_${name} PRIVATE DCURVES_BUILDING)
+  if(NOT BUILD_SHARED_LIBS)
+    target_compile_definitions(dcurves_${name} PUBLIC DCURVES_STATIC)
+  endif()
+endfunction()

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Spatially varying Gaussian blur (thesis ch. 3 §2.2.3) whose cost does not
+// grow with sigma: a pyramid of Gaussian-blurred images at
+// sigma_k = 0.5·2^((k-1)/2) output px (k >= 1; level 0 is the sharp image). Each
+// level is built from the previous one by an incremental separable Gaussian
+// (radius <= 9 level pixels) and stored at 1/f of the resolution, f doubling
+// whenever sigma_k >= 4f (2x2 box decimation, its variance f²/4 accounted
+// for), so every level costs O(pixels / f²) and all levels O(pixels). A pixel
+// with blur sigma between sigma_k and sigma_k+1 takes (1-t)·L_k + t·L_k+1,
+// t = (sigma² - sigma_k²)/(sigma_k+1² - sigma_k²) (the mixture has exactly
+// the variance sigma²), levels read bilinearly. Levels are blended into the
+// output as they are built, so only two full-size levels exist at a time.
+// Borders replicate the edge pixel.
+#pragma once
+
+#include <vector>
+
+namespace dcurves::raster {
+
+// Buffers kept between calls (the decimated levels).
+struct BlurScratch {
+  std::vector<float> coarse[2][3];
+};
+
+// planes: 3 float planes W x H, blurred in place; sigma: W x H, output px;
+// work: 6 planes of at least W·H floats, overwritten (the full-size levels).
+void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
+                   BlurScratch& scratch);
+// Same, allocating its own work planes.
+void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma);
+// Exact separable Gaussian of constant sigma (replicated border), for tests.
+void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma);
+
+}  // namespace dcurves::raster

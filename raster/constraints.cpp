@@ -1,0 +1,405 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Constraint rasterization (thesis ch. 3 §2.2.1). See constraints.h.
+#include "constraints.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+
+namespace dcurves::raster {
+
+namespace {
+
+constexpr std::int32_t kNone = -1;
+constexpr std::int32_t kBlock = -2;  // a curve pixel, or claimed by two claimants
+constexpr std::size_t kParallelMin = 16384;
+
+using Bez = std::array<Vec2, 4>;
+
+inline double norm(Vec2 d) { return std::sqrt(d.x * d.x + d.y * d.y); }
+
+// Adaptive flattening of one curve into grid-coordinate samples.
+struct Flattener {
+  double W, H, margin, sx, sy;
+  std::vector<Sample>* out;
+  double cum = 0;  // canvas arc length so far
+  bool need_start = true;
+
+  // Arc length in canvas units of a grid-coordinate cubic, n-point
+  // Gauss-Legendre (n = 3 on flattened pieces, 5 on culled ones).
+  template <int n>
+  double canvas_length(const Bez& b) const {
+    static constexpr double x3[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+    static constexpr double w3[3] = {0.5555555555555556, 0.8888888888888888, 0.5555555555555556};
+    static constexpr double x5[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                     0.5384693101056831, 0.9061798459386640};
+    static constexpr double w5[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                     0.4786286704993665, 0.2369268850561891};
+    const double* xs = n == 3 ? x3 : x5;
+    const double* ws = n == 3 ? w3 : w5;
+    const Vec2 d0 = 3.0 * (b[1] - b[0]), d1 = 3.0 * (b[2] - b[1]), d2 = 3.0 * (b[3] - b[2]);
+    double len = 0;
+    for (int k = 0; k < n; ++k) {
+      const double t = 0.5 * (xs[k] + 1), m = 1 - t;
+      const Vec2 d = m * m * d0 + 2 * m * t * d1 + t * t * d2;
+      len += ws[k] * std::sqrt(d.x * d.x / (sx * sx) + d.y * d.y / (sy * sy));
+    }
+    return 0.5 * len;
+  }
+
+  static Vec2 unit_or_zero(Vec2 d) {
+    const double n = norm(d);
+    return n > 1e-12 ? d / n : Vec2(0, 0);
+  }
+  static Vec2 start_tangent(const Bez& b) {
+    for (int k = 1; k < 4; ++k)
+      if (norm(b[k] - b[0]) > 1e-9) return unit_or_zero(b[k] - b[0]);
+    return {0, 0};
+  }
+  static Vec2 end_tangent(const Bez& b) {
+    for (int k = 2; k >= 0; --k)
+      if (norm(b[3] - b[k]) > 1e-9) return unit_or_zero(b[3] - b[k]);
+    return {0, 0};
+  }
+
+  void piece(const Bez& b, int depth) {
+    const double minx = std::min({b[0].x, b[1].x, b[2].x, b[3].x});
+    const double maxx = std::max({b[0].x, b[1].x, b[2].x, b[3].x});
+    const double miny = std::min({b[0].y, b[1].y, b[2].y, b[3].y});
+    const double maxy = std::max({b[0].y, b[1].y, b[2].y, b[3].y});
+    if (maxx < -margin || minx > W + margin || maxy < -margin || miny > H + margin) {
+      cum += canvas_length<5>(b);  // outside the grid: only its length counts
+      need_start = true;
+      return;
+    }
+    const double poly = norm(b[1] - b[0]) + norm(b[2] - b[1]) + norm(b[3] - b[2]);
+    const Vec2 ch = b[3] - b[0];
+    const double cl = norm(ch);
+    double flat = 0;
+    if (cl > 1e-12) {
+      for (int k = 1; k < 3; ++k) {
+        const Vec2 v = b[k] - b[0];
+        flat = std::max(flat, std::fabs(v.x * ch.y - v.y * ch.x) / cl);
+      }
+    } else {
+      flat = std::max(norm(b[1] - b[0]), norm(b[2] - b[0]));
+    }
+    if (depth < 40 && (poly > 0.5 || flat > 0.05)) {
+      // de Casteljau split at t = 1/2.
+      const Vec2 p01 = 0.5 * (b[0] + b[1]), p12 = 0.5 * (b[1] + b[2]), p23 = 0.5 * (b[2] + b[3]);
+      const Vec2 p012 = 0.5 * (p01 + p12), p123 = 0.5 * (p12 + p23), m = 0.5 * (p012 + p123);
+      piece({b[0], p01, p012, m}, depth + 1);
+      piece({m, p123, p23, b[3]}, depth + 1);
+      return;
+    }
+    if (need_start) {
+      const Vec2 t = start_tangent(b);
+      out->push_back({float(b[0].x), float(b[0].y), float(t.x), float(t.y), float(cum), 0});
+      need_start = false;
+    }
+    cum += canvas_length<3>(b);
+    const Vec2 t = end_tangent(b);
+    out->push_back({float(b[3].x), float(b[3].y), float(t.x), float(t.y), float(cum), 1});
+  }
+};
+
+// floor() for |v| < 2^31 without a libm call (no SSE4.1 round at -O3 x86-64).
+inline int ifloor(double v) {
+  const int i = int(v);
+  return i - (v < double(i));
+}
+
+inline bool inside(int i, int j, int W, int H) { return i >= 0 && j >= 0 && i < H && j < W; }
+
+// Band claim of pixel o by claimant id (order-independent outcome: kNone,
+// the single claimant, or kBlock).
+inline void claim(std::int32_t& o, std::int32_t id) {
+  std::atomic_ref<std::int32_t> a(o);
+  std::int32_t cur = a.load(std::memory_order_relaxed);
+  while (cur != id && cur != kBlock) {
+    const std::int32_t next = cur == kNone ? id : kBlock;
+    if (a.compare_exchange_weak(cur, next, std::memory_order_relaxed)) return;
+  }
+}
+
+// Source attempt of claimant id on pixel o; true when it turns the pixel
+// from another claimant's into kBlock (a dropped source, counted once).
+inline bool place(std::int32_t& o, std::int32_t id) {
+  std::atomic_ref<std::int32_t> a(o);
+  std::int32_t cur = a.load(std::memory_order_relaxed);
+  while (cur != id && cur != kBlock) {
+    const std::int32_t next = cur == kNone ? id : kBlock;
+    if (a.compare_exchange_weak(cur, next, std::memory_order_relaxed)) return next == kBlock;
+  }
+  return false;
+}
+
+// Flattens curve k, claims its bands and blocks its pixels, and lists the
+// jumps on the pixel edges its flattened segments cross.
+void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int W, int H,
+                  std::int32_t* band, CurveRaster& out) {
+  out.samples.clear();
+  out.jumps.clear();
+  out.aa.clear();
+  const int ring = fr.ring;
+  Flattener f{double(W), double(H), d + 2, fr.sx, fr.sy, &out.samples};
+  for (std::size_t sgi = 0; sgi < cv.segment_count(); ++sgi) {
+    Bez b;
+    for (int m = 0; m < 4; ++m) {
+      const Vec2& p = cv.points[3 * sgi + m];
+      b[m] = Vec2((p.x - fr.x0) * fr.sx + ring, (p.y - fr.y0) * fr.sy + ring);
+    }
+    f.piece(b, 0);
+  }
+  const double total = f.cum;
+  for (Sample& v : out.samples) v.s = total > 0 ? float(std::clamp(v.s / total, 0.0, 1.0)) : 0.f;
+
+  const int steps = ifloor((d - 0.5) / 0.5 + 1e-9);  // t = 0.5 .. d - 0.5
+  const std::int32_t idl = std::int32_t(2 * k), idr = idl + 1;
+  auto claim_at = [&](double x, double y, std::int32_t id) {
+    const int i = ifloor(y), j = ifloor(x);
+    if (inside(i, j, W, H)) claim(band[std::size_t(i) * W + j], id);
+  };
+  for (const Sample& p : out.samples) {
+    const int i = ifloor(p.y), j = ifloor(p.x);
+    if (inside(i, j, W, H))
+      std::atomic_ref<std::int32_t>(band[std::size_t(i) * W + j]).store(kBlock, std::memory_order_relaxed);
+    const double nx = p.ty, ny = -p.tx;  // left normal
+    if (nx == 0 && ny == 0) continue;
+    for (int s = 1; s <= steps; ++s) {
+      const double t = 0.5 * s;
+      claim_at(p.x + t * nx, p.y + t * ny, idl);
+      claim_at(p.x - t * nx, p.y - t * ny, idr);
+    }
+  }
+
+  Rgb jprev(0);
+  const std::vector<Sample>& S = out.samples;
+  auto push = [&](std::size_t p, std::size_t q, double t, const Rgb& g, bool aa) {
+    out.jumps.push_back({std::uint32_t(p), std::uint32_t(q), float(t), {float(g[0]), float(g[1]), float(g[2])}});
+    out.aa.push_back(aa);
+  };
+  for (std::size_t v = 0; v < S.size(); ++v) {
+    const Sample& B = S[v];
+    const Rgb jb = cv.left_color(B.s) - cv.right_color(B.s);
+    if (B.connected && v > 0) {
+      const Sample& A = S[v - 1];
+      const double ax = A.x, ay = A.y, bx = B.x, by = B.y;
+      const bool ydom = std::fabs(by - ay) >= std::fabs(bx - ax);
+      // Row lines y = i + 0.5: edges (i, j)-(i, j+1), jump (cl-cr)·sign(dy).
+      if (ay != by) {
+        const double lo = std::min(ay, by), hi = std::max(ay, by);
+        const int i0 = std::max(0, int(std::ceil(lo - 0.5))), i1 = std::min(H - 1, ifloor(hi - 0.5));
+        const double sgn = by > ay ? 1.0 : -1.0;
+        for (int i = i0; i <= i1; ++i) {
+          const double cy = i + 0.5;
+          if ((ay < cy) == (by < cy)) continue;
+          const double t = (cy - ay) / (by - ay);
+          const double x = ax + t * (bx - ax);
+          const int j = ifloor(x - 0.5);
+          if (j < 0 || j >= W - 1) continue;
+          const std::size_t p = std::size_t(i) * W + j;
+          push(p, p + 1, x - (j + 0.5), (jprev + (jb - jprev) * t) * sgn, ydom);
+        }
+      }
+      // Column lines x = j + 0.5: edges (i, j)-(i+1, j), jump -(cl-cr)·sign(dx).
+      if (ax != bx) {
+        const double lo = std::min(ax, bx), hi = std::max(ax, bx);
+        const int j0 = std::max(0, int(std::ceil(lo - 0.5))), j1 = std::min(W - 1, ifloor(hi - 0.5));
+        const double sgn = bx > ax ? -1.0 : 1.0;
+        for (int j = j0; j <= j1; ++j) {
+          const double cx = j + 0.5;
+          if ((ax < cx) == (bx < cx)) continue;
+          const double t = (cx - ax) / (bx - ax);
+          const double y = ay + t * (by - ay);
+          const int i = ifloor(y - 0.5);
+          if (i < 0 || i >= H - 1) continue;
+          const std::size_t p = std::size_t(i) * W + j;
+          push(p, p + W, y - (i + 0.5), (jprev + (jb - jprev) * t) * sgn, !ydom);
+        }
+      }
+    }
+    jprev = jb;
+  }
+}
+
+}  // namespace
+
+RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid& g, Grid* blur,
+                       double blur_scale, RasterScratch& sc) {
+  RasterResult res;
+  const int W = g.W, H = g.H;
+  const std::size_t N = g.size();
+  const int ring = fr.ring;
+  auto on_ring = [&](int i, int j) {
+    return ring && (i == 0 || j == 0 || i == H - 1 || j == W - 1);
+  };
+  const double d = std::max(0.0, offset);
+  const std::size_t nc = doc.curves.size();
+  const bool par = N > kParallelMin;
+
+  // 0. Clear: stencil, unknowns, right-hand sides; a counts sources until
+  // step 3 (the preset ring keeps its u and a).
+  sc.band.resize(N);
+  sc.src.resize(N);
+#pragma omp parallel for schedule(static) if (par)
+  for (int i = 0; i < H; ++i) {
+    const std::size_t o = std::size_t(i) * W;
+    std::fill_n(sc.band.data() + o, W, kNone);
+    std::fill_n(sc.src.data() + o, W, kNone);
+    for (int c = 0; c < 3; ++c) std::fill_n(g.b[c].data() + o, W, 0.f);
+    const int j0 = ring && i > 0 && i < H - 1 ? 1 : 0;
+    const int j1 = ring && i > 0 && i < H - 1 ? W - 1 : W;
+    if (ring && (i == 0 || i == H - 1)) continue;
+    for (int c = 0; c < 3; ++c) std::fill(g.u[c].data() + o + j0, g.u[c].data() + o + j1, 0.f);
+    std::fill(g.a.data() + o + j0, g.a.data() + o + j1, 0.f);
+    if (blur) {
+      std::fill_n(blur->b[0].data() + o, W, 0.f);
+      std::fill(blur->u[0].data() + o + j0, blur->u[0].data() + o + j1, 0.f);
+      std::fill(blur->a.data() + o + j0, blur->a.data() + o + j1, 0.f);
+    }
+  }
+  if (ring && blur)  // the ring rows' b (skipped above)
+    for (int i : {0, H - 1}) std::fill_n(blur->b[0].data() + std::size_t(i) * W, W, 0.f);
+
+  // 1. Per curve: samples, band claims and blocks, jumps.
+  if (sc.curves.size() < nc) sc.curves.resize(nc);
+#pragma omp parallel for schedule(dynamic, 4) if (par)
+  for (std::size_t k = 0; k < nc; ++k)
+    raster_curve(doc.curves[k], k, fr, d, W, H, sc.band.data(), sc.curves[k]);
+
+  // 2. Colour-source placement at distance d (stencil test).
+  auto target = [&](const Sample& p, int side, std::size_t* q) {
+    const double sgn = side == 0 ? 1.0 : -1.0;
+    const int i = ifloor(p.y - sgn * d * p.tx), j = ifloor(p.x + sgn * d * p.ty);
+    if (!inside(i, j, W, H) || on_ring(i, j)) return false;
+    *q = std::size_t(i) * W + j;
+    return true;
+  };
+  std::size_t dropped = 0;
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : dropped) if (par)
+  for (std::size_t k = 0; k < nc; ++k) {
+    for (const Sample& p : sc.curves[k].samples) {
+      if (p.tx == 0 && p.ty == 0) continue;
+      for (int side = 0; side < 2; ++side) {
+        std::size_t q;
+        if (!target(p, side, &q)) continue;
+        const std::int32_t id = std::int32_t(2 * k + side);
+        if (sc.band[q] != kNone && sc.band[q] != id) ++dropped;
+        else dropped += place(sc.src[q], id);
+      }
+    }
+  }
+  res.dropped = dropped;
+
+  // 3. Accumulate the kept sources: a pixel's sources all come from one
+  // claimant, hence one curve, so its sum is taken by one thread in order.
+#pragma omp parallel for schedule(dynamic, 4) if (par)
+  for (std::size_t k = 0; k < nc; ++k) {
+    const Curve& cv = doc.curves[k];
+    for (const Sample& p : sc.curves[k].samples) {
+      if (p.tx == 0 && p.ty == 0) continue;
+      for (int side = 0; side < 2; ++side) {
+        std::size_t q;
+        if (!target(p, side, &q) || sc.src[q] != std::int32_t(2 * k + side)) continue;
+        const Rgb col = side == 0 ? cv.left_color(p.s) : cv.right_color(p.s);
+        for (int c = 0; c < 3; ++c) g.u[c][q] += float(col[c]);
+        g.a[q] += 1.f;
+      }
+    }
+  }
+
+  // 4. Resolve: fixed pixels hold the averaged source, free pixels a = 1/n.
+  std::size_t sources = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sources) if (par)
+  for (int i = 0; i < H; ++i) {
+    for (int j = 0; j < W; ++j) {
+      if (on_ring(i, j)) continue;
+      const std::size_t q = std::size_t(i) * W + j;
+      if (sc.src[q] >= 0) {
+        const float inv = 1.f / g.a[q];
+        for (int c = 0; c < 3; ++c) g.u[c][q] *= inv;
+        g.a[q] = 0.f;
+        ++sources;
+      } else {
+        for (int c = 0; c < 3; ++c) g.u[c][q] = 0.f;
+        const int n = g.neighbours(i, j);
+        g.a[q] = n ? 1.f / float(n) : 0.f;
+      }
+    }
+  }
+  res.sources = sources;
+  if (res.sources == 0 && !ring && N > 0) {
+    g.a[0] = 0.f;  // regular system: pixel (0,0) fixed to 0 (black)
+    for (int c = 0; c < 3; ++c) g.u[c][0] = 0.f;
+  }
+
+  // 5. Jumps, summed in curve order; the dominant-axis ones kept for antialias().
+  sc.crossings.clear();
+  for (std::size_t k = 0; k < nc; ++k) {
+    const CurveRaster& cr = sc.curves[k];
+    for (std::size_t x = 0; x < cr.jumps.size(); ++x) {
+      const Crossing& j = cr.jumps[x];
+      for (int c = 0; c < 3; ++c) {
+        g.b[c][j.p] += j.g[c];
+        g.b[c][j.q] -= j.g[c];
+      }
+      if (cr.aa[x]) sc.crossings.push_back(j);
+    }
+  }
+
+  // 6. Blur values on the pixels the curves pass through (§2.2.3), summed
+  // in curve order; a counts them until resolved.
+  if (blur) {
+    Grid& bg = *blur;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const Curve& cv = doc.curves[k];
+      const bool constant = cv.blur.size() <= 1;
+      const float s0 = float(cv.blur_sigma(0) * blur_scale);
+      for (const Sample& p : sc.curves[k].samples) {
+        const int i = ifloor(p.y), j = ifloor(p.x);
+        if (!inside(i, j, W, H) || on_ring(i, j)) continue;
+        const std::size_t q = std::size_t(i) * W + j;
+        bg.u[0][q] += constant ? s0 : float(cv.blur_sigma(p.s) * blur_scale);
+        bg.a[q] += 1.f;
+      }
+    }
+    float smax = 0;
+    int any = 0;
+#pragma omp parallel for schedule(static) reduction(max : smax, any) if (par)
+    for (int i = 0; i < H; ++i) {
+      for (int j = 0; j < W; ++j) {
+        const std::size_t q = std::size_t(i) * W + j;
+        if (on_ring(i, j)) {
+          smax = std::max(smax, bg.u[0][q]);
+          continue;
+        }
+        if (bg.a[q] > 0) {
+          bg.u[0][q] /= bg.a[q];
+          bg.a[q] = 0.f;
+          smax = std::max(smax, bg.u[0][q]);
+          any = 1;
+        } else {
+          const int n = bg.neighbours(i, j);
+          bg.a[q] = n ? 1.f / float(n) : 0.f;
+        }
+      }
+    }
+    res.max_sigma = smax;
+    if (!any && !ring && N > 0) bg.a[0] = 0.f;
+  }
+  return res;
+}
+
+void antialias(Grid& g, const RasterScratch& sc) {
+  for (const Crossing& x : sc.crossings) {
+    const float wp = std::max(0.f, 0.5f - x.t), wq = std::max(0.f, x.t - 0.5f);
+    for (int c = 0; c < 3; ++c) {
+      g.u[c][x.p] += wp * x.g[c];
+      g.u[c][x.q] -= wq * x.g[c];
+    }
+  }
+}
+
+}  // namespace dcurves::raster

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Rasterization of diffusion-curve constraints at the output resolution
+// (thesis ch. 3 §2.2.1), into the system of grid.h.
+#pragma once
+
+#include "grid.h"
+
+#include <dcurves/format/document.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace dcurves::raster {
+
+// Canvas -> grid mapping: grid x = (canvas x - x0)·sx + ring, likewise y.
+// Grid pixel (i, j) covers [j, j+1] x [i, i+1] in grid coordinates.
+struct Frame {
+  double x0 = 0, y0 = 0;
+  double sx = 1, sy = 1;  // grid px per canvas px
+  int ring = 0;           // 1: the outermost pixel ring is preset Dirichlet
+};
+
+struct RasterResult {
+  std::size_t sources = 0;  // fixed colour-source pixels
+  std::size_t dropped = 0;  // source samples rejected by the stencil test
+  double max_sigma = 0;     // largest blur value written, grid px
+};
+
+// One crossing of a curve with the segment between pixel centres p and q,
+// at fraction t from p, prescribed jump g = u_q - u_p.
+struct Crossing {
+  std::uint32_t p, q;
+  float t;
+  float g[3];
+};
+
+// A flattened curve sample, grid coordinates.
+struct Sample {
+  float x, y;    // position
+  float tx, ty;  // unit tangent (0,0 where undefined)
+  float s;       // arc-length fraction
+  std::int32_t connected;  // 1: the segment from the previous sample exists
+};
+
+// What one curve contributes, computed independently of the others.
+struct CurveRaster {
+  std::vector<Sample> samples;
+  std::vector<Crossing> jumps;
+  std::vector<std::uint8_t> aa;  // per jump: 1 where it crosses the dominant axis
+};
+
+// Reusable scratch buffers (kept between calls: no allocation in steady state).
+struct RasterScratch {
+  std::vector<std::int32_t> band, src;
+  std::vector<CurveRaster> curves;
+  std::vector<Crossing> crossings;  // those along the curve's dominant axis
+};
+
+// Edge anti-aliasing after the solve: the pixel that contains the curve
+// takes the other side's colour in proportion to the part of its width
+// beyond the curve (a box filter across the edge, along the axis the curve
+// crosses most): u_p += max(0, 1/2 - t)·g, u_q -= max(0, t - 1/2)·g.
+void antialias(Grid& g, const RasterScratch& sc);
+
+// Fills `color` (sized by the caller, 3 channels; with ring = 1 its border
+// ring must already hold Dirichlet values with a = 0):
+//  - colour sources: at each curve sample p (≤ 0.5 px apart), cl(s) at
+//    p + d·N and cr(s) at p - d·N (N the left normal, d = offset px; s the
+//    arc-length fraction, Gauss-Legendre on each flattened piece);
+//  - stencil test: every curve claims, per side, the pixels within d - 0.5 px
+//    along its normals, and the pixels it passes through block everyone. A
+//    source is kept only where no other curve or side claims the pixel and
+//    no other source lands; samples of one claimant on one pixel average;
+//  - jumps g_pq = ±(cl - cr) on each pixel edge the curve crosses (exact
+//    crossings of the flattened curve with the segment between the centres);
+//  - no source at all: pixel (0,0) is fixed to 0 so the system is regular.
+// Curves are processed in parallel (OpenMP); the result does not depend on
+// the thread count: the stencil's outcome is order-independent, and every
+// floating-point sum over several curves is taken serially in curve order.
+// With `blur` non-null (1 channel, same size) the pixels the curves pass
+// through are fixed to sigma(s)·blur_scale (averaged), others free.
+RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
+                       Grid* blur, double blur_scale, RasterScratch& scratch);
+
+}  // namespace dcurves::raster

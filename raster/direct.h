@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Exact sparse solve of the system of grid.h (Eigen SimplicialLDLT): the
+// reference for the multigrid solver. Rows, for each free pixel p:
+//   n_p u_p - Σ_{free q} u_q = -b_p + Σ_{fixed q} C_q.
+#pragma once
+
+#include "grid.h"
+
+#include <dcurves/format/result.h>
+
+namespace dcurves::raster {
+
+// Solves in place (u at free pixels); fixed pixels keep their values. No
+// fixed pixel at all: the zero-mean solution of the consistent part of b
+// (as Multigrid::solve).
+Status solve_direct(Grid& g);
+
+}  // namespace dcurves::raster

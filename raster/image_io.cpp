@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Image output through OpenImageIO (the project's one image I/O library):
+// PNG and TIFF store sRGB-encoded values, round(clamp(v)·(2^bits−1)); EXR
+// stores linear values (sRGB EOTF applied), half or float. Files are written
+// to a temporary name in the target's folder (same extension, so OpenImageIO
+// picks the same format), then renamed: a failure leaves no partial file.
+#include <dcurves/raster/render.h>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <system_error>
+#include <unistd.h>
+
+namespace dcurves {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// zlib level for PNG and TIFF: 2 is about 4x faster than OpenImageIO's
+// default 6 and, on smooth diffusion-curve images, 10–20% larger.
+constexpr int kZlibLevel = 2;
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+float srgb_to_linear(float v) {
+  const float a = std::fabs(v);
+  const float l = a <= 0.04045f ? a / 12.92f : std::pow((a + 0.055f) / 1.055f, 2.4f);
+  return std::copysign(l, v);
+}
+
+Status check_image(const Image& img) {
+  if (img.width <= 0 || img.height <= 0 ||
+      img.rgb.size() != std::size_t(img.width) * img.height * 3)
+    return make_error(ErrorCode::Argument, "image is empty or its buffer has the wrong size");
+  return Ok{};
+}
+
+// The pixels in the file's sample type: quantized here (so rounding is ours
+// and exact), or linear floats for EXR.
+struct Pixels {
+  OIIO::TypeDesc type;
+  std::vector<std::uint8_t> u8;
+  std::vector<std::uint16_t> u16;
+  std::vector<float> f32;
+  const void* data() const {
+    return type == OIIO::TypeDesc::UINT8    ? static_cast<const void*>(u8.data())
+           : type == OIIO::TypeDesc::UINT16 ? static_cast<const void*>(u16.data())
+                                            : static_cast<const void*>(f32.data());
+  }
+};
+
+Pixels convert(const Image& img, bool exr, int bits) {
+  Pixels p;
+  const std::size_t n = img.rgb.size();
+  if (exr) {
+    p.type = OIIO::TypeDesc::FLOAT;
+    p.f32.resize(n);
+    for (std::size_t k = 0; k < n; ++k) p.f32[k] = srgb_to_linear(img.rgb[k]);
+  } else if (bits == 16) {
+    p.type = OIIO::TypeDesc::UINT16;
+    p.u16.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      p.u16[k] = std::uint16_t(std::clamp(double(img.rgb[k]), 0.0, 1.0) * 65535 + 0.5);
+  } else {
+    p.type = OIIO::TypeDesc::UINT8;
+    p.u8.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      p.u8[k] = std::uint8_t(std::clamp(double(img.rgb[k]), 0.0, 1.0) * 255 + 0.5);
+  }
+  return p;
+}
+
+OIIO::ImageSpec make_spec(const Image& img, const std::string& ext, int bits) {
+  const bool exr = ext == ".exr";
+  OIIO::TypeDesc file_type = exr ? (bits == 32 ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF)
+                                 : (bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(img.width, img.height, 3, file_type);
+  spec.attribute("png:compressionLevel", kZlibLevel);
+  if (exr) {
+    spec.attribute("compression", "zip");
+    spec.attribute("oiio:ColorSpace", "Linear");
+  } else {
+    spec.attribute("compression", ext == ".png" ? "zip" : "zip:2");
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  }
+  return spec;
+}
+
+// Writes to `name` (its extension selects the format), or into `proxy`.
+Status write_with_oiio(const Image& img, const std::string& name, const std::string& ext, int bits,
+                       OIIO::Filesystem::IOProxy* proxy) {
+  OIIO::ImageSpec spec = make_spec(img, ext, bits);
+  if (proxy) spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out) return make_error(ErrorCode::Io, "no image writer for '" + ext + "': " + OIIO::geterror());
+  if (!out->open(name, spec)) return make_error(ErrorCode::Io, out->geterror());
+  const Pixels px = convert(img, ext == ".exr", bits);
+  if (!out->write_image(px.type, px.data())) {
+    std::string e = out->geterror();
+    out->close();
+    return make_error(ErrorCode::Io, e);
+  }
+  if (!out->close()) return make_error(ErrorCode::Io, out->geterror());
+  return Ok{};
+}
+
+}  // namespace
+
+Status write_image(const Image& img, const std::string& path, const ImageWriteOptions& o) {
+  if (Status s = check_image(img); !s) return s;
+  const std::string ext = lower_ext(path);
+  int bits = o.bits;
+  if (ext == ".png" || ext == ".tif" || ext == ".tiff") {
+    if (bits != 8 && bits != 16)
+      return make_error(ErrorCode::Argument, ext + " output takes 8 or 16 bits, not " + std::to_string(bits));
+  } else if (ext == ".exr") {
+    // 8, the default of ImageWriteOptions, means half.
+    if (bits != 8 && bits != 16 && bits != 32)
+      return make_error(ErrorCode::Argument, "EXR output takes 16 (half) or 32 (float) bits");
+  } else {
+    return make_error(ErrorCode::Argument,
+                      "unknown image extension '" + ext + "' (use .png, .tif, .tiff or .exr)");
+  }
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return make_error(ErrorCode::Io, "output folder does not exist: " + dir.string(), path);
+  static std::atomic<unsigned> serial{0};
+  std::random_device rd;
+  const fs::path tmp = dir / ("." + target.stem().string() + ".tmp-" + std::to_string(::getpid()) +
+                              "-" + std::to_string(rd() & 0xffffff) + "-" +
+                              std::to_string(serial++) + ext);
+  Status s = write_with_oiio(img, tmp.string(), ext, bits, nullptr);
+  if (!s) {
+    fs::remove(tmp, ec);
+    return make_error(ErrorCode::Io, "cannot write '" + path + "': " + s.error().message, path);
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return make_error(ErrorCode::Io, "cannot rename the temporary file to '" + path + "'", path);
+  }
+  return Ok{};
+}
+
+Result<std::vector<std::uint8_t>> encode_png(const Image& img, int bits) {
+  if (Status s = check_image(img); !s) return s.error();
+  if (bits != 8 && bits != 16) return make_error(ErrorCode::Argument, "PNG takes 8 or 16 bits");
+  std::vector<unsigned char> buf;
+  OIIO::Filesystem::IOVecOutput proxy(buf);
+  if (Status s = write_with_oiio(img, "preview.png", ".png", bits, &proxy); !s) return s.error();
+  return std::vector<std::uint8_t>(buf.begin(), buf.end());
+}
+
+}  // namespace dcurves

@@ -1,0 +1,317 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The render pipeline (thesis ch. 3 §2.2): constraints -> diffusion -> blur,
+// and the viewport scheme of §2.2.4.
+#include <dcurves/raster/render.h>
+
+#include "blur.h"
+#include "constraints.h"
+#include "direct.h"
+#include "multigrid.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace dcurves {
+
+namespace {
+
+using raster::Frame;
+using raster::Grid;
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+constexpr double kBlurTolerance = 0.05;  // blur map tolerance, output px
+constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
+
+struct Rect {
+  double x, y, w, h;
+};
+
+Result<Rect> render_rect(const Document& doc, const RenderOptions& o) {
+  Rect r{0, 0, doc.canvas.width, doc.canvas.height};
+  if (o.viewport) {
+    const Viewport& v = *o.viewport;
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.width) ||
+        !std::isfinite(v.height) || v.width <= 0 || v.height <= 0)
+      return make_error(ErrorCode::Argument, "viewport width and height must be positive");
+    r = {v.x, v.y, v.width, v.height};
+  }
+  if (!(r.w > 0) || !(r.h > 0) || !std::isfinite(r.w) || !std::isfinite(r.h))
+    return make_error(ErrorCode::Argument, "the canvas has no area");
+  return r;
+}
+
+double max_document_sigma(const Document& doc) {
+  double s = 0;
+  for (const Curve& c : doc.curves)
+    for (const BlurStop& b : c.blur) s = std::max(s, b.sigma);
+  return s;
+}
+
+}  // namespace
+
+Result<OutputSize> output_size(const Document& doc, const RenderOptions& o) {
+  auto rr = render_rect(doc, o);
+  if (!rr) return rr.error();
+  const Rect r = *rr;
+  if (o.width < 0 || o.height < 0 || o.scale < 0 || !std::isfinite(o.scale))
+    return make_error(ErrorCode::Argument, "width, height and scale must not be negative");
+  double W, H;
+  if (o.width > 0) {
+    W = o.width;
+    H = std::max(1.0, std::round(o.width * r.h / r.w));
+  } else if (o.height > 0) {
+    H = o.height;
+    W = std::max(1.0, std::round(o.height * r.w / r.h));
+  } else if (o.scale > 0) {
+    W = std::max(1.0, std::round(r.w * o.scale));
+    H = std::max(1.0, std::round(r.h * o.scale));
+  } else {
+    W = std::max(1.0, std::ceil(r.w - 1e-9));
+    H = std::max(1.0, std::ceil(r.h - 1e-9));
+  }
+  if (W > 65536 || H > 65536 || W * H > 268435456.0)
+    return make_error(ErrorCode::Limit, "output of " + std::to_string(std::llround(W)) + "x" +
+                                            std::to_string(std::llround(H)) +
+                                            " px exceeds the limit (65536 per side, 2^28 pixels)");
+  return OutputSize{int(W), int(H)};
+}
+
+struct Renderer::Impl {
+  raster::Multigrid mg, mgb;
+  raster::RasterScratch scratch;
+  raster::BlurScratch blur_scratch;
+  RenderStats stats;
+  std::vector<float> prev[3];
+  int prevW = 0, prevH = 0;
+
+  // Values on the Dirichlet ring of a window solve (§2.2.4): a coarse
+  // solution of the whole canvas, sampled bilinearly.
+  struct Coarse {
+    int W = 0, H = 0;
+    double sx = 1, sy = 1;  // coarse px per canvas px
+    std::vector<float> c[3];
+    std::vector<float> sigma;  // blur map, coarse px -> converted on read
+    bool has_sigma = false;
+    float sample(const std::vector<float>& p, double x, double y) const {
+      const double gx = x * sx - 0.5, gy = y * sy - 0.5;
+      const int x0 = int(std::floor(gx)), y0 = int(std::floor(gy));
+      const double tx = gx - x0, ty = gy - y0;
+      auto at = [&](int i, int j) {
+        return double(p[std::size_t(std::clamp(i, 0, H - 1)) * W + std::clamp(j, 0, W - 1)]);
+      };
+      const double top = at(y0, x0) + tx * (at(y0, x0 + 1) - at(y0, x0));
+      const double bot = at(y0 + 1, x0) + tx * (at(y0 + 1, x0 + 1) - at(y0 + 1, x0));
+      return float(top + ty * (bot - top));
+    }
+  };
+
+  // Solves colour (and blur map when `want_blur`) on a GW x GH grid.
+  // Result in mg.fine().u and, when blurred, mgb.fine().u[0] (grid px).
+  Status solve_grid(const Document& doc, const Frame& fr, int GW, int GH,
+                    const Coarse* ring, const RenderOptions& o, bool want_blur,
+                    bool allow_warm, bool* have_blur) {
+    Grid& g = mg.fine();
+    g.resize(GW, GH, 3);
+    Grid* bg = nullptr;
+    if (want_blur) {
+      bg = &mgb.fine();
+      bg->resize(GW, GH, 1);
+    }
+    const double k = std::sqrt(fr.sx * fr.sy);  // output px per canvas px
+    if (ring) {
+      // Preset the ring: bilinear samples of the coarse solution.
+      for (int i = 0; i < GH; ++i) {
+        const int step = i == 0 || i == GH - 1 ? 1 : GW - 1;
+        for (int j = 0; j < GW; j += step) {
+          const double x = fr.x0 + (j - fr.ring + 0.5) / fr.sx;
+          const double y = fr.y0 + (i - fr.ring + 0.5) / fr.sy;
+          const std::size_t q = std::size_t(i) * GW + j;
+          for (int c = 0; c < 3; ++c) g.u[c][q] = ring->sample(ring->c[c], x, y);
+          g.a[q] = 0.f;
+          if (bg) {
+            bg->u[0][q] = ring->has_sigma ? float(ring->sample(ring->sigma, x, y) * k) : 0.f;
+            bg->a[q] = 0.f;
+          }
+        }
+      }
+    }
+    auto t0 = Clock::now();
+    raster::RasterResult rr = raster::rasterize(doc, fr, o.offset, g, bg, k, scratch);
+    stats.sources = rr.sources;
+    stats.dropped = rr.dropped;
+    stats.seconds_raster += since(t0);
+    *have_blur = bg && rr.max_sigma >= 0.05;
+
+    t0 = Clock::now();
+    if (o.solver == Solver::Direct) {
+      Status s = raster::solve_direct(g);
+      if (!s) return s;
+      stats.converged = true;
+    } else {
+      const bool warm = allow_warm && prevW == GW && prevH == GH;
+      if (warm) {
+        const std::ptrdiff_t n = std::ptrdiff_t(g.size());
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t p = 0; p < n; ++p)
+          for (int c = 0; c < 3; ++c)
+            if (g.a[p] != 0.f) g.u[c][p] = prev[c][p];
+      }
+      mg.build(!warm);
+      raster::SolveReport rep = mg.solve(o.tolerance, !warm, o.preview);
+      stats.cycles = rep.cycles;
+      stats.error_estimate = rep.error_estimate;
+      stats.rho = rep.rho;
+      stats.converged = rep.converged;
+    }
+    stats.seconds_solve += since(t0);
+    if (*have_blur) {
+      t0 = Clock::now();
+      if (o.solver == Solver::Direct) {
+        Status s = raster::solve_direct(*bg);
+        if (!s) return s;
+      } else {
+        mgb.build(true);
+        raster::SolveReport rep = mgb.solve(kBlurTolerance, true, o.preview);
+        stats.blur_cycles = rep.cycles;
+      }
+      stats.seconds_blur += since(t0);
+    }
+    return Ok{};
+  }
+
+  Result<Image> run(const Document& doc, const RenderOptions& o, bool warm_start) {
+    stats = RenderStats{};
+    if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+      return make_error(ErrorCode::Argument, "tolerance must be positive");
+    if (!(o.offset >= 0) || !std::isfinite(o.offset) || o.offset > 1000)
+      return make_error(ErrorCode::Argument, "offset must be in [0, 1000] px");
+    if (o.threads < 0) return make_error(ErrorCode::Argument, "threads must not be negative");
+    if (doc.space != DiffusionSpace::Srgb)
+      return make_error(ErrorCode::Unsupported,
+                        std::string("diffusion space '") + diffusion_space_name(doc.space) +
+                            "' is not implemented by the raster renderer (only srgb)");
+#ifdef _OPENMP
+    // threads = 0: the OpenMP default at the first render (all hardware
+    // threads unless OMP_NUM_THREADS says otherwise).
+    static const int default_threads = omp_get_max_threads();
+    omp_set_num_threads(o.threads > 0 ? o.threads : default_threads);
+#endif
+    auto sz = output_size(doc, o);
+    if (!sz) return sz.error();
+    auto rr = render_rect(doc, o);
+    const Rect r = *rr;
+    const int W = sz->width, H = sz->height;
+    Frame fr;
+    fr.sx = W / r.w;
+    fr.sy = H / r.h;
+    const double k = std::sqrt(fr.sx * fr.sy);
+    const bool want_blur = o.blur && max_document_sigma(doc) > 0;
+
+    int GW = W, GH = H, off = 0;
+    Coarse coarse;
+    const Coarse* ring = nullptr;
+    if (o.viewport) {
+      // §2.2.4: coarse solve of the whole canvas, then the window with a
+      // Dirichlet ring from it. A margin around the window keeps the ring's
+      // smoothing and the blur's border away from the visible pixels.
+      const double cs = std::min(k, kCoarseMaxSide / std::max(doc.canvas.width, doc.canvas.height));
+      RenderOptions co = o;
+      co.viewport.reset();
+      co.width = co.height = 0;
+      co.scale = cs;
+      co.blur = false;
+      auto csz = output_size(doc, co);
+      if (!csz) return csz.error();
+      Frame cf;
+      cf.sx = csz->width / doc.canvas.width;
+      cf.sy = csz->height / doc.canvas.height;
+      bool cb = false;
+      Status s = solve_grid(doc, cf, csz->width, csz->height, nullptr, co, want_blur, false, &cb);
+      if (!s) return s.error();
+      coarse.W = csz->width;
+      coarse.H = csz->height;
+      coarse.sx = cf.sx;
+      coarse.sy = cf.sy;
+      for (int c = 0; c < 3; ++c) coarse.c[c] = mg.fine().u[c];
+      if (cb) {
+        coarse.has_sigma = true;
+        coarse.sigma = mgb.fine().u[0];
+        const float inv = float(1.0 / std::sqrt(cf.sx * cf.sy));  // -> canvas px
+        for (float& v : coarse.sigma) v *= inv;
+      }
+      int margin = 8;
+      if (want_blur) margin += int(std::ceil(3 * max_document_sigma(doc) * k));
+      margin = std::min(margin, 128);
+      off = margin + 1;
+      GW = W + 2 * off;
+      GH = H + 2 * off;
+      fr.x0 = r.x - margin / fr.sx;
+      fr.y0 = r.y - margin / fr.sy;
+      fr.ring = 1;
+      ring = &coarse;
+    }
+    bool have_blur = false;
+    Status s = solve_grid(doc, fr, GW, GH, ring, o, want_blur, warm_start && !o.viewport, &have_blur);
+    if (!s) return s.error();
+    Grid& g = mg.fine();
+    if (warm_start && !o.viewport) {
+      for (int c = 0; c < 3; ++c) prev[c].assign(g.u[c].begin(), g.u[c].end());
+      prevW = GW;
+      prevH = GH;
+    }
+    raster::antialias(g, scratch);
+    if (have_blur) {
+      auto t0 = Clock::now();
+      // The solves are done: their right-hand sides and coefficients serve
+      // as the blur's full-size level buffers.
+      Grid& bg = mgb.fine();
+      float* const planes[3] = {g.u[0].data(), g.u[1].data(), g.u[2].data()};
+      float* const work[6] = {g.b[0].data(), g.b[1].data(), g.b[2].data(),
+                              g.a.data(),    bg.b[0].data(), bg.a.data()};
+      raster::variable_blur(GW, GH, planes, bg.u[0].data(), work, blur_scratch);
+      stats.seconds_blur += since(t0);
+    }
+    Image img;
+    img.width = W;
+    img.height = H;
+    img.rgb.resize(std::size_t(W) * H * 3);
+#pragma omp parallel for schedule(static) if (std::size_t(W) * H > 16384)
+    for (int i = 0; i < H; ++i) {
+      const std::size_t src = std::size_t(i + off) * GW + off;
+      float* dst = img.rgb.data() + std::size_t(i) * W * 3;
+      for (int j = 0; j < W; ++j)
+        for (int c = 0; c < 3; ++c) dst[3 * j + c] = g.u[c][src + j];
+    }
+    return img;
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+Result<Image> Renderer::render(const Document& doc, const RenderOptions& options) {
+  return impl_->run(doc, options, warm_start);
+}
+const RenderStats& Renderer::stats() const { return impl_->stats; }
+void Renderer::reset() {
+  impl_->prevW = impl_->prevH = 0;
+  for (auto& p : impl_->prev) p.clear();
+}
+
+Result<Image> render(const Document& doc, const RenderOptions& options) {
+  Renderer r;
+  r.warm_start = false;
+  return r.render(doc, options);
+}
+
+}  // namespace dcurves
