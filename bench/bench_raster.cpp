@@ -74,7 +74,11 @@ void run(benchmark::State& st, const Document& doc, bool blur) {
   o.blur = blur;
   Renderer r;
   r.warm_start = false;
+  // One untimed render first: it allocates and first-touches the buffers,
+  // which a reused Renderer (animation, editor) pays once. The one-shot cost
+  // is what the whole-process figures of docs/PERFORMANCE.md show.
   Image last;
+  if (auto img = r.render(doc, o)) last = std::move(*img);
   for (auto _ : st) {
     auto img = r.render(doc, o);
     if (!img) {
