@@ -146,9 +146,8 @@ class Reader {
                         "file is larger than the limit of " + std::to_string(lim.max_file_bytes) +
                             " bytes",
                         opt_.source_name);
-    pugi::xml_document xml;
-    if (auto st = detail::parse_xml(text_, map_, xml); !st) return st.error();
-    pugi::xml_node root = xml.document_element();
+    if (auto st = detail::parse_xml(text_, map_, xml_); !st) return st.error();
+    pugi::xml_node root = xml_.document_element();
     if (!root || !is_svg(root, "svg"))
       return map_.error_at(root, ErrorCode::Parse,
                            "not an SVG file (the root must be <svg> in the namespace " +
@@ -660,6 +659,9 @@ class Reader {
   std::string_view text_;
   const SvgReadOptions& opt_;
   detail::SourceMap map_;
+  // Owns every node that frames_ refers to: it lives as long as the Reader,
+  // so errors raised after the walk can still point at their element.
+  pugi::xml_document xml_;
   Document doc_;  // canvas, space, preview; the curves are in the frames
   // The curves of one keyframe group, or the loose curves outside any.
   struct Frame {
