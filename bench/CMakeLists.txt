@@ -7,3 +7,8 @@ if(TARGET dcurves_raster)
   target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::format benchmark::benchmark
     OpenMP::OpenMP_CXX)
 endif()
+if(TARGET dcurves_mesh AND TARGET dcurves_raster)
+  add_executable(bench_mesh bench_mesh.cpp)
+  target_compile_definitions(bench_mesh PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_mesh PRIVATE dcurves::mesh dcurves::raster dcurves::format benchmark::benchmark)
+endif()

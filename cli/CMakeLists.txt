@@ -5,7 +5,13 @@ set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dcurves_cli PRIVATE dcurves::format CLI11::CLI11)
-foreach(lib raster vectorize convert)
+if(TARGET dcurves_mesh AND TARGET dcurves_raster)
+  # The mesh outputs (mesh/raster_mesh.cpp, pdf.cpp) use the raster blur
+  # (include/dcurves/mesh/outputs.h includes render.h) and zlib.
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(dcurves_mesh PUBLIC dcurves::raster PRIVATE ZLIB::ZLIB)
+endif()
+foreach(lib raster vectorize convert mesh)
   if(TARGET dcurves_${lib})
     target_link_libraries(dcurves_cli PRIVATE dcurves::${lib})
     target_compile_definitions(dcurves_cli PRIVATE DCURVES_HAVE_${lib})

@@ -9,6 +9,10 @@
 #ifdef DCURVES_HAVE_raster
 #include <dcurves/raster/render.h>
 #endif
+#ifdef DCURVES_HAVE_mesh
+#include <dcurves/mesh/mesh.h>
+#include <dcurves/mesh/outputs.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -231,16 +235,38 @@ void add_validate(CLI::App& app, int& status) {
 
 void add_convert(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out;
+    std::string in, out, export_blur = "fit";
     bool preview = false, no_preview = false;
     int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
       "convert", "Convert between formats, chosen by extension: our SVG (.svg) and the 2008\n"
-                 "prototype XML (.xml). The output is written atomically: on failure no file is left.");
+                 "prototype XML (.xml). The output is written atomically: on failure no file is left."
+#ifdef DCURVES_HAVE_mesh
+                 "\nMesh exports (the finite-element solve on a triangle mesh, spec §18):\n"
+                 "  .pdf       one page, the mesh as a Gouraud-shaded triangle shading (type 4):\n"
+                 "             smooth at any zoom in any PDF viewer\n"
+                 "  .mesh.svg  plain SVG of flat-coloured triangles, for editors without our\n"
+                 "             extension (larger, approximate)\n"
+                 "  .mesh      the solved mesh as text (dcurves-mesh 1, spec/mesh.md)"
+#endif
+      );
   sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
-  sub->add_option("output", o->out, "Output file (.svg or .xml)")->required();
+  sub->add_option("output", o->out,
+                  "Output file (.svg or .xml"
+#ifdef DCURVES_HAVE_mesh
+                  "; .pdf, .mesh.svg or .mesh"
+#endif
+                  ")")
+      ->required();
+#ifdef DCURVES_HAVE_mesh
+  sub->add_option("--export-blur", o->export_blur,
+                  ".pdf and .mesh.svg (which cannot blur): fit (default): vertex colours\n"
+                  "fitted to the blurred render (least squares); sample: sampled from it;\n"
+                  "none: the unblurred diffusion")
+      ->check(CLI::IsMember({"sample", "fit", "none"}));
+#endif
 #ifdef DCURVES_HAVE_raster
   sub->add_flag("--preview", o->preview,
                 "SVG output: render the image and embed it as a PNG preview under the curves'\n"
@@ -252,10 +278,62 @@ void add_convert(CLI::App& app, int& status) {
 #endif
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
   sub->callback([o, &status] {
+#ifdef DCURVES_HAVE_mesh
+    // Mesh exports, by extension (".mesh.svg" before ".svg").
+    std::string lower = o->out;
+    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    auto ends = [&](const char* e) { return lower.ends_with(e); };
+    if (ends(".pdf") || ends(".mesh.svg") || ends(".mesh")) {
+      if (o->preview || o->no_preview) {
+        status = report("convert", make_error(ErrorCode::Argument,
+                                              "--preview and --no-preview apply to .svg output only", o->out));
+        return;
+      }
+      auto doc = load_document(o->in);
+      if (!doc) {
+        status = report("convert", doc.error());
+        return;
+      }
+      auto mesh = build_mesh(*doc);
+      if (!mesh) {
+        status = report("convert", mesh.error());
+        return;
+      }
+      const ExportBlur eb = o->export_blur == "none"     ? ExportBlur::None
+                            : o->export_blur == "sample" ? ExportBlur::Sample
+                                                         : ExportBlur::Fit;
+      Result<std::string> bytes = std::string();
+      if (ends(".pdf")) {
+        PdfOptions po;
+        po.blur = eb;
+        bytes = write_mesh_pdf(*mesh, po);
+      } else if (ends(".mesh.svg")) {
+        MeshSvgOptions so;
+        so.blur = eb;
+        bytes = write_mesh_svg(*mesh, so);
+      } else {
+        bytes = write_mesh_text(*mesh);
+      }
+      if (!bytes) {
+        status = report("convert", bytes.error());
+        return;
+      }
+      if (Status st = write_file_atomic(o->out, *bytes); !st) {
+        status = report("convert", st.error());
+        return;
+      }
+      status = 0;
+      return;
+    }
+#endif
     const FileFormat fmt = format_from_extension(o->out);
     if (fmt == FileFormat::Unknown) {
       status = report("convert", make_error(ErrorCode::Argument,
-                                            "unknown output format: use a .svg or .xml name", o->out));
+                                            "unknown output format: use a .svg or .xml name"
+#ifdef DCURVES_HAVE_mesh
+                                            " (or .pdf, .mesh.svg, .mesh)"
+#endif
+                                            , o->out));
       return;
     }
     if ((o->preview || o->no_preview) && fmt != FileFormat::Svg) {

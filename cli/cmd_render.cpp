@@ -4,6 +4,10 @@
 
 #include <dcurves/format/io.h>
 #include <dcurves/raster/render.h>
+#ifdef DCURVES_HAVE_mesh
+#include <dcurves/mesh/mesh.h>
+#include <dcurves/mesh/outputs.h>
+#endif
 
 #include <chrono>
 #include <cstdio>
@@ -49,8 +53,18 @@ void add_render(CLI::App& app, int& status) {
   sub->add_flag("--no-blur", o->no_blur, "Skip the blur of the curves (sharp transitions)");
   sub->add_option("--renderer", o->renderer,
                   "multigrid (default): iterative, to the tolerance; direct: exact sparse\n"
-                  "solve (Eigen), slow, the reference")
-      ->check(CLI::IsMember({"multigrid", "direct"}));
+                  "solve (Eigen), slow, the reference"
+#ifdef DCURVES_HAVE_mesh
+                  "; fem: finite elements on a triangle mesh\n"
+                  "fitted to the curves, solved once, then rasterized at the output size\n"
+                  "(--tolerance, --offset and --preview do not apply)"
+#endif
+                  )
+      ->check(CLI::IsMember({"multigrid", "direct"
+#ifdef DCURVES_HAVE_mesh
+                             , "fem"
+#endif
+      }));
   sub->add_option("--tolerance", o->tolerance,
                   "Multigrid stops when every pixel is estimated within T/255 of the exact\n"
                   "solution (default 0.5)")
@@ -128,7 +142,22 @@ void add_render(CLI::App& app, int& status) {
     const auto t1 = std::chrono::steady_clock::now();
     Renderer r;
     r.warm_start = false;
-    auto img = r.render(*doc, ro);
+    Result<Image> img = Image{};
+#ifdef DCURVES_HAVE_mesh
+    double mesh_ms = 0;
+    std::size_t mesh_triangles = 0;
+    if (o->renderer == "fem") {
+      auto mesh = build_mesh(*doc);
+      if (!mesh) {
+        status = report("render", mesh.error());
+        return;
+      }
+      mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+      mesh_triangles = mesh->triangles.size();
+      img = render_mesh(*mesh, ro);
+    } else
+#endif
+      img = r.render(*doc, ro);
     if (!img) {
       status = report("render", img.error());
       return;
@@ -141,6 +170,17 @@ void add_render(CLI::App& app, int& status) {
     if (o->verbose) {
       const auto t3 = std::chrono::steady_clock::now();
       auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+#ifdef DCURVES_HAVE_mesh
+      if (o->renderer == "fem") {
+        std::fprintf(stderr,
+                     "render: %dx%d px, %zu curves; read %.1f ms, mesh build+solve %.1f ms (%zu "
+                     "triangles), rasterize+blur %.1f ms, write %.1f ms\n",
+                     img->width, img->height, doc->curves.size(), ms(t0, t1), mesh_ms, mesh_triangles,
+                     ms(t1, t2) - mesh_ms, ms(t2, t3));
+        status = 0;
+        return;
+      }
+#endif
       const RenderStats& st = r.stats();
       std::fprintf(stderr,
                    "render: %dx%d px, %zu curves; read %.1f ms, render %.1f ms (constraints %.1f, "

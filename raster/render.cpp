@@ -28,6 +28,7 @@ double since(Clock::time_point t) {
 }
 
 constexpr double kBlurTolerance = 0.05;  // blur map tolerance, output px
+constexpr double kBlurMin = 0.05;        // blur skipped when max sigma is below, output px
 constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
 
 struct Rect {
@@ -46,6 +47,15 @@ Result<Rect> render_rect(const Document& doc, const RenderOptions& o) {
   if (!(r.w > 0) || !(r.h > 0) || !std::isfinite(r.w) || !std::isfinite(r.h))
     return make_error(ErrorCode::Argument, "the canvas has no area");
   return r;
+}
+
+// threads = 0: the OpenMP default at the first call (all hardware threads
+// unless OMP_NUM_THREADS says otherwise).
+void set_threads(int threads) {
+#ifdef _OPENMP
+  static const int default_threads = omp_get_max_threads();
+  omp_set_num_threads(threads > 0 ? threads : default_threads);
+#endif
 }
 
 double max_document_sigma(const Document& doc) {
@@ -148,7 +158,7 @@ struct Renderer::Impl {
     stats.sources = rr.sources;
     stats.dropped = rr.dropped;
     stats.seconds_raster += since(t0);
-    *have_blur = bg && rr.max_sigma >= 0.05;
+    *have_blur = bg && rr.max_sigma >= kBlurMin;
 
     t0 = Clock::now();
     if (o.solver == Solver::Direct) {
@@ -198,12 +208,7 @@ struct Renderer::Impl {
       return make_error(ErrorCode::Unsupported,
                         std::string("diffusion space '") + diffusion_space_name(doc.space) +
                             "' is not implemented by the raster renderer (only srgb)");
-#ifdef _OPENMP
-    // threads = 0: the OpenMP default at the first render (all hardware
-    // threads unless OMP_NUM_THREADS says otherwise).
-    static const int default_threads = omp_get_max_threads();
-    omp_set_num_threads(o.threads > 0 ? o.threads : default_threads);
-#endif
+    set_threads(o.threads);
     auto sz = output_size(doc, o);
     if (!sz) return sz.error();
     auto rr = render_rect(doc, o);
@@ -293,6 +298,34 @@ struct Renderer::Impl {
     return img;
   }
 };
+
+Status apply_blur(Image& img, const std::vector<float>& sigma_px, int threads) {
+  const std::size_t N = std::size_t(img.width) * img.height;
+  if (img.width <= 0 || img.height <= 0 || img.rgb.size() != 3 * N)
+    return make_error(ErrorCode::Argument, "apply_blur: the image is empty or malformed");
+  if (sigma_px.size() != N)
+    return make_error(ErrorCode::Argument, "apply_blur: the sigma map must have one value per pixel");
+  if (threads < 0) return make_error(ErrorCode::Argument, "threads must not be negative");
+  float smax = 0;
+  for (float s : sigma_px) {
+    if (!(s >= 0) || !std::isfinite(s))
+      return make_error(ErrorCode::Argument, "apply_blur: sigma values must be finite and >= 0");
+    smax = std::max(smax, s);
+  }
+  if (smax < kBlurMin) return Ok{};
+  set_threads(threads);
+  std::vector<float> planes[3];
+  for (auto& p : planes) p.resize(N);
+#pragma omp parallel for schedule(static) if (N > 16384)
+  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
+    for (int c = 0; c < 3; ++c) planes[c][q] = img.rgb[3 * q + c];
+  // The same pyramid as render()'s blur step.
+  raster::variable_blur(img.width, img.height, planes, sigma_px.data());
+#pragma omp parallel for schedule(static) if (N > 16384)
+  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
+    for (int c = 0; c < 3; ++c) img.rgb[3 * q + c] = planes[c][q];
+  return Ok{};
+}
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;

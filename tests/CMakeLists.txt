@@ -11,7 +11,7 @@ target_compile_definitions(dcurves_testing PUBLIC
 target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
 
 set(DCURVES_TEST_LIBS dcurves::format)
-foreach(lib raster vectorize convert)
+foreach(lib raster vectorize convert mesh)
   if(TARGET dcurves_${lib})
     list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
   endif()
@@ -21,6 +21,9 @@ set(DCURVES_SLOW_TESTS test_viewers)
 file(GLOB DCURVES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${DCURVES_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^test_mesh" AND NOT TARGET dcurves_mesh)
+    continue()  # the mesh module is optional (DCURVES_WITH_MESH)
+  endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster)

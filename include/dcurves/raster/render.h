@@ -100,6 +100,14 @@ struct OutputSize {
 };
 DCURVES_API Result<OutputSize> output_size(const Document& doc, const RenderOptions& options);
 
+// The blur step of render() (§2.2.3) on its own, for images made by other
+// renderers (the mesh rasterizer): img blurred in place with a Gaussian of
+// standard deviation sigma_px[i·W + j] output px at each pixel (same
+// pyramid, same borders). Nothing happens when every sigma is below 0.05 px.
+// Errors: Argument if sigma_px does not have W·H values, a value is negative
+// or not finite, or threads < 0.
+DCURVES_API Status apply_blur(Image& img, const std::vector<float>& sigma_px, int threads = 0);
+
 struct ImageWriteOptions {
   int bits = 8;  // PNG/TIFF: 8 or 16; EXR: 16 (half; 8 too) or 32 (float)
 };

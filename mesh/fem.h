@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The linear finite-element system between build.cpp (CGAL, the mesh) and
+// solve.cpp (Eigen, the solve); private header.
+#pragma once
+
+#include <dcurves/mesh/mesh.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace dcurves::fem {
+
+// mesh.positions and mesh.triangles filled; fixed[v] marks Dirichlet
+// vertices with value[v] = (r, g, b, sigma). Fills mesh.colors and
+// mesh.sigma: fixed vertices keep their value, free ones solve the
+// cotangent-Laplace equation sum_j w_ij (u_j - u_i) = 0 (zero Neumann at the
+// border, natural in FEM). A connected free component with no fixed
+// neighbour is set to 0 (the raster renderer's empty-document black).
+// Errors: Internal if the factorization fails.
+Status solve(Mesh& mesh, const std::vector<char>& fixed, const std::vector<std::array<double, 4>>& value);
+
+}  // namespace dcurves::fem
