@@ -127,6 +127,11 @@ bool arc(Builder& b, double rx, double ry, double phi_deg, bool large, bool swee
   double dtheta = angle(ux, uy, vx, vy);
   if (!sweep && dtheta > 0) dtheta -= 2 * std::numbers::pi;
   if (sweep && dtheta < 0) dtheta += 2 * std::numbers::pi;
+  // Coordinates near the double range overflow the centre parameterisation:
+  // keep the end points (a straight segment); limits reject such files later.
+  if (!std::isfinite(dtheta) || !std::isfinite(theta1) || !std::isfinite(cx) ||
+      !std::isfinite(cy) || !std::isfinite(rx) || !std::isfinite(ry))
+    return b.line(p1);
   // Pieces of at most 90 degrees, up to a tolerance of 1e-5 quarter turns, so
   // that quarter arcs written with 6-8 digits stay one cubic (spec §5.2).
   const int n = std::max(1, static_cast<int>(std::ceil(std::fabs(dtheta) / (std::numbers::pi / 2) - 1e-5)));

@@ -375,3 +375,17 @@ TEST(SvgPath, SegmentLimit) {
 
 }  // namespace
 }  // namespace dcurves::detail
+
+// Found by fuzz_svg_path: an arc from a point near the double range made the
+// centre parameterisation NaN (undefined float-to-int cast). It degrades to a
+// straight segment with finite end points.
+TEST(SvgPath, ArcFromHugeCoordinatesStaysFinite) {
+  using namespace dcurves::detail;
+  auto r = parse_path_data("M922e222\r\r02 A 160 110 0 0 1 96,192 A 16\r\r\r+2 0 0 0 5 5", Affine{}, 1000);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  ASSERT_FALSE(r->empty());
+  for (const PathPiece& p : *r)
+    for (const dcurves::Vec2& q : p.points) {
+      EXPECT_TRUE(std::isfinite(q.x) && std::isfinite(q.y));
+    }
+}
