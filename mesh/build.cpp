@@ -22,10 +22,6 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -71,9 +67,12 @@ struct Piece {
 double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 
 // Adaptive flattening: splits at t = 1/2 until both inner control points are
-// within tol of the chord (the cubic lies in its control hull, so the curve
-// is within tol of the chord). Sub-cubics whose control hull misses the
-// canvas are replaced by their chord (also outside). Emits end points.
+// within tol of the chord's line (the cubic lies in its control hull, so it
+// is within tol of that line). A part that runs back along the line (a cusp)
+// is cut at the chord: following it would give constraints meeting at ~0°,
+// on which Gabriel refinement cascades. Sub-cubics whose control hull misses
+// the canvas are replaced by their chord (also outside). Emits end points
+// with their local parameter t.
 struct Flattener {
   double tol, w, h;
   std::vector<std::pair<Vec2, double>>* out;  // point, local t
@@ -100,10 +99,7 @@ struct Flattener {
   }
 };
 
-Vec2 snap(Vec2 p, double w, double h) {
-  p = glm::round(p * kSnap) / kSnap;
-  return p;
-}
+Vec2 snap(Vec2 p) { return glm::round(p * kSnap) / kSnap; }
 
 // Liang–Barsky: the parameter range [u0, u1] of a + u (b - a) inside the
 // canvas, false if empty.
@@ -181,7 +177,7 @@ Result<std::vector<Piece>> make_pieces(const Document& doc, const MeshOptions& o
     ArcLength al(cv);
     std::vector<Vec2> p;
     std::vector<double> s;
-    p.push_back(snap(cv.points[0], w, h));
+    p.push_back(snap(cv.points[0]));
     s.push_back(0);
     for (std::size_t i = 0; i < cv.segment_count(); ++i) {
       flat.clear();
@@ -191,7 +187,7 @@ Result<std::vector<Piece>> make_pieces(const Document& doc, const MeshOptions& o
       if (total >= kMaxPoints)
         return make_error(ErrorCode::Limit, "mesh: flattened curves exceed 2^26 points");
       for (auto& [q, t] : flat) {
-        const Vec2 sq = snap(q, w, h);
+        const Vec2 sq = snap(q);
         if (sq == p.back()) continue;
         p.push_back(sq);
         s.push_back(al.total() > 0 ? al.fraction({i, t}) : 0.0);
@@ -241,9 +237,11 @@ Result<std::vector<Piece>> make_pieces(const Document& doc, const MeshOptions& o
 // h(x) = min(far, near + kGrade * max(0, distance - cell)).
 struct SizeField {
   double cell = 1, near = 4, far = 64;
+  double extent = 1;  // max(width, height)
   int nx = 1, ny = 1;
   std::vector<float> d;  // cells
   void build(const std::vector<Piece>& pieces, double w, double h) {
+    extent = std::max(w, h);
     cell = std::max(near, std::sqrt(w * h / 4e6));
     nx = std::max(1, int(std::ceil(w / cell)));
     ny = std::max(1, int(std::ceil(h / cell)));
@@ -314,6 +312,11 @@ struct LocalCriteria {
       if (l1 < l2) std::swap(l1, l2);
       if (l2 < l3) std::swap(l2, l3);
       if (l1 < l2) std::swap(l1, l2);
+      // A face so flat that its circumcenter (the point the mesher would
+      // insert) is not finite or far off the canvas is left alone.
+      const Point cc = CGAL::circumcenter(pa, pb, pc);
+      const double m = field->extent;
+      if (!(cc.x() > -m && cc.x() < 2 * m && cc.y() > -m && cc.y() < 2 * m)) return CGAL::Mesh_2::NOT_BAD;
       const double hx = (pa.x() + pb.x() + pc.x()) / 3, hy = (pa.y() + pb.y() + pc.y()) / 3;
       const double hb = (*field)(hx, hy);
       q.second = l1 / (hb * hb);
@@ -360,26 +363,11 @@ struct UnionFind {
 
 Result<Mesh> build(const Document& doc, const MeshOptions& o) {
   const double W = doc.canvas.width, H = doc.canvas.height;
-  std::size_t (*cdt_vertices_fn)(const void*) = nullptr;
-  const void* cdt_ptr = nullptr;
-  auto cdt_vertices = [&]() -> std::size_t { return cdt_ptr ? cdt_vertices_fn(cdt_ptr) : 0; };
-  static const bool timing = std::getenv("DCURVES_MESH_TIMING") != nullptr;
-  auto t0 = std::clock();
-  auto tick = [&](const char* what) {
-    if (!timing) return;
-    const auto t1 = std::clock();
-    std::fprintf(stderr, "mesh: %-10s %8.2f ms cpu  %zu vertices\n", what,
-                 double(t1 - t0) / CLOCKS_PER_SEC * 1e3, cdt_vertices());
-    t0 = t1;
-  };
   auto pieces_r = make_pieces(doc, o);
-  tick("flatten");
   if (!pieces_r.ok()) return pieces_r.error();
   std::vector<Piece>& pieces = *pieces_r;
 
   CDT cdt;
-  cdt_ptr = &cdt;
-  cdt_vertices_fn = [](const void* p) { return std::size_t(static_cast<const CDT*>(p)->number_of_vertices()); };
   const Point corners[4] = {Point(0, 0), Point(W, 0), Point(W, H), Point(0, H)};
   cdt.insert_constraint(corners, corners + 4, true);
   std::vector<std::pair<CDT::Constraint_id, std::uint32_t>> cids;
@@ -393,7 +381,6 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
     }
   }
 
-  tick("cdt");
   SizeField field;
   field.near = o.near_curve_edge;
   field.far = o.max_edge > 0 ? o.max_edge : std::max(W, H) / 16;
@@ -409,16 +396,20 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
     const double budget = std::min<double>(
         double(o.max_vertices),
         16.0 * double(cdt.number_of_vertices()) + 16.0 * W * H / (field.near * field.near) + 4096);
-    while (!mesher.is_refinement_done() && double(cdt.number_of_vertices()) < budget)
+    // A step may insert nothing (a dropped element); steps are bounded too.
+    for (double steps = 0; !mesher.is_refinement_done() && double(cdt.number_of_vertices()) < budget &&
+                           steps < 8 * budget;
+         ++steps)
       mesher.step_by_step_refine_mesh();
   }
 
-  tick("refine");
   // Number vertices and faces.
   std::uint32_t nv = 0, nfaces = 0;
   std::vector<VH> verts;
   verts.reserve(cdt.number_of_vertices());
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    if (!std::isfinite(v->point().x()) || !std::isfinite(v->point().y()))
+      return make_error(ErrorCode::Internal, "mesh: refinement produced a non-finite point");
     v->info() = nv++;
     verts.push_back(v);
   }
@@ -567,16 +558,9 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
     const Vec2 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
     if (0.5 * cross(b - a, c - a) > kMinArea) mesh.triangles.push_back(t);
   }
-  tick("sectors");
-  if (timing) {
-    std::size_t nfix = 0;
-    for (char c : fixed) nfix += c;
-    std::fprintf(stderr, "mesh: %zu output vertices, %zu fixed\n", fixed.size(), nfix);
-  }
 
   auto st = fem::solve(mesh, fixed, value);
   if (!st.ok()) return st.error();
-  tick("solve");
   return mesh;
 }
 
