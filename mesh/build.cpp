@@ -348,18 +348,6 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (std::uint64_t(a) << 32) | b;
 }
 
-struct UnionFind {
-  std::vector<std::uint32_t> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0u); }
-  std::uint32_t find(std::uint32_t a) {
-    while (p[a] != a) a = p[a] = p[p[a]];
-    return a;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) p[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 Result<Mesh> build(const Document& doc, const MeshOptions& o) {
   const double W = doc.canvas.width, H = doc.canvas.height;
@@ -472,7 +460,7 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
 
   // Sectors: corners (face, i) of one vertex are joined across every
   // interior edge that is not a curve edge; each class is one output vertex.
-  UnionFind uf(std::size_t(nfaces) * 3);
+  fem::UnionFind uf(std::size_t(nfaces) * 3);
   auto is_curve_edge = [&](FH f, int i) {
     if (!f->is_constrained(i)) return false;
     return edges.count(edge_key(f->vertex(CDT::ccw(i))->info(), f->vertex(CDT::cw(i))->info())) > 0;

@@ -5,11 +5,28 @@
 
 #include <dcurves/mesh/mesh.h>
 
+#include <algorithm>
 #include <array>
+#include <numeric>
 #include <cstdint>
 #include <vector>
 
 namespace dcurves::fem {
+
+// Disjoint sets with path halving; the smaller index represents a set.
+struct UnionFind {
+  std::vector<std::uint32_t> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0u); }
+  std::uint32_t find(std::uint32_t a) {
+    while (p[a] != a) a = p[a] = p[p[a]];
+    return a;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
 
 // mesh.positions and mesh.triangles filled; fixed[v] marks Dirichlet
 // vertices with value[v] = (r, g, b, sigma). Fills mesh.colors and
