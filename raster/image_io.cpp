@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Image output through OpenImageIO (the project's one image I/O library):
+// Image input and output through OpenImageIO (the project's one image I/O library):
 // PNG and TIFF store sRGB-encoded values, round(clamp(v)·(2^bits−1)); EXR
 // stores linear values (sRGB EOTF applied), half or float. Files are written
 // to a temporary name in the target's folder (same extension, so OpenImageIO
@@ -8,11 +8,13 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <system_error>
@@ -163,6 +165,113 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& img, int bits) {
   OIIO::Filesystem::IOVecOutput proxy(buf);
   if (Status s = write_with_oiio(img, "preview.png", ".png", bits, &proxy); !s) return s.error();
   return std::vector<std::uint8_t>(buf.begin(), buf.end());
+}
+
+// ---- Reading ----------------------------------------------------------------
+
+namespace {
+
+float linear_to_srgb(float v) {
+  const float a = std::fabs(v);
+  const float e = a <= 0.0031308f ? a * 12.92f : 1.055f * std::pow(a, 1.0f / 2.4f) - 0.055f;
+  return std::copysign(e, v);
+}
+
+// A file name whose extension tells OpenImageIO the format of bytes in
+// memory (it picks readers by extension), from their magic number.
+const char* sniff_name(const std::uint8_t* d, std::size_t n) {
+  auto starts = [&](const char* m, std::size_t k) { return n >= k && std::memcmp(d, m, k) == 0; };
+  if (starts("\x89PNG", 4)) return "memory.png";
+  if (starts("\xff\xd8\xff", 3)) return "memory.jpg";
+  if (starts("II*\0", 4) || starts("MM\0*", 4)) return "memory.tif";
+  if (starts("\x76\x2f\x31\x01", 4)) return "memory.exr";
+  if (starts("GIF8", 4)) return "memory.gif";
+  if (starts("BM", 2)) return "memory.bmp";
+  if (n >= 12 && std::memcmp(d, "RIFF", 4) == 0 && std::memcmp(d + 8, "WEBP", 4) == 0)
+    return "memory.webp";
+  return nullptr;
+}
+
+Result<Image> read_with(OIIO::ImageInput& in, const std::string& what, const ImageReadOptions& o) {
+  const OIIO::ImageSpec& spec = in.spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    return make_error(ErrorCode::Invalid, what + ": the image is empty (" + std::to_string(spec.width) +
+                                              "x" + std::to_string(spec.height) + ")");
+  if (spec.width > o.max_side || spec.height > o.max_side ||
+      static_cast<long long>(spec.width) * spec.height > o.max_pixels)
+    return make_error(ErrorCode::Limit, what + ": " + std::to_string(spec.width) + "x" +
+                                            std::to_string(spec.height) +
+                                            " is beyond the limit (" + std::to_string(o.max_side) +
+                                            " px a side, " + std::to_string(o.max_pixels) +
+                                            " px in all)");
+  const int nch = std::min(spec.nchannels, 4);
+  const std::size_t npx = std::size_t(spec.width) * spec.height;
+  std::vector<float> raw(npx * nch);
+  if (!in.read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, raw.data()))
+    return make_error(ErrorCode::Io, what + ": " + in.geterror());
+  const std::string cs = spec.get_string_attribute("oiio:ColorSpace");
+  const bool linear = spec.format.is_floating_point() &&
+                      (cs.empty() || OIIO::Strutil::iequals(cs, "linear") ||
+                       OIIO::Strutil::istarts_with(cs, "lin_") ||
+                       OIIO::Strutil::iequals(cs, "scene_linear"));
+  Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.rgb.resize(npx * 3);
+  const bool has_alpha = nch == 2 || nch == 4;
+  for (std::size_t p = 0; p < npx; ++p) {
+    const float* s = raw.data() + p * nch;
+    float rgb[3];
+    if (nch <= 2) rgb[0] = rgb[1] = rgb[2] = s[0];
+    else rgb[0] = s[0], rgb[1] = s[1], rgb[2] = s[2];
+    if (linear)
+      for (float& v : rgb) v = linear_to_srgb(v);
+    if (has_alpha) {
+      // Composite over white in the encoded values (what viewers show).
+      const float a = std::clamp(s[nch - 1], 0.0f, 1.0f);
+      for (float& v : rgb) v = v * a + (1 - a);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const float v = rgb[c];
+      img.rgb[p * 3 + c] = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+    }
+  }
+  return img;
+}
+
+}  // namespace
+
+Result<Image> read_image(const std::string& path, const ImageReadOptions& o) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    return make_error(ErrorCode::Io, "no such image file", path);
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    std::string e = OIIO::geterror();
+    return make_error(ErrorCode::Io, "cannot read the image: " + (e.empty() ? "unknown format" : e), path);
+  }
+  auto r = read_with(*in, path, o);
+  in->close();
+  if (!r) {
+    Error e = r.error();
+    e.file = path;
+    return e;
+  }
+  return r;
+}
+
+Result<Image> decode_image(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o) {
+  if (!data || size == 0) return make_error(ErrorCode::Invalid, "empty image buffer");
+  const char* name = sniff_name(data, size);
+  if (!name) return make_error(ErrorCode::Io, "image bytes of an unknown format");
+  OIIO::Filesystem::IOMemReader proxy(const_cast<std::uint8_t*>(data), size);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto in = OIIO::ImageInput::open(name, &config);
+  if (!in) return make_error(ErrorCode::Io, "cannot decode the image: " + OIIO::geterror());
+  auto r = read_with(*in, "image in memory", o);
+  in->close();
+  return r;
 }
 
 }  // namespace dcurves

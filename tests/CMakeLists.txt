@@ -11,7 +11,7 @@ target_compile_definitions(dcurves_testing PUBLIC
 target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
 
 set(DCURVES_TEST_LIBS dcurves::format)
-foreach(lib raster vectorize convert mesh)
+foreach(lib raster structure vectorize convert mesh)
   if(TARGET dcurves_${lib})
     list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
   endif()
@@ -26,7 +26,8 @@ foreach(src ${DCURVES_TEST_SOURCES})
   endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster
+    ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize)
   target_link_libraries(${name} PRIVATE dcurves_testing ${DCURVES_TEST_LIBS} GTest::gtest_main
     pugixml::pugixml Eigen3::Eigen Threads::Threads)
   # Tests that drive external programs (Inkscape, rsvg-convert) or big direct

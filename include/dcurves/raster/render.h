@@ -119,6 +119,23 @@ struct ImageWriteOptions {
 // EOTF applied), half (bits 8 or 16) or float (32), ZIP.
 DCURVES_API Status write_image(const Image& image, const std::string& path,
                                const ImageWriteOptions& options = {});
+// Reading bitmaps (the vectorizer's and filters' input).
+struct ImageReadOptions {
+  long long max_pixels = 1LL << 26;  // width·height limit for untrusted files (64 Mpx)
+  int max_side = 32768;              // each side
+};
+// Reads the first subimage of any file OpenImageIO can open into sRGB-encoded
+// float RGB in [0,1]: grey is replicated, alpha is composited over white,
+// channels beyond the fourth are ignored; float files whose colour space is
+// linear (EXR, or oiio:ColorSpace "linear") are encoded with the sRGB OETF.
+// Errors: Io (missing or unreadable file, decoder failure), Limit (a side or
+// the pixel count beyond the options), Invalid (0×0 or no channels).
+DCURVES_API Result<Image> read_image(const std::string& path, const ImageReadOptions& options = {});
+// The same from encoded bytes in memory (any format OpenImageIO reads from
+// memory: PNG, JPEG, TIFF, EXR, ...).
+DCURVES_API Result<Image> decode_image(const std::uint8_t* data, std::size_t size,
+                                       const ImageReadOptions& options = {});
+
 // PNG bytes in memory (8 or 16 bit).
 DCURVES_API Result<std::vector<std::uint8_t>> encode_png(const Image& image, int bits = 8);
 
