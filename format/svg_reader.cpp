@@ -188,7 +188,9 @@ class Reader {
       if (in_ns(n, kNamespaceUri)) {
         if (local == "keyframes" || local == "keyframe")
           return err(n, ErrorCode::Unsupported,
-                     "animation (keyframes) is not supported by this version");
+                     "<dcv:" + std::string(local) +
+                         "> elements are not part of the format: keyframes are <g dcv:keyframe=\"TIME\"> "
+                         "groups (spec §17)");
         return err(n, ErrorCode::Invalid,
                    "unknown element <" + std::string(n.name()) + "> in the namespace " +
                        kNamespaceUri);

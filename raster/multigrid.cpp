@@ -701,8 +701,11 @@ SolveReport Multigrid::solve(double tolerance, bool fmg, bool preview, int max_c
   // Channels in parallel (one thread each, no barriers) when there are
   // several; a single channel is split by rows.
   const int teams = std::max(1, std::min(C, T));
-  if (int(work_.size()) != teams) work_.resize(teams);
-  for (Work& w : work_) {
+  // Work sets beyond `teams` are kept (they may be another solver's, lent by
+  // swap_work()).
+  if (int(work_.size()) < teams) work_.resize(teams);
+  for (int t = 0; t < teams; ++t) {
+    Work& w = work_[t];
     w.threads = teams > 1 ? 1 : T;
     w.resize(fine_, coarse_, w.threads);
   }

@@ -73,6 +73,11 @@ class Multigrid {
   int levels() const { return 1 + static_cast<int>(coarse_.size()); }
   // Bytes held by the coarse levels, CG vectors and scratch (not fine()).
   std::size_t bytes() const;
+  // Exchanges the CG work sets with another solver. A solver that runs
+  // after another one on a grid of the same size borrows its work sets
+  // (the render's blur-map solve borrows the colour solve's) instead of
+  // holding its own; swap back afterwards.
+  void swap_work(Multigrid& other) noexcept { work_.swap(other.work_); }
 
   // A coarse level: padded arrays (one ghost ring, index (i+1)*S + j+1,
   // ghosts 0). Row equation at a free cell P:

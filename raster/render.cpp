@@ -189,7 +189,11 @@ struct Renderer::Impl {
         if (!s) return s;
       } else {
         mgb.build(true);
+        // The colour solve is done: its CG work sets serve the blur map
+        // (same grid size), which saves ~15 B per output pixel.
+        mgb.swap_work(mg);
         raster::SolveReport rep = mgb.solve(kBlurTolerance, true, o.preview);
+        mgb.swap_work(mg);
         stats.blur_cycles = rep.cycles;
       }
       stats.seconds_blur += since(t0);

@@ -304,11 +304,14 @@ TEST(SvgReader, EditorDuplicateTakesItsSvgId) {
                "duplicate curve id 's' (first used by the element at line 2, column 1)");
 }
 
-TEST(SvgReader, KeyframesAreUnsupported) {
+TEST(SvgReader, KeyframeElementsPointToTheKeyframeGroups) {
   expect_error(body_doc(curve() + "\n <dcv:keyframes/>"), ErrorCode::Unsupported, 3, 2,
-               "animation (keyframes) is not supported by this version");
+               "<dcv:keyframes> elements are not part of the format: keyframes are "
+               "<g dcv:keyframe=\"TIME\"> groups (spec §17)");
   expect_error(body_doc("<g><keyframe xmlns='urn:dcurves:diffusion-curves'/></g>"),
-               ErrorCode::Unsupported, 2, 4, "animation (keyframes) is not supported by this version");
+               ErrorCode::Unsupported, 2, 4,
+               "<dcv:keyframe> elements are not part of the format: keyframes are "
+               "<g dcv:keyframe=\"TIME\"> groups (spec §17)");
   expect_error(body_doc("<dcv:frame/>"), ErrorCode::Invalid, 2, 1,
                "unknown element <dcv:frame> in the namespace urn:dcurves:diffusion-curves");
 }
