@@ -12,3 +12,15 @@ if(TARGET dcurves_mesh AND TARGET dcurves_raster)
   target_compile_definitions(bench_mesh PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_mesh PRIVATE dcurves::mesh dcurves::raster dcurves::format benchmark::benchmark)
 endif()
+if(TARGET dcurves_structure)
+  add_executable(bench_structure bench_structure.cpp)
+  target_compile_definitions(bench_structure PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_structure PRIVATE dcurves::structure dcurves::raster dcurves::format
+    benchmark::benchmark opencv_core opencv_imgproc)
+endif()
+if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
+  # Not a Google Benchmark: quality (PSNR) and speed over photos, scripts/quality.
+  add_executable(quality_vectorize quality_vectorize.cpp)
+  target_link_libraries(quality_vectorize PRIVATE dcurves::vectorize dcurves::raster dcurves::format
+    opencv_core opencv_imgproc)
+endif()

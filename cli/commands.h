@@ -21,6 +21,10 @@ void add_keyframe(CLI::App& app, int& status);
 void add_render(CLI::App& app, int& status);
 void add_animate(CLI::App& app, int& status);
 #endif
+#ifdef DCURVES_CLI_VECTORIZE
+void add_vectorize(CLI::App& app, int& status);
+void add_sample_colors(CLI::App& app, int& status);
+#endif
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);

@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
   dcurves::cli::add_render(app, status);
   dcurves::cli::add_animate(app, status);
 #endif
+#ifdef DCURVES_CLI_VECTORIZE
+  dcurves::cli::add_vectorize(app, status);
+  dcurves::cli::add_sample_colors(app, status);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

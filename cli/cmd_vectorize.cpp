@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// vectorize: photo → diffusion curves (thesis ch. 3 §3.3);
+// sample-colors: colours and blur from a photo along given curves (§3.2).
+#include "commands.h"
+
+#include <dcurves/format/io.h>
+#include <dcurves/raster/render.h>
+#include <dcurves/vectorize/vectorize.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace dcurves::cli {
+
+namespace {
+
+// Output must be a document format; checked before any work.
+Status check_document_output(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".svg" && ext != ".xml")
+    return make_error(ErrorCode::Argument,
+                      "unknown output extension '" + ext + "' (use .svg, or .xml for the 2008 format)");
+  return Ok{};
+}
+
+Status embed_preview(Document& doc, int size) {
+  RenderOptions ro;
+  const double longest = std::max(doc.canvas.width, doc.canvas.height);
+  ro.scale = std::min(1.0, size / longest);
+  auto img = render(doc, ro);
+  if (!img) return img.error();
+  auto png = encode_png(*img, 8);
+  if (!png) return png.error();
+  doc.preview = Preview{"image/png", std::move(*png)};
+  return Ok{};
+}
+
+void add_sample_options(CLI::App* sub, SampleOptions& s) {
+  sub->add_option("--offset-factor", s.offset_factor,
+                  "Colours are sampled at F·σ from the curve, σ the edge's blur measured from\n"
+                  "its best scale (default 3: 99% of a Gaussian edge's contrast)")
+      ->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--min-offset", s.min_offset,
+                  "Never sample colours nearer than this to the curve, pixels (default 2)")
+      ->check(CLI::Range(0.01, 1000.0));
+  sub->add_option("--spacing", s.spacing, "Arc length between colour samples, pixels (default 1)")
+      ->check(CLI::Range(0.05, 1000.0));
+  sub->add_option("--outlier-window", s.outlier_window,
+                  "Samples in the neighbourhood used to reject colour outliers (default 9)")
+      ->check(CLI::Range(1, 1001));
+  sub->add_option("--outlier-sigmas", s.outlier_sigmas,
+                  "A sample is an outlier when it is this many standard deviations from its\n"
+                  "neighbourhood's mean in L*, a* or b* (default 2)")
+      ->check(CLI::Range(0.01, 100.0));
+  sub->add_option("--color-tolerance", s.color_tolerance,
+                  "Douglas-Peucker tolerance of the colour stops, CIE L*a*b* units (default 10;\n"
+                  "the thesis used 30)")
+      ->check(CLI::Range(0.0, 400.0));
+  sub->add_option("--blur-tolerance", s.blur_tolerance,
+                  "Douglas-Peucker tolerance of the blur stops, pixels of sigma (default 0.8)")
+      ->check(CLI::Range(0.0, 1000.0));
+}
+
+void add_structure_options(CLI::App* sub, StructureOptions& s) {
+  sub->add_option("--scales", s.scales, "Number N of scales of the Gaussian scale space (default 30)")
+      ->check(CLI::Range(1, 200));
+  sub->add_option("--sigma0", s.sigma0, "Finest scale, pixels (default 1)")->check(CLI::Range(0.3, 50.0));
+  sub->add_option("--delta-sigma", s.delta_sigma, "Step between scales, pixels (default 0.4)")
+      ->check(CLI::Range(0.05, 10.0));
+  sub->add_option("--canny-high", s.canny_high,
+                  "Canny hysteresis high threshold on the edge strength, in units of a grey\n"
+                  "step's contrast in [0,1] (scale-normalized; default 0.06: a sharp step of\n"
+                  "about 17/255 starts an edge)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--canny-low", s.canny_low,
+                  "Canny hysteresis low threshold, same unit (default 0.025: about 7/255\n"
+                  "continues an edge)")
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+}  // namespace
+
+void add_vectorize(CLI::App& app, int& status) {
+  struct Opts {
+    std::string in, out;
+    VectorizeOptions v;
+    bool no_opticurve = false, no_blur = false, preview = false, verbose = false, quiet = false;
+    int preview_size = 1024, threads = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "vectorize",
+      "Turn a photo (any format OpenImageIO reads: PNG, JPEG, TIFF, EXR, ...) into diffusion\n"
+      "curves on a canvas of the photo's size: multi-scale Canny edges of a Gaussian scale\n"
+      "space, linked into pixel chains, fitted with Bezier curves (Potrace's method), with\n"
+      "colours sampled on both sides and blur from each edge's best scale. The defaults give\n"
+      "full detail; --min-lifetime drops short-lived (detail) curves.");
+  sub->add_option("input", o->in, "Input bitmap")->required();
+  sub->add_option("-o,--output", o->out, "Output document (.svg, or .xml for the 2008 format); written atomically")
+      ->required();
+  add_structure_options(sub, o->v.structure);
+  sub->add_option("--despeckle", o->v.despeckle, "Drop pixel chains shorter than this, pixels (default 5)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--alphamax", o->v.fit.alphamax,
+                  "Corner threshold of the curve fit: smaller keeps more corners, 0 makes a\n"
+                  "polygon, 4/3 no corners (default 1, as potrace)")
+      ->check(CLI::Range(0.0, 1.3334));
+  sub->add_option("--opttolerance", o->v.fit.opttolerance,
+                  "Tolerance of joining Bezier segments, pixels (default 0.2, as potrace)")
+      ->check(CLI::Range(0.0, 100.0));
+  sub->add_flag("--no-opticurve", o->no_opticurve, "Do not join Bezier segments (more control points)");
+  add_sample_options(sub, o->v.sample);
+  sub->add_option("--min-lifetime", o->v.min_lifetime,
+                  "Drop curves whose lifetime (scales an edge survives, 1..N) is below L\n"
+                  "(default 0: keep all)")
+      ->check(CLI::Range(0.0, 1000.0));
+  sub->add_flag("--no-blur", o->no_blur, "Write no blur stops (every curve sharp)");
+  sub->add_flag("--preview", o->preview,
+                "SVG output: render the result and embed it as a PNG preview, so that plain\n"
+                "SVG viewers show the image");
+  sub->add_option("--preview-size", o->preview_size, "Longest side of the preview (default 1024)")
+      ->check(CLI::Range(16, 16384));
+  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
+      ->check(CLI::Range(0, 1024));
+  sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  sub->callback([o, &status] {
+    if (Status s = check_document_output(o->out); !s) {
+      status = report("vectorize", s.error());
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto photo = read_image(o->in);
+    if (!photo) {
+      status = report("vectorize", photo.error());
+      return;
+    }
+    VectorizeOptions v = o->v;
+    v.fit.opticurve = !o->no_opticurve;
+    v.blur = !o->no_blur;
+    v.structure.threads = o->threads;
+    VectorizeStats st;
+    Result<Document> doc = Document{};
+    {
+      Progress bar("vectorize", !o->quiet);
+      doc = vectorize(*photo, v, [&](double f) { bar.update(f); }, &st);
+    }
+    if (!doc) {
+      status = report("vectorize", doc.error());
+      return;
+    }
+    if (o->preview) {
+      if (Status s = embed_preview(*doc, o->preview_size); !s) {
+        status = report("vectorize", s.error());
+        return;
+      }
+    }
+    if (Status s = save_document(*doc, o->out); !s) {
+      status = report("vectorize", s.error());
+      return;
+    }
+    if (o->verbose) {
+      const double total =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr,
+                   "vectorize: %dx%d px; %zu edge pixels, %zu chains (%zu shorter than %d px and "
+                   "%zu below lifetime %g dropped); %zu curves, %zu control points\n"
+                   "vectorize: structure %.0f ms, chains %.0f ms, fit+attributes %.0f ms; total "
+                   "%.2f s\n",
+                   photo->width, photo->height, st.edge_pixels, st.chains, st.dropped_short,
+                   v.despeckle, st.dropped_lifetime, v.min_lifetime, st.curves, st.control_points,
+                   st.seconds_structure * 1e3, st.seconds_chains * 1e3, st.seconds_attributes * 1e3,
+                   total);
+    }
+    status = 0;
+  });
+}
+
+void add_sample_colors(CLI::App& app, int& status) {
+  struct Opts {
+    std::string curves, photo, out;
+    SampleColorsOptions s;
+    bool keep_blur = false, preview = false, quiet = false;
+    double sigma = 1.0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "sample-colors",
+      "Assisted tracing (thesis ch. 3 §3.2): keep the curves' geometry and read their left and\n"
+      "right colours and blur off a photo, which is stretched over the canvas. Outliers are\n"
+      "rejected in CIE L*a*b* and the samples reduced to stops (Douglas-Peucker).");
+  sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg or .xml)")
+      ->required();
+  sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads)")->required();
+  sub->add_option("-o,--output", o->out, "Output document (.svg or .xml); written atomically")->required();
+  add_sample_options(sub, o->s.sample);
+  add_structure_options(sub, o->s.structure);
+  sub->add_flag("--keep-blur", o->keep_blur,
+                "Keep the curves' blur stops instead of measuring blur from the photo");
+  sub->add_option("--sigma", o->sigma,
+                  "With --keep-blur, or where no edge lies within 3 px of a curve: the sigma\n"
+                  "used for the sampling distance, pixels (default 1)")
+      ->check(CLI::Range(0.0, 1000.0));
+  sub->add_flag("--preview", o->preview, "SVG output: embed a rendered PNG preview");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  sub->callback([o, &status] {
+    if (Status s = check_document_output(o->out); !s) {
+      status = report("sample-colors", s.error());
+      return;
+    }
+    auto doc = load_document(o->curves);
+    if (!doc) {
+      status = report("sample-colors", doc.error());
+      return;
+    }
+    auto photo = read_image(o->photo);
+    if (!photo) {
+      status = report("sample-colors", photo.error());
+      return;
+    }
+    SampleColorsOptions so = o->s;
+    so.measure_blur = !o->keep_blur;
+    so.sample.fixed_sigma = o->sigma;
+    Result<Document> out = Document{};
+    {
+      Progress bar("sample-colors", !o->quiet);
+      out = sample_colors(*doc, *photo, so, [&](double f) { bar.update(f); });
+    }
+    if (!out) {
+      status = report("sample-colors", out.error());
+      return;
+    }
+    if (o->preview) {
+      if (Status s = embed_preview(*out, 1024); !s) {
+        status = report("sample-colors", s.error());
+        return;
+      }
+    }
+    if (Status s = save_document(*out, o->out); !s) {
+      status = report("sample-colors", s.error());
+      return;
+    }
+    status = 0;
+  });
+}
+
+}  // namespace dcurves::cli
