@@ -9,7 +9,9 @@
 //   quality_vectorize [--width 512] [--out DIR] [--lifetimes 0,2,4,...]
 //                     [--despeckle N] [--offset-factor F] [--min-offset D]
 //                     [--color-tolerance E] [--canny-high H] [--canny-low L] [--no-blur]
-//                     [--render-offset D] PHOTO...
+//                     [--render-offset D] [--analyze] [--fit-tolerance T]
+//                     [--opttolerance T] [--sharp-blur S] PHOTO...
+#include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
@@ -115,6 +117,48 @@ void plot(const std::vector<Row>& rows, const std::vector<std::string>& names, c
   if (Status s = write_image(out, path); !s) std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
 }
 
+
+// Where the error is: the squared error split by distance to the nearest
+// curve (curves drawn into a mask by dense sampling, then a distance
+// transform). Prints, per band, the share of pixels and of squared error.
+void error_bands(const Document& doc, const Image& a, const Image& b, const std::string& name) {
+  cv::Mat mask(a.height, a.width, CV_8U, cv::Scalar(255));
+  for (const Curve& c : doc.curves) {
+    const ArcLength arc(c);
+    const int n = std::max(2, int(std::ceil(arc.total() * 3)) + 1);
+    for (int k = 0; k < n; ++k) {
+      const CurveParam p = arc.param(double(k) / (n - 1));
+      const Vec2 q = bezier_point(c.segment(p.segment), p.t);
+      const int x = int(std::floor(q.x)), y = int(std::floor(q.y));
+      if (x >= 0 && y >= 0 && x < a.width && y < a.height) mask.at<std::uint8_t>(y, x) = 0;
+    }
+  }
+  cv::Mat dist;
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  const double edges[] = {0, 1.5, 3.5, 6.5, 1e9};
+  double px[4] = {0}, se[4] = {0}, total = 0;
+  for (int i = 0; i < a.height; ++i)
+    for (int j = 0; j < a.width; ++j) {
+      const float d = dist.at<float>(i, j);
+      int band = 0;
+      while (band < 3 && d >= edges[band + 1]) ++band;
+      double e = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double v = std::clamp(a.pixel(i, j)[c], 0.f, 1.f) - std::clamp(b.pixel(i, j)[c], 0.f, 1.f);
+        e += v * v;
+      }
+      px[band] += 1;
+      se[band] += e;
+      total += e;
+    }
+  const double npx = double(a.width) * a.height;
+  std::printf("%s error by distance to a curve: ", name.c_str());
+  const char* label[] = {"<1.5px", "1.5-3.5", "3.5-6.5", ">6.5"};
+  for (int k = 0; k < 4; ++k)
+    std::printf("%s: %.0f%% px %.0f%% err; ", label[k], 100 * px[k] / npx, 100 * se[k] / total);
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -124,6 +168,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> photos;
   VectorizeOptions base;  // the defaults, unless changed below (for experiments)
   double render_offset = RenderOptions{}.offset;
+  bool analyze = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--width" && i + 1 < argc) width = std::atoi(argv[++i]);
@@ -136,6 +181,10 @@ int main(int argc, char** argv) {
     else if (a == "--canny-high" && i + 1 < argc) base.structure.canny_high = std::atof(argv[++i]);
     else if (a == "--canny-low" && i + 1 < argc) base.structure.canny_low = std::atof(argv[++i]);
     else if (a == "--no-blur") base.blur = false;
+    else if (a == "--analyze") analyze = true;
+    else if (a == "--fit-tolerance" && i + 1 < argc) base.fit.tolerance = std::atof(argv[++i]);
+    else if (a == "--opttolerance" && i + 1 < argc) base.fit.opttolerance = std::atof(argv[++i]);
+    else if (a == "--sharp-blur" && i + 1 < argc) base.sharp_blur = std::atof(argv[++i]);
     else if (a == "--render-offset" && i + 1 < argc) render_offset = std::atof(argv[++i]);
     else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a == "--lifetimes" && i + 1 < argc) {
@@ -190,6 +239,7 @@ int main(int argc, char** argv) {
         std::printf("| %s | %dx%d | %zu | %zu | %.2f | %.2f | %.2f |\n", name.c_str(), img.width, img.height,
                     r.curves, r.points, r.psnr, r.seconds_vectorize, r.seconds_render);
         std::fflush(stdout);
+        if (analyze) error_bands(*doc, *back, img, name);
         if (!out_dir.empty()) {
           (void)write_image(img, (out_dir / (name + "-photo.png")).string());
           (void)write_image(*back, (out_dir / (name + "-render.png")).string());

@@ -88,7 +88,8 @@ void add_vectorize(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out;
     VectorizeOptions v;
-    bool no_opticurve = false, no_blur = false, preview = false, verbose = false, quiet = false;
+    bool no_opticurve = false, no_subpixel = false, no_blur = false, preview = false, verbose = false,
+         quiet = false;
     int preview_size = 1024, threads = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -113,6 +114,15 @@ void add_vectorize(CLI::App& app, int& status) {
                   "Tolerance of joining Bezier segments, pixels (default 0.2, as potrace)")
       ->check(CLI::Range(0.0, 100.0));
   sub->add_flag("--no-opticurve", o->no_opticurve, "Do not join Bezier segments (more control points)");
+  sub->add_option("--fit-tolerance", o->v.fit.tolerance,
+                  "How closely curves follow the sub-pixel edge points: half-side of the box\n"
+                  "around each point that a straight piece must meet, pixels (default 0.25;\n"
+                  "potrace uses 0.5 for pixel-lattice input)")
+      ->check(CLI::Range(0.01, 10.0));
+  sub->add_flag("--no-subpixel", o->no_subpixel, "Fit pixel centres instead of sub-pixel edge points");
+  sub->add_option("--sharp-blur", o->v.sharp_blur,
+                  "Blur sigma given to edges sharper than the finest scale, pixels (default 0.5)")
+      ->check(CLI::Range(0.0, 100.0));
   add_sample_options(sub, o->v.sample);
   sub->add_option("--min-lifetime", o->v.min_lifetime,
                   "Drop curves whose lifetime (scales an edge survives, 1..N) is below L\n"
@@ -141,6 +151,7 @@ void add_vectorize(CLI::App& app, int& status) {
     }
     VectorizeOptions v = o->v;
     v.fit.opticurve = !o->no_opticurve;
+    v.subpixel = !o->no_subpixel;
     v.blur = !o->no_blur;
     v.structure.threads = o->threads;
     VectorizeStats st;

@@ -121,10 +121,11 @@ TEST(Vectorize, DiscRendersBack) {
 
 TEST(Vectorize, BlurredStepGetsItsBlur) {
   // A vertical step blurred by σ = 3: the curve's blur stops near 3 (the
-  // best scale of §3.1.3), and a sharp step gets no blur.
+  // best scale of §3.1.3); a sharp step gets VectorizeOptions::sharp_blur.
   const Image sharp = make_image(96, 64, [](double x, double) { return x < 48 ? kA : kB; });
   const Image soft = blurred(sharp, 3.0);
-  for (const auto& [img, want] : {std::pair{&soft, 3.0}, std::pair{&sharp, 0.0}}) {
+  const double sharp_blur = VectorizeOptions{}.sharp_blur;
+  for (const auto& [img, want] : {std::pair{&soft, 3.0}, std::pair{&sharp, sharp_blur}}) {
     auto doc = vectorize(*img);
     ASSERT_TRUE(doc);
     int checked = 0;
@@ -132,7 +133,7 @@ TEST(Vectorize, BlurredStepGetsItsBlur) {
       auto [p, nl] = middle_frame(c);
       if (std::fabs(p.x - 48) > 2) continue;
       ++checked;
-      EXPECT_NEAR(c.blur_sigma(0.5), want, 0.75) << "blurred by " << want;
+      EXPECT_NEAR(c.blur_sigma(0.5), want, want > 1 ? 0.75 : 1e-9) << "blurred by " << want;
     }
     EXPECT_GE(checked, 1) << "blurred by " << want;
   }

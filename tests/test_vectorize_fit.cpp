@@ -413,6 +413,36 @@ TEST(FitOpen, DigitizedArcFollowsTrueArc) {
               segments(*fc), worst);
 }
 
+// Sub-pixel input (points exactly on a circle, 1 px apart): the fitted curve
+// stays within about the tolerance of the circle, and a smaller tolerance
+// follows it more closely.
+TEST(FitOpen, ToleranceBoundsTheDeviationOfSubpixelPoints) {
+  const Vec2 c(60, 60);
+  const double r = 40;
+  std::vector<Vec2> chain;
+  for (int i = 0; i <= 120; ++i) {
+    const double a = kPi * i / 120.0;  // arc length π·40/120 ≈ 1.05 px per step
+    chain.push_back(c + r * Vec2(std::cos(a), std::sin(a)));
+  }
+  double prev = 1e9;
+  for (double tol : {0.5, 0.25, 0.1}) {
+    FitOptions o;
+    o.tolerance = tol;
+    o.opttolerance = 0.4 * tol;
+    const auto fc = fit_chain(chain, false, o);
+    ASSERT_TRUE(fc.ok());
+    double worst = 0;
+    for (const Vec2& p : sample(fc->points)) worst = std::max(worst, std::abs(glm::distance(p, c) - r));
+    // The box is L∞: up to √2·tol away along a diagonal.
+    EXPECT_LE(worst, 1.5 * tol) << "tolerance " << tol;
+    EXPECT_LT(worst, prev) << "tolerance " << tol;
+    prev = worst;
+  }
+  FitOptions bad;
+  bad.tolerance = 0;
+  EXPECT_FALSE(fit_chain(chain, false, bad).ok());
+}
+
 TEST(FitOpen, SharpCornerIsKept) {
   std::vector<Vec2> chain;
   for (int x = 0; x <= 20; ++x) chain.emplace_back(x, 0);

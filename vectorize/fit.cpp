@@ -608,8 +608,39 @@ FittedCurve polyline(const std::vector<Vec2>& v, bool closed) {
 
 }  // namespace
 
+namespace {
+Result<FittedCurve> fit_half_pixel(const std::vector<Vec2>& chain, bool closed,
+                                   const FitOptions& options);
+}  // namespace
+
+// A tolerance h other than potrace's 1/2 is the same algorithm on the chain
+// scaled by 1/(2h) (every tolerance of the paper is a length: the boxes of
+// §2.2 and §2.3, the alpha of §2.3.2 relative to the unit square, and
+// opttolerance, which is scaled with it so that it stays in input units).
 Result<FittedCurve> fit_chain(const std::vector<Vec2>& chain, bool closed,
                               const FitOptions& options) {
+  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
+    return make_error(ErrorCode::Argument, "fit_chain: tolerance must be finite and > 0");
+  if (options.tolerance == 0.5 || chain.empty()) return fit_half_pixel(chain, closed, options);
+  for (const Vec2& p : chain)
+    if (!finite(p) || std::abs(p.x) > kMaxCoord || std::abs(p.y) > kMaxCoord)
+      return make_error(ErrorCode::Argument, "fit_chain: coordinates must be finite and within +-1e7");
+  const double k = 0.5 / options.tolerance;
+  const Vec2 o = chain.front();
+  std::vector<Vec2> scaled(chain.size());
+  for (std::size_t i = 0; i < chain.size(); ++i) scaled[i] = (chain[i] - o) * k;
+  FitOptions so = options;
+  so.opttolerance = options.opttolerance * k;
+  auto r = fit_half_pixel(scaled, closed, so);
+  if (!r) return r;
+  for (Vec2& p : r->points) p = p / k + o;
+  return r;
+}
+
+namespace {
+
+Result<FittedCurve> fit_half_pixel(const std::vector<Vec2>& chain, bool closed,
+                                   const FitOptions& options) {
   if (chain.size() < 2)
     return make_error(ErrorCode::Argument, "fit_chain: a chain needs at least 2 points, got " +
                                                std::to_string(chain.size()));
@@ -764,5 +795,7 @@ Result<FittedCurve> fit_chain(const std::vector<Vec2>& chain, bool closed,
     }
   return out;
 }
+
+}  // namespace
 
 }  // namespace dcurves

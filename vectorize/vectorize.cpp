@@ -72,10 +72,11 @@ std::vector<int> nearest_edge(const std::vector<std::uint8_t>& mask, int w, int 
 }
 
 // Blur attribute from a best scale (§3.1.3): the best scale of a step
-// blurred by σ_b ≥ σ₁ is σ_b; a sharp step (σ_b ≤ σ₁) peaks at the finest
-// scale σ₁ and is drawn sharp.
-double blur_from_best_scale(double b, const StructureOptions& so) {
-  return b > so.sigma0 + 0.5 * so.delta_sigma ? b : 0.0;
+// blurred by σ_b ≥ σ₁ is σ_b; a step blurred by less peaks at the finest
+// scale σ₁, where σ_b is not resolved: it gets `sharp` (the optics,
+// demosaicing and compression of a photo leave about half a pixel).
+double blur_from_best_scale(double b, const StructureOptions& so, double sharp) {
+  return b > so.sigma0 + 0.5 * so.delta_sigma ? b : sharp;
 }
 
 }  // namespace
@@ -84,10 +85,11 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
                            VectorizeStats* stats_out) {
   if (Status s = check_photo(photo); !s) return s.error();
   if (Status s = check_sample(o.sample); !s) return s.error();
-  if (o.despeckle < 0 || !(o.min_lifetime >= 0))
-    return make_error(ErrorCode::Argument, "despeckle and min_lifetime must be >= 0");
-  if (!(o.fit.alphamax >= 0) || !(o.fit.opttolerance >= 0))
-    return make_error(ErrorCode::Argument, "alphamax and opttolerance must be >= 0");
+  if (o.despeckle < 0 || !(o.min_lifetime >= 0) || !(o.sharp_blur >= 0))
+    return make_error(ErrorCode::Argument, "despeckle, min_lifetime and sharp_blur must be >= 0");
+  if (!(o.fit.alphamax >= 0) || !(o.fit.opttolerance >= 0) || !(o.fit.tolerance > 0))
+    return make_error(ErrorCode::Argument,
+                      "alphamax and opttolerance must be >= 0, the fit tolerance > 0");
   VectorizeStats st;
   const int w = photo.width, h = photo.height;
 
@@ -157,7 +159,7 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
     const double b = e >= 0 ? best[e] : 0.0;
     return b > 0 ? b : sigma_floor;
   };
-  auto blur_of = [&](double b) { return blur_from_best_scale(b, o.structure); };
+  auto blur_of = [&](double b) { return blur_from_best_scale(b, o.structure, o.sharp_blur); };
   std::size_t done = 0;
 #pragma omp parallel for schedule(dynamic, 8)
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(kept.size()); ++k) {
@@ -261,7 +263,8 @@ Result<Document> sample_colors(const Document& in, const Image& photo, const Sam
     return double(best[near[i]]) / std::max(base.to_photo_x, base.to_photo_y);
   };
   auto blur_of = [&](double b) {
-    return blur_from_best_scale(b * std::max(base.to_photo_x, base.to_photo_y), o.structure) /
+    return blur_from_best_scale(b * std::max(base.to_photo_x, base.to_photo_y), o.structure,
+                                o.sharp_blur) /
            std::max(base.to_photo_x, base.to_photo_y);
   };
   Document out = in;

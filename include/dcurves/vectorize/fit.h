@@ -20,6 +20,11 @@ struct FitOptions {
   double alphamax = 1.0;      // corner threshold: smaller keeps more corners (potrace -a)
   bool opticurve = true;      // join Bézier segments where possible (potrace -n turns off)
   double opttolerance = 0.2;  // allowed error of the join, pixels (potrace -O)
+  // Half-side of the L∞ box around every point that a straight segment must
+  // meet (potrace: 1/2, for points on the pixel lattice). Sub-pixel input
+  // (edge points) can ask for less: the curve then follows the points more
+  // closely, with more segments. > 0.
+  double tolerance = 0.5;
 };
 
 // A fitted curve: cubic Bézier control points, 3n+1 of them, joints shared

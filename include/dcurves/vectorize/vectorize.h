@@ -48,11 +48,18 @@ struct VectorizeOptions {
   int despeckle = 5;             // drop pixel chains with fewer pixels (thesis: 5)
   bool subpixel = true;          // fit the sub-pixel edge points (Structure::position),
                                  // not the pixel centres (half a pixel off at a step)
-  FitOptions fit;                // Potrace-style fitting (thesis: alphamax 1)
+  // Potrace-style fitting (thesis: alphamax 1, potrace's opttolerance 0.2).
+  // The edge points are sub-pixel, so the straightness box is a quarter
+  // pixel, not potrace's half pixel (+0.6 dB mean PSNR in
+  // docs/PERFORMANCE.md for 1.3× the control points).
+  FitOptions fit{.tolerance = 0.25};
   SampleOptions sample;          // colour and blur attributes
   double min_lifetime = 0;       // drop curves whose lifetime (scales) is below
                                  // (level of detail, thesis Fig. 3.11c)
   bool blur = true;              // write blur stops from the best scale
+  // Blur σ of edges whose best scale is the finest (σ_b ≤ σ₁, unresolved),
+  // canvas px; also sets their colour-sampling distance (SampleOptions).
+  double sharp_blur = 0.5;
 };
 
 struct VectorizeStats {
@@ -79,6 +86,7 @@ DCURVES_API Result<Document> vectorize(const Image& photo, const VectorizeOption
 struct SampleColorsOptions {
   SampleOptions sample;
   bool measure_blur = true;
+  double sharp_blur = 0.5;     // as VectorizeOptions::sharp_blur
   StructureOptions structure;  // scale space used to measure the blur
 };
 DCURVES_API Result<Document> sample_colors(const Document& curves, const Image& photo,
