@@ -89,9 +89,9 @@ void plot(const std::vector<Row>& rows, const std::vector<std::string>& names, c
     cv::putText(img, std::to_string(int(c)), {int(X(c)) - 14, H - B + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0});
   }
   cv::putText(img, "curves", {(W - R) / 2, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0});
-  cv::putText(img, "PSNR dB", {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0});
-  cv::putText(img, "render(vectorize(photo)) vs photo, --min-lifetime sweep", {L, T - 12},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
+  cv::putText(img, "PSNR dB", {8, T - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
+  cv::putText(img, "render(vectorize(photo)) vs photo as --min-lifetime grows (right to left)",
+              {L + 60, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
   const cv::Scalar colours[] = {{200, 60, 30}, {40, 140, 40}, {30, 60, 200}, {150, 50, 150}, {20, 150, 170}, {100, 100, 100}};
   for (std::size_t n = 0; n < names.size(); ++n) {
     const cv::Scalar col = colours[n % 6];
@@ -234,6 +234,8 @@ int main(int argc, char** argv) {
       }
       const Row r{name, L, psnr(*back, img), t1 - t0, t2 - t1, st.curves, st.control_points};
       rows.push_back(r);
+      if (!out_dir.empty() && L == 12)  // a simplified level (thesis Fig. 3.11c)
+        (void)write_image(*back, (out_dir / (name + "-lifetime12-render.png")).string());
       if (L == lifetimes.front()) {
         sum_psnr += r.psnr;
         std::printf("| %s | %dx%d | %zu | %zu | %.2f | %.2f | %.2f |\n", name.c_str(), img.width, img.height,
@@ -241,13 +243,18 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         if (analyze) error_bands(*doc, *back, img, name);
         if (!out_dir.empty()) {
-          (void)write_image(img, (out_dir / (name + "-photo.png")).string());
+          // Renders go to DIR (docs); the resized photo, the document and a
+          // diff image (|render − photo| × 4) to DIR/local, for looking at
+          // (not committed: the photos are opencv-doc's).
+          const fs::path local = out_dir / "local";
+          fs::create_directories(local);
+          (void)write_image(img, (local / (name + "-photo.png")).string());
           (void)write_image(*back, (out_dir / (name + "-render.png")).string());
           Image diff = *back;  // |render − photo| × 4
           for (std::size_t k = 0; k < diff.rgb.size(); ++k)
             diff.rgb[k] = std::min(1.f, 4 * std::fabs(back->rgb[k] - img.rgb[k]));
-          (void)write_image(diff, (out_dir / (name + "-diff.png")).string());
-          (void)save_document(*doc, (out_dir / (name + ".svg")).string());
+          (void)write_image(diff, (local / (name + "-diff.png")).string());
+          (void)save_document(*doc, (local / (name + ".svg")).string());
         }
       }
     }
