@@ -20,7 +20,7 @@ option(DCURVES_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DCURVES_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # The finite-element renderer (mesh/) is unfinished: off until its tests and
 # performance targets pass (docs/PERFORMANCE.md).
-option(DCURVES_WITH_MESH "Build the finite-element mesh module (unfinished)" OFF)
+option(DCURVES_WITH_MESH "Build the finite-element mesh module (triangulated FEM renderer, PDF/mesh exports)" ON)
 set(DCURVES_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
 if(DCURVES_FUZZ)
@@ -72,8 +72,16 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/CMakeLists.txt)
   add_subdirectory(vectorize)
 endif()
+# Structure-preserving abstraction filters (thesis ch. 2 §3.3, §4).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/convert/CMakeLists.txt)
+  add_subdirectory(convert)
+endif()
 if(DCURVES_WITH_MESH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
   add_subdirectory(mesh)
+endif()
+# The C API for embedding (needs the vectorizer).
+if(TARGET dcurves_vectorize AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt)
+  add_subdirectory(capi)
 endif()
 add_subdirectory(cli)
 if(DCURVES_BUILD_TESTS)

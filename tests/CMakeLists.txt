@@ -46,3 +46,13 @@ endforeach()
 if(TARGET test_animate_cli)
   target_link_libraries(test_animate_cli PRIVATE opencv_core opencv_videoio)
 endif()
+
+# The C API exercised from C (not C++): tests/c/test_capi.c.
+if(TARGET dcurves_capi)
+  add_executable(test_capi_c c/test_capi.c)
+  set_target_properties(test_capi_c PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+    LINKER_LANGUAGE CXX)  # the static dcurves libraries are C++
+  target_link_libraries(test_capi_c PRIVATE dcurves::capi m)
+  add_test(NAME CApi.AllFunctions COMMAND test_capi_c ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(CApi.AllFunctions PROPERTIES LABELS unit)
+endif()
