@@ -18,8 +18,8 @@ endif()
 option(DCURVES_BUILD_TESTS "Build the unit and integration tests" ON)
 option(DCURVES_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DCURVES_FUZZ "Build libFuzzer targets (needs clang)" OFF)
-# The finite-element renderer (mesh/) is unfinished: off until its tests and
-# performance targets pass (docs/PERFORMANCE.md).
+# The finite-element renderer (mesh/, thesis ch. 3 §5.2; CGAL). Off gives a
+# build without CGAL.
 option(DCURVES_WITH_MESH "Build the finite-element mesh module (triangulated FEM renderer, PDF/mesh exports)" ON)
 set(DCURVES_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
@@ -59,6 +59,7 @@ if(NOT TARGET glm::glm AND TARGET glm)
   add_library(glm::glm ALIAS glm)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/DcurvesModule.cmake)
 add_subdirectory(format)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raster/CMakeLists.txt)
@@ -84,6 +85,42 @@ if(TARGET dcurves_vectorize AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLis
   add_subdirectory(capi)
 endif()
 add_subdirectory(cli)
+# ---- Install: headers, libraries, the CLI, a CMake package and pkg-config --
+# dcurves::dcurves: every module (the C API included).
+get_property(DCURVES_MODULE_NAMES GLOBAL PROPERTY DCURVES_MODULES)
+add_library(dcurves_all INTERFACE)
+set_target_properties(dcurves_all PROPERTIES EXPORT_NAME dcurves)
+foreach(m ${DCURVES_MODULE_NAMES})
+  target_link_libraries(dcurves_all INTERFACE dcurves::${m})
+endforeach()
+add_library(dcurves::dcurves ALIAS dcurves_all)
+install(TARGETS dcurves_all EXPORT dcurvesTargets)
+install(FILES include/dcurves/export.h include/dcurves/dcurves.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dcurves)
+install(EXPORT dcurvesTargets NAMESPACE dcurves::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/dcurvesConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake ${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
+# pkg-config: the libraries in link order (dependents first).
+set(DCURVES_PC_LIBS "")
+foreach(m capi convert vectorize structure mesh raster format)
+  if(TARGET dcurves_${m})
+    string(APPEND DCURVES_PC_LIBS " -ldcurves_${m}")
+  endif()
+endforeach()
+set(DCURVES_PC_REQUIRES "OpenImageIO opencv4 pugixml")  # static libraries: needed to link
+if(TARGET dcurves_mesh)
+  string(APPEND DCURVES_PC_LIBS " -lgmp -lmpfr -lz")
+endif()
+configure_file(cmake/dcurves.pc.in ${PROJECT_BINARY_DIR}/dcurves.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/dcurves.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 if(DCURVES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -25,6 +25,9 @@ void add_animate(CLI::App& app, int& status);
 void add_vectorize(CLI::App& app, int& status);
 void add_sample_colors(CLI::App& app, int& status);
 #endif
+#ifdef DCURVES_HAVE_convert
+void add_abstract(CLI::App& app, int& status);
+#endif
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);

@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
   dcurves::cli::add_vectorize(app, status);
   dcurves::cli::add_sample_colors(app, status);
 #endif
+#ifdef DCURVES_HAVE_convert
+  dcurves::cli::add_abstract(app, status);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,4 +15,15 @@ function(dcurves_add_module name)
   if(NOT BUILD_SHARED_LIBS)
     target_compile_definitions(dcurves_${name} PUBLIC DCURVES_STATIC)
   endif()
+  # Installed as dcurves::NAME (cmake/dcurvesConfig.cmake.in).
+  set_target_properties(dcurves_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS dcurves_${name} EXPORT dcurvesTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/include/dcurves/${name})
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/dcurves/${name}
+      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dcurves)
+  endif()
+  set_property(GLOBAL APPEND PROPERTY DCURVES_MODULES ${name})
 endfunction()

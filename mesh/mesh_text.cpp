@@ -15,11 +15,13 @@ constexpr std::size_t kMaxCount = 50000000;
 
 // Fixed-point, 6 decimals, trailing zeros and point removed, "-0" as "0".
 void put(std::string& out, double v) {
-  char buf[64];
+  // Any finite double fits: at most 309 integer digits, sign, point and 6
+  // decimals (found by fuzz_mesh_text: a 1e127 canvas did not fit 64 bytes).
+  char buf[400];
   if (!std::isfinite(v)) v = 0;
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
   char* end = r.ptr;
-  if (r.ec != std::errc{}) {  // |v| too large for the buffer: cannot happen for finite mesh data
+  if (r.ec != std::errc{}) {  // unreachable for finite v
     out += '0';
     return;
   }
@@ -29,6 +31,22 @@ void put(std::string& out, double v) {
     if (end == dot + 1) end = dot;
   }
   std::string_view sv(buf, std::size_t(end - buf));
+  if (sv == "-0") sv = "0";
+  out += sv;
+}
+
+// The shortest form that reads back as exactly v (std::to_chars; may use an
+// exponent): for the canvas size, which must stay positive (fuzz_mesh_text
+// found a 2e-7 canvas written as 0 in fixed point).
+void put_exact(std::string& out, double v) {
+  char buf[64];
+  if (!std::isfinite(v)) v = 0;
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  if (r.ec != std::errc{}) {  // unreachable: 24 characters at most
+    out += '0';
+    return;
+  }
+  std::string_view sv(buf, std::size_t(r.ptr - buf));
   if (sv == "-0") sv = "0";
   out += sv;
 }
@@ -97,9 +115,9 @@ std::string write_mesh_text(const Mesh& m) {
   std::string out;
   out.reserve(64 + m.positions.size() * 56 + m.triangles.size() * 24);
   out += "dcurves-mesh 1\ncanvas ";
-  put(out, m.canvas.width);
+  put_exact(out, m.canvas.width);
   out += ' ';
-  put(out, m.canvas.height);
+  put_exact(out, m.canvas.height);
   out += "\nvertices ";
   put(out, std::uint64_t(m.positions.size()));
   out += '\n';
@@ -155,6 +173,8 @@ Result<Mesh> read_mesh_text(std::string_view text, const std::string& source_nam
     for (int k = 0; k < 6; ++k)
       if (!Reader::num(f[k], x[k])) return r.err("bad number \"" + std::string(f[k]) + "\"");
     if (x[5] < 0) return r.err("negative sigma", ErrorCode::Invalid);
+    // Sigma is stored as a float: a value beyond its range is not finite.
+    if (!std::isfinite(float(x[5]))) return r.err("bad number \"" + std::string(f[5]) + "\"");
     m.positions.emplace_back(x[0], x[1]);
     m.colors.emplace_back(x[2], x[3], x[4]);
     m.sigma.push_back(float(x[5]));

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Triangle rasterizer for solved meshes (outputs.h): vertices snapped to
 // 1/256 output px, exact integer edge functions, top-left fill rule, one
-// exact span per triangle row; threads own disjoint bands of rows.
+// exact span per triangle row; triangles are binned into cache-sized bands
+// of rows, which threads take one at a time.
 #include "raster_mesh.h"
 
 #include <dcurves/mesh/outputs.h>
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -87,13 +89,16 @@ struct Tri {
 // bary: attributes are the barycentric coordinates (corner k: unit vector
 // k) instead of colour and sigma. False if a triangle in the image lies
 // farther than kMaxPx (too zoomed for the fixed point).
+// ids: only these triangles (n of them), else all.
 template <class F>
-bool for_each_tri(const Mesh& m, int W, int H, const Viewport& r, int b0, int b1, bool bary, F&& f) {
+bool for_each_tri(const Mesh& m, int W, int H, const Viewport& r, int b0, int b1, bool bary, F&& f,
+                  const std::uint32_t* ids = nullptr, std::size_t n_ids = 0) {
   const double sx = W / r.width, sy = H / r.height;
-  const std::size_t n = m.triangles.size();
+  const std::size_t n = ids ? n_ids : m.triangles.size();
   bool ok = true;
   Tri s;
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t k = ids ? ids[q] : q;
     const auto& tri = m.triangles[k];
     double px[3], py[3];
     for (int c = 0; c < 3; ++c) {
@@ -203,6 +208,56 @@ void raster_tri(const Tri& s, int b0, int b1, Span&& span) {
   }
 }
 
+// Triangles binned by bands of `rows` output rows, so that a thread fills
+// one cache-sized band at a time (at 4096 px the image is 180 MB: in mesh
+// order the triangles' writes miss the caches and cost 10x the pixels).
+// Band b holds ids[start[b] .. start[b + 1]), every triangle whose candidate
+// rows meet it, in mesh order.
+struct Bands {
+  int rows = 1, count = 1;
+  std::vector<std::uint32_t> start, ids;
+};
+
+Bands bin_triangles(const Mesh& m, int W, int H, const Viewport& r) {
+  Bands b;
+  b.rows = std::max(16, 65536 / W);  // ~1 MB of colour and sigma per band
+  b.count = (H + b.rows - 1) / b.rows;
+  const double sx = W / r.width, sy = H / r.height;
+  const std::size_t n = m.triangles.size();
+  std::vector<std::int32_t> first(n, -1), last(n, -2);
+  b.start.assign(std::size_t(b.count) + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& t = m.triangles[k];
+    double y0 = 1e300, y1 = -1e300, x0 = 1e300, x1 = -1e300;
+    for (int c = 0; c < 3; ++c) {
+      const Vec2 p = m.positions[t[c]];
+      const double px = (p.x - r.x) * sx - 0.5, py = (p.y - r.y) * sy - 0.5;
+      y0 = std::min(y0, py), y1 = std::max(y1, py), x0 = std::min(x0, px), x1 = std::max(x1, px);
+    }
+    // The same test as for_each_tri, one row of slack for the snapping.
+    if (!(y1 >= -1 && y0 <= H && x1 >= -1 && x0 <= W)) continue;
+    const int f = std::clamp(int(std::floor(std::max(y0, -1.0))) - 1, 0, H - 1) / b.rows;
+    const int l = std::clamp(int(std::ceil(std::min(y1, double(H)))) + 1, 0, H - 1) / b.rows;
+    first[k] = f, last[k] = l;
+    for (int q = f; q <= l; ++q) ++b.start[std::size_t(q) + 1];
+  }
+  for (int q = 0; q < b.count; ++q) b.start[std::size_t(q) + 1] += b.start[std::size_t(q)];
+  b.ids.resize(b.start.back());
+  std::vector<std::uint32_t> fill(b.start.begin(), b.start.end() - 1);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int q = first[k]; q <= last[k]; ++q) b.ids[fill[std::size_t(q)]++] = std::uint32_t(k);
+  return b;
+}
+
+// Runs band(t, q) for every band q on T threads, bands taken in order.
+template <class F>
+void for_each_band(int T, int count, F&& band) {
+  std::atomic<int> next{0};
+  run_threads(T, [&](int t) {
+    for (int q; (q = next.fetch_add(1)) < count;) band(t, q);
+  });
+}
+
 Result<Viewport> resolve_rect(const Mesh& mesh, const std::optional<Viewport>& rect) {
   Viewport r{0, 0, mesh.canvas.width, mesh.canvas.height};
   if (rect) {
@@ -234,17 +289,20 @@ Result<std::vector<std::uint8_t>> coverage_count(const Mesh& mesh, int W, int H,
   if (Status st = check_size(W, H, threads); !st) return st.error();
   auto r = resolve_rect(mesh, rect);
   if (!r) return r.error();
-  const int T = std::min(thread_count(threads), H);
+  const Bands bands = bin_triangles(mesh, W, H, *r);
+  const int T = std::min(thread_count(threads), bands.count);
   std::vector<std::uint8_t> count(std::size_t(W) * H, 0);
   std::vector<char> far(T, 0);
-  run_threads(T, [&](int t) {
-    const int b0 = int(std::int64_t(H) * t / T), b1 = int(std::int64_t(H) * (t + 1) / T);
-    far[t] = !for_each_tri(mesh, W, H, *r, b0, b1, false, [&](const Tri& s) {
-      raster_tri(s, b0, b1, [&](int i, int lo, int hi, const float*, const float*) {
-        std::uint8_t* c = count.data() + std::size_t(i) * W;
-        for (int j = lo; j <= hi; ++j) c[j] = std::uint8_t(std::min(255, c[j] + 1));
-      });
-    });
+  for_each_band(T, bands.count, [&](int t, int q) {
+    const int b0 = q * bands.rows, b1 = std::min(H, b0 + bands.rows);
+    const std::uint32_t* ids = bands.ids.data() + bands.start[q];
+    if (!for_each_tri(mesh, W, H, *r, b0, b1, false, [&](const Tri& s) {
+          raster_tri(s, b0, b1, [&](int i, int lo, int hi, const float*, const float*) {
+            std::uint8_t* c = count.data() + std::size_t(i) * W;
+            for (int j = lo; j <= hi; ++j) c[j] = std::uint8_t(std::min(255, c[j] + 1));
+          });
+        }, ids, bands.start[q + 1] - bands.start[q]))
+      far[t] = 1;
   });
   if (std::count(far.begin(), far.end(), 1)) return make_error(ErrorCode::Limit, kTooFar);
   return count;
@@ -258,7 +316,8 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
   if (Status st = check_size(W, H, threads); !st) return st;
   auto r = resolve_rect(mesh, rect);
   if (!r) return r.error();
-  const int T = std::min(meshout::thread_count(threads), H);
+  const Bands bands = bin_triangles(mesh, W, H, *r);
+  const int T = std::min(meshout::thread_count(threads), bands.count);
   std::vector<char> far(T, 0);
   const std::size_t N = std::size_t(W) * H;
   // A new buffer comes zeroed; a reused one is cleared band by band.
@@ -269,15 +328,17 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
     out.image.rgb.assign(3 * N, 0.f);
     out.sigma.assign(N, 0.f);
   }
-  run_threads(T, [&](int t) {
-    const int b0 = int(std::int64_t(H) * t / T), b1 = int(std::int64_t(H) * (t + 1) / T);
+  for_each_band(T, bands.count, [&](int t, int band) {
+    const int b0 = band * bands.rows, b1 = std::min(H, b0 + bands.rows);
     float* rgb = out.image.rgb.data();
     float* sig = out.sigma.data();
     if (!fresh) {
       std::fill(rgb + 3 * std::size_t(b0) * W, rgb + 3 * std::size_t(b1) * W, 0.f);
       std::fill(sig + std::size_t(b0) * W, sig + std::size_t(b1) * W, 0.f);
     }
-    far[t] = !for_each_tri(mesh, W, H, *r, b0, b1, false, [&](const Tri& s) {
+    const std::uint32_t* ids = bands.ids.data() + bands.start[band];
+    const std::size_t n_ids = bands.start[band + 1] - bands.start[band];
+    if (!for_each_tri(mesh, W, H, *r, b0, b1, false, [&](const Tri& s) {
       raster_tri(s, b0, b1, [&](int i, int lo, int hi, const float* base, const float* sl) {
         float* p = rgb + 3 * (std::size_t(i) * W + lo);
         float* q = sig + std::size_t(i) * W + lo;
@@ -290,7 +351,8 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
           q[k] = std::max(0.f, base[3] + f * sl[3]);
         }
       });
-    });
+        }, ids, n_ids))
+      far[t] = 1;
   });
   if (std::count(far.begin(), far.end(), 1)) return make_error(ErrorCode::Limit, kTooFar);
   return Ok{};

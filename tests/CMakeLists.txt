@@ -17,7 +17,7 @@ foreach(lib raster structure vectorize convert mesh)
   endif()
 endforeach()
 
-set(DCURVES_SLOW_TESTS test_viewers)
+set(DCURVES_SLOW_TESTS test_viewers test_inkscape_ext)
 file(GLOB DCURVES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${DCURVES_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -55,4 +55,14 @@ if(TARGET dcurves_capi)
   target_link_libraries(test_capi_c PRIVATE dcurves::capi m)
   add_test(NAME CApi.AllFunctions COMMAND test_capi_c ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(CApi.AllFunctions PROPERTIES LABELS unit)
+endif()
+
+# A consumer project built against the installed tree, from a clean folder
+# (CMake package and pkg-config): tests/consumer/run.cmake.
+if(TARGET dcurves_capi)
+  add_test(NAME Install.ConsumerBuilds COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600)
 endif()

@@ -7,6 +7,7 @@
 #include "test_raster_util.h"
 #include "testing.h"
 
+#include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
 #include <dcurves/mesh/mesh.h>
 #include <dcurves/raster/render.h>
@@ -25,6 +26,19 @@ using namespace dcurves;
 using namespace dcurves::rtest;
 
 namespace {
+
+// Sanitized builds (CI's ASan + UBSan pass) run CGAL about 9x slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 10;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSlowdown = 10;
+#else
+constexpr double kSlowdown = 1;
+#endif
+#else
+constexpr double kSlowdown = 1;
+#endif
 
 const Rgb kRed(0.9, 0.1, 0.1), kBlue(0.1, 0.2, 0.8);
 
@@ -329,7 +343,8 @@ TEST(MeshBuild, FineNearCurvesCoarseElsewhere) {
               far_max);
 }
 
-// 200 random curve soups: never an error, never slow, always valid.
+// 200 random curve soups: never an error, never slow (under 5 s each; the
+// slowest takes ~0.2 s in Release, ~1.7 s under ASan), always valid.
 TEST(MeshFuzz, RandomCurveSoups) {
   // DCURVES_FUZZ_SEED / DCURVES_FUZZ_CASES widen the search by hand.
   const char* seed = std::getenv("DCURVES_FUZZ_SEED");
@@ -380,7 +395,7 @@ TEST(MeshFuzz, RandomCurveSoups) {
     slowest = std::max(slowest, sec);
     ASSERT_TRUE(r.ok()) << "case " << cs << ": " << r.error().to_string();
     EXPECT_TRUE(valid(*r)) << "case " << cs;
-    EXPECT_LT(sec, 5.0) << "case " << cs;
+    EXPECT_LT(sec, 5.0 * kSlowdown) << "case " << cs;
     for (const Rgb& c : r->colors)
       for (int ch = 0; ch < 3; ++ch) {
         ASSERT_GE(c[ch], -1e-6) << "case " << cs;
@@ -407,6 +422,32 @@ TEST(MeshText, RoundTrip) {
   EXPECT_EQ(write_mesh_text(*back), t);  // deterministic, a fixed point
 }
 
+// Any finite number survives the writer (fuzz_mesh_text found a 1e127 and a
+// 2e-7 canvas written as 0, which the reader then rejected): vertex values in
+// fixed point, the canvas exactly.
+TEST(MeshText, ExtremeNumbersRoundTrip) {
+  const std::string in = "dcurves-mesh 1\ncanvas 4.888e127 1e-3\nvertices 3\n-1.7e308 0 0 0 0 3e38\n"
+                         "1e300 1 1e-9 -2.5 1 0\n0 1e-7 0.1234564 7 7 1e-30\ntriangles 1\n0 1 2\n";
+  auto m = read_mesh_text(in);
+  ASSERT_TRUE(m.ok()) << m.error().to_string();
+  const std::string t = write_mesh_text(*m);
+  auto back = read_mesh_text(t);
+  ASSERT_TRUE(back.ok()) << back.error().to_string() << "\n" << t;
+  EXPECT_EQ(back->canvas.width, m->canvas.width);
+  EXPECT_EQ(back->canvas.height, 1e-3);
+  auto tiny = read_mesh_text("dcurves-mesh 1\ncanvas .000000204457261 4\nvertices 0\ntriangles 0\n");
+  ASSERT_TRUE(tiny.ok()) << tiny.error().to_string();
+  auto tiny_back = read_mesh_text(write_mesh_text(*tiny));
+  ASSERT_TRUE(tiny_back.ok()) << tiny_back.error().to_string();
+  EXPECT_EQ(tiny_back->canvas.width, 2.04457261e-7);
+  EXPECT_EQ(back->positions[0].x, -1.7e308);
+  EXPECT_EQ(back->positions[1].x, 1e300);
+  EXPECT_FLOAT_EQ(back->sigma[0], 3e38f);
+  EXPECT_EQ(back->positions[2].y, 0);  // below 6 decimals
+  EXPECT_EQ(back->colors[2].r, 0.123456);
+  EXPECT_EQ(write_mesh_text(*back), t);
+}
+
 TEST(MeshText, ReaderErrors) {
   struct Case {
     const char* text;
@@ -421,6 +462,7 @@ TEST(MeshText, ReaderErrors) {
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 1\n0 0 nan 0 0 0\n", ErrorCode::Parse, 4},
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 1\n0 0 0 0 0\n", ErrorCode::Parse, 4},
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 1\n0 0 0 0 0 -1\n", ErrorCode::Invalid, 4},
+      {"dcurves-mesh 1\ncanvas 4 4\nvertices 1\n0 0 0 0 0 1e39\n", ErrorCode::Parse, 4},  // sigma: a float
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 1\n0 0 0 0 0 0\ntriangles 1\n0 0 1\n", ErrorCode::Invalid, 6},
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 2\n0 0 0 0 0 0\n", ErrorCode::Parse, 5},
       {"dcurves-mesh 1\ncanvas 4 4\nvertices 0\ntriangles 0\nextra\n", ErrorCode::Parse, 5},
@@ -437,34 +479,77 @@ TEST(MeshText, ReaderErrors) {
   EXPECT_EQ(ok->triangles.size(), 1u);
 }
 
-// FEM against the multigrid renderer (sharp, 512 px wide) on the peer files,
-// and the timing of triangulation + solve on fish.xml (1220 curves).
-TEST(MeshPeer, AgainstMultigridAndTiming) {
+// Pixels of a W-wide raster of `doc` within `r` output px of a curve (each
+// cubic sampled every 1/4 output px; a disc marked around each sample).
+static std::vector<char> near_curves(const Document& doc, int W, int H, double r) {
+  std::vector<char> m(std::size_t(W) * H, 0);
+  const double s = W / doc.canvas.width;
+  const int ir = int(std::ceil(r));
+  for (const Curve& cv : doc.curves)
+    for (std::size_t i = 0; i < cv.segment_count(); ++i) {
+      const auto c = cv.segment(i);
+      const double len = s * (glm::length(c[1] - c[0]) + glm::length(c[2] - c[1]) + glm::length(c[3] - c[2]));
+      const int n = std::min(1 << 20, 1 + int(4 * len));
+      for (int k = 0; k <= n; ++k) {
+        const Vec2 p = bezier_point(c, double(k) / n) * s;
+        for (int di = -ir; di <= ir; ++di)
+          for (int dj = -ir; dj <= ir; ++dj) {
+            const int i0 = int(std::floor(p.y)) + di, j0 = int(std::floor(p.x)) + dj;
+            if (i0 < 0 || j0 < 0 || i0 >= H || j0 >= W) continue;
+            if (std::hypot(j0 + 0.5 - p.x, i0 + 0.5 - p.y) <= r) m[std::size_t(i0) * W + j0] = 1;
+          }
+      }
+    }
+  return m;
+}
+
+// The solve against the multigrid renderer, both sharp (no blur) at 512 px
+// wide, on every peer file; the pixels are point-sampled from the mesh by
+// this test's own sampler, not by mesh/raster_mesh.cpp.
+//
+// The two models differ by design. The raster renderer (thesis §2.2.1,
+// spec/format.md §14.1) puts each side's colour sources d output px beside
+// the curve and bridges the 2d px gap with the gradient constraint; the FEM
+// fixes the colours on the curve itself. They agree as d -> 0, so the check
+// uses d = 1 output px, the raster renderer's closest approximation of
+// exact Dirichlet values on the curve; the default d = 3 is reported too.
+// Figures (Release, this mesh: PSNR at d = 1 / d = 3):
+//   zephyr 30.8 / 27.6, lady_bug 37.3 / 35.7, poivron 37.9 / 37.2,
+//   face 34.6 / 33.4, fish 37.8 / 36.1 dB.
+// Where they still differ at d = 1 (the "near" share printed below: most
+// of the squared error lies within 2 px of a curve):
+//  - every sharp curve: a step at the curve in the FEM, a 2d px ramp
+//    between the source rows in the raster, and the point-sampled step
+//    lands a pixel either way along the curve;
+//  - thin shapes (zephyr's eyebrows and iris rings, curves closer than 2d):
+//    the raster's sources of one curve fall on or past its neighbour and the
+//    stencil test drops them, so the thin band takes a mix of colours; the
+//    FEM keeps each side exact;
+//  - crossings, T-junctions and free ends: the FEM fixes a crossing to the
+//    mean of the facing sides and lets the jump fade out around a free end
+//    (sqrt singularity); the raster's sources stop short of the tip;
+//  - between close curves the d px offset moves the boundary values and
+//    with them the whole smooth region in between (zephyr's hood folds),
+//    which is why zephyr gains 3 dB from d = 3 to d = 1.
+// Blur is not in this test: MeshPeer.RenderFemMatchesMultigrid in
+// test_mesh_outputs.cpp compares the blurred renders.
+TEST(MeshPeer, SolveMatchesMultigrid) {
   auto dir = dcurves::testing::peer_samples_dir();
   if (dir.empty()) GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
   const auto out = dcurves::testing::temp_dir();
   for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
     auto doc = load_document((dir / name).string());
     ASSERT_TRUE(doc.ok()) << doc.error().to_string();
-    double best = 1e9;
-    Mesh m;
-    for (int rep = 0; rep < 3; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      auto r = build_mesh(*doc);
-      best = std::min(best, seconds_since(t0));
-      ASSERT_TRUE(r.ok()) << r.error().to_string();
-      m = std::move(*r);
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = build_mesh(*doc);
+    const double sec = seconds_since(t0);
+    ASSERT_TRUE(r.ok()) << r.error().to_string();
+    const Mesh& m = *r;
     ASSERT_TRUE(valid(m)) << name;
-    // The raster model puts the colour sources d output px off the curve and
-    // bridges the gap with the gradient constraint (thesis §2.2.1); the FEM
-    // fixes the colours on the curve itself. The two agree as d -> 0: the
-    // PSNR rises monotonically from d = 3 to d = 1 (zephyr, the densest
-    // in high-contrast curves, 27.6 -> 30.8 dB), so the check uses d = 1
-    // and reports the default d = 3 as well.
     Sampler s(m);
     const Image fe = s.raster(512);
-    double p[2];
+    const std::vector<char> near = near_curves(*doc, fe.width, fe.height, 2);
+    double p[2], near_share = 0, p_away = 0;
     for (int k = 0; k < 2; ++k) {
       RenderOptions o;
       o.blur = false;
@@ -477,10 +562,28 @@ TEST(MeshPeer, AgainstMultigridAndTiming) {
       if (k == 0) {
         const std::string diff = write_diff(fe, *mg, out, name, 10);
         EXPECT_GE(p[0], 30.0) << name << " diff: " << diff;
+        double e_near = 0, e_away = 0;
+        std::size_t n_away = 0;
+        for (std::size_t q = 0; q < near.size(); ++q) {
+          double e = 0;
+          for (int c = 0; c < 3; ++c) {
+            const double d = std::clamp(double(fe.rgb[3 * q + c]), 0.0, 1.0) -
+                             std::clamp(double(mg->rgb[3 * q + c]), 0.0, 1.0);
+            e += d * d;
+          }
+          (near[q] ? e_near : e_away) += e;
+          n_away += !near[q];
+        }
+        near_share = e_near / std::max(1e-300, e_near + e_away);
+        p_away = e_away > 0 ? 10 * std::log10(3.0 * double(n_away) / e_away) : 200;
       }
     }
-    std::printf("%s: %zu curves, %zu vertices, %zu triangles, build+solve %.1f ms (best of 3); "
-                "PSNR vs multigrid %.2f dB (d = 1), %.2f dB (d = 3)\n",
-                name, doc->curves.size(), m.positions.size(), m.triangles.size(), best * 1e3, p[0], p[1]);
+    std::size_t n_near = 0;
+    for (char c : near) n_near += c;
+    std::printf("%s: %zu curves, %zu vertices, %zu triangles, build+solve %.1f ms; PSNR vs multigrid "
+                "%.2f dB (d = 1), %.2f dB (d = 3); d = 1: %.0f%% of the squared error on the %.0f%% of "
+                "pixels within 2 px of a curve, %.2f dB elsewhere\n",
+                name, doc->curves.size(), m.positions.size(), m.triangles.size(), sec * 1e3, p[0], p[1],
+                100 * near_share, 100.0 * double(n_near) / double(near.size()), p_away);
   }
 }

@@ -17,7 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (m.colors.size() != m.positions.size() || m.sigma.size() != m.positions.size()) std::abort();
   if (!(m.canvas.width > 0) || !(m.canvas.height > 0)) std::abort();
   for (std::size_t v = 0; v < m.positions.size(); ++v)
-    if (!std::isfinite(m.positions[v].x) || !std::isfinite(m.colors[v].r) || !(m.sigma[v] >= 0)) std::abort();
+    if (!std::isfinite(m.positions[v].x) || !std::isfinite(m.positions[v].y) || !std::isfinite(m.colors[v].r) ||
+        !std::isfinite(m.colors[v].g) || !std::isfinite(m.colors[v].b) || !std::isfinite(m.sigma[v]) ||
+        !(m.sigma[v] >= 0))
+      std::abort();
   for (const auto& t : m.triangles)
     for (auto i : t)
       if (i >= m.positions.size()) std::abort();

@@ -1,0 +1,45 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Installs the build tree into a fresh prefix, then builds the README's C
+# example against it from a clean folder twice: through find_package(dcurves)
+# and through pkg-config; runs both on a sample. Run by CTest:
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCC=... -P run.cmake
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR}/src)
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
+foreach(f CMakeLists.txt example.c)
+  file(COPY ${SOURCE_DIR}/tests/consumer/${f} DESTINATION ${WORK_DIR}/src)
+endforeach()
+set(sample ${SOURCE_DIR}/samples/two-sides.svg)
+
+# 1. CMake package.
+run(${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build -G Ninja -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run(${WORK_DIR}/build/example ${sample})
+message(STATUS "find_package: ${out}")
+if(NOT out MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+: [0-9]+ curves, 256x[0-9]+, centre #[0-9a-f]+")
+  message(FATAL_ERROR "unexpected output: ${out}")
+endif()
+set(first "${out}")
+
+# 2. pkg-config, compiled as C by the C compiler, linked by the C++ driver
+#    (the libraries are static C++).
+run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/lib/pkgconfig
+    pkg-config --cflags --libs dcurves)
+string(STRIP "${out}" flags)
+separate_arguments(flags UNIX_COMMAND "${flags}")
+run(${CC} -std=c11 -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
+run(${CXX} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
+run(${WORK_DIR}/example-pc ${sample})
+message(STATUS "pkg-config: ${out}")
+if(NOT out STREQUAL first)
+  message(FATAL_ERROR "the two builds differ: '${first}' vs '${out}'")
+endif()
