@@ -3,12 +3,14 @@
 #include "commands.h"
 
 #include <dcurves/format/io.h>
+#include <dcurves/format/svg.h>
 #include <dcurves/raster/render.h>
 #ifdef DCURVES_HAVE_mesh
 #include <dcurves/mesh/mesh.h>
 #include <dcurves/mesh/outputs.h>
 #endif
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,12 +20,44 @@
 
 namespace dcurves::cli {
 
+namespace {
+
+// --update-preview: the preview is the full render (blur on unless
+// --no-blur) at most `size` px on its longest side, never upscaled beyond
+// the canvas; the file is rewritten through set_svg_preview() (the rest of
+// its XML kept) and write_file_atomic() (temporary file, then rename).
+Status update_preview(const std::string& path, RenderOptions ro, int size) {
+  if (format_from_extension(path) != FileFormat::Svg)
+    return make_error(ErrorCode::Argument, "--update-preview needs an .svg input (the 2008 format has no preview)",
+                      path);
+  auto text = read_file(path);
+  if (!text) return text.error();
+  SvgReadOptions so;
+  so.source_name = path;
+  auto doc = read_svg(*text, so);
+  if (!doc) return doc.error();
+  const double longest = std::max(doc->canvas.width, doc->canvas.height);
+  ro.width = ro.height = 0;
+  ro.viewport.reset();
+  ro.scale = std::min(1.0, size / longest);
+  auto img = render(*doc, ro);
+  if (!img) return img.error();
+  auto png = encode_png(*img, 8);
+  if (!png) return png.error();
+  auto updated = set_svg_preview(*text, Preview{"image/png", std::move(*png)}, path);
+  if (!updated) return updated.error();
+  return write_file_atomic(path, *updated);
+}
+
+}  // namespace
+
 void add_render(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out, viewport, renderer = "multigrid";
     int width = 0, height = 0, threads = 0, bits = 0;
     double scale = 0, tolerance = 0.5, offset = 3;
-    bool no_blur = false, preview = false, verbose = false;
+    bool no_blur = false, preview = false, verbose = false, update_preview = false;
+    int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -33,8 +67,17 @@ void add_render(CLI::App& app, int& status) {
       "format follows the extension: .png (8/16-bit), .tif/.tiff (8/16-bit), .exr (half or\n"
       "float, linear values). Default size: the canvas size in pixels.");
   sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
-  sub->add_option("-o,--output", o->out, "Output image (.png, .tif, .tiff or .exr); written atomically")
-      ->required();
+  sub->add_option("-o,--output", o->out,
+                  "Output image (.png, .tif, .tiff or .exr); written atomically. Required unless\n"
+                  "--update-preview is given");
+  sub->add_flag("--update-preview", o->update_preview,
+                "Re-render the input .svg's embedded preview image (spec §10) and rewrite the\n"
+                "file in place, keeping everything else in it; safe: a temporary file is\n"
+                "renamed over the original only when everything succeeded");
+  sub->add_option("--preview-size", o->preview_size,
+                  "With --update-preview: longest side of the preview in pixels (default 1024;\n"
+                  "never larger than the canvas)")
+      ->check(CLI::Range(16, 16384));
   auto* w = sub->add_option("--width", o->width,
                             "Output width in pixels; the height keeps the aspect ratio")
                 ->check(CLI::Range(1, 65536));
@@ -114,6 +157,20 @@ void add_render(CLI::App& app, int& status) {
         return;
       }
       ro.viewport = Viewport{v[0], v[1], v[2], v[3]};
+    }
+    if (o->out.empty() && !o->update_preview) {
+      status = report("render", make_error(ErrorCode::Argument, "give -o OUTPUT or --update-preview"));
+      return;
+    }
+    if (o->update_preview) {
+      if (Status st = update_preview(o->in, ro, o->preview_size); !st) {
+        status = report("render", st.error());
+        return;
+      }
+      if (o->out.empty()) {
+        status = 0;
+        return;
+      }
     }
     // The output format is checked before the input is read and rendered.
     std::string ext = std::filesystem::path(o->out).extension().string();

@@ -12,6 +12,7 @@ dcurves_add_module(format
   svg_color.cpp
   svg_reader.cpp
   svg_writer.cpp
+  svg_preview.cpp
   animation.cpp
   base64.cpp
   orzan2008.cpp

@@ -265,9 +265,7 @@ Result<Image> decode_image(const std::uint8_t* data, std::size_t size, const Ima
   const char* name = sniff_name(data, size);
   if (!name) return make_error(ErrorCode::Io, "image bytes of an unknown format");
   OIIO::Filesystem::IOMemReader proxy(const_cast<std::uint8_t*>(data), size);
-  OIIO::ImageSpec config;
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  auto in = OIIO::ImageInput::open(name, &config);
+  auto in = OIIO::ImageInput::open(name, nullptr, &proxy);
   if (!in) return make_error(ErrorCode::Io, "cannot decode the image: " + OIIO::geterror());
   auto r = read_with(*in, "image in memory", o);
   in->close();

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -189,4 +190,70 @@ TEST(RasterIo, PreviewIsCloseToConverged) {
   EXPECT_GE(p, 30.0);
   EXPECT_LE(max_diff(*prev, *full), 0.1);
   std::printf("preview vs converged: PSNR %.1f dB, max %.2f/255\n", p, max_diff(*prev, *full) * 255);
+}
+
+// read_image / decode_image: the files written above read back through
+// OpenImageIO into sRGB-encoded floats (EXR converted from linear), from a
+// path or from bytes in memory.
+TEST(RasterRead, WrittenFilesReadBack) {
+  const Image img = ramp();
+  const fs::path dir = dcurves::testing::temp_dir();
+  for (const char* name : {"a.png", "a.tif", "a.exr"}) {
+    const std::string path = (dir / name).string();
+    ASSERT_TRUE(write_image(img, path, {std::string(name) == "a.exr" ? 32 : 16}));
+    auto back = read_image(path);
+    ASSERT_TRUE(back) << back.error().to_string();
+    ASSERT_EQ(back->width, img.width);
+    ASSERT_EQ(back->height, img.height);
+    double worst = 0;
+    for (std::size_t k = 0; k < img.rgb.size(); ++k)
+      worst = std::max(worst, std::fabs(double(back->rgb[k]) - std::clamp(img.rgb[k], 0.f, 1.f)));
+    EXPECT_LE(worst, 1.0 / 65535 + 1e-6) << name;
+    // The same bytes from memory.
+    const std::string bytes = dcurves::testing::read_text(path);
+    auto mem = decode_image(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    ASSERT_TRUE(mem) << name << ": " << mem.error().to_string();
+    EXPECT_EQ(mem->rgb, back->rgb) << name;
+  }
+}
+
+TEST(RasterRead, GreyAndAlphaAreExpandedAndComposited) {
+  // A 2×1 grey+alpha PNG written with OpenImageIO: (0.2, opaque), (0.2, alpha 0.5).
+  const fs::path path = dcurves::testing::temp_dir() / "ga.png";
+  {
+    auto out = OIIO::ImageOutput::create(path.string());
+    ASSERT_TRUE(out);
+    OIIO::ImageSpec spec(2, 1, 2, OIIO::TypeDesc::FLOAT);
+    spec.alpha_channel = 1;
+    ASSERT_TRUE(out->open(path.string(), spec));
+    const float px[4] = {0.2f, 1.0f, 0.2f, 0.5f};
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px));
+    ASSERT_TRUE(out->close());
+  }
+  auto img = read_image(path.string());
+  ASSERT_TRUE(img) << img.error().to_string();
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(img->pixel(0, 0)[c], 0.2, 1.0 / 255);
+    EXPECT_NEAR(img->pixel(0, 1)[c], 0.2 * 0.5 + 0.5, 1.0 / 255);  // over white
+  }
+}
+
+TEST(RasterRead, ErrorsAreClear) {
+  const fs::path dir = dcurves::testing::temp_dir();
+  auto missing = read_image((dir / "none.png").string());
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, ErrorCode::Io);
+  dcurves::testing::write_text(dir / "junk.png", "not an image");
+  auto junk = read_image((dir / "junk.png").string());
+  ASSERT_FALSE(junk);
+  EXPECT_EQ(junk.error().code, ErrorCode::Io);
+  ASSERT_TRUE(write_image(ramp(), (dir / "r.png").string()));
+  ImageReadOptions small;
+  small.max_pixels = 10;
+  auto big = read_image((dir / "r.png").string(), small);
+  ASSERT_FALSE(big);
+  EXPECT_EQ(big.error().code, ErrorCode::Limit);
+  const std::uint8_t garbage[] = {1, 2, 3, 4, 5, 6, 7, 8};
+  EXPECT_FALSE(decode_image(garbage, sizeof garbage));
+  EXPECT_FALSE(decode_image(nullptr, 0));
 }

@@ -47,4 +47,15 @@ DCURVES_API std::string write_svg(const Document& doc, const SvgWriteOptions& op
 DCURVES_API Status write_svg_file(const Document& doc, const std::string& path,
                                   const SvgWriteOptions& opt = {});
 
+// Sets the preview of an SVG file's text (spec §10) and returns the new
+// text: the data of its <image dcv:role="preview"> is replaced, or, without
+// one, a preview is inserted as the root's first child covering the viewBox
+// (namespace declarations added as needed). Everything else is kept as it
+// was parsed: comments, foreign elements and attributes, whitespace (the
+// XML is re-serialized, so quoting and character references may change).
+// Errors: Parse (malformed XML), Invalid (not SVG, two previews), Argument
+// (preview not PNG/JPEG or empty).
+DCURVES_API Result<std::string> set_svg_preview(std::string_view svg_text, const Preview& preview,
+                                                const std::string& source_name = "<memory>");
+
 }  // namespace dcurves
