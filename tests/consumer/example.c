@@ -1,4 +1,3 @@
-/* The README's C example: render a diffusion-curve file to pixels. */
 #include <dcurves/dcurves.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,10 +10,10 @@ int main(int argc, char** argv) {
   }
   dcv_render_options opt;
   dcv_render_options_init(&opt);
-  opt.width = 256; /* height keeps the aspect ratio */
+  opt.width = 256; /* the height keeps the aspect ratio */
   int w, h;
   dcv_render_size(doc, &opt, &w, &h);
-  unsigned char* rgba = malloc((size_t)w * h * 4);
+  unsigned char* rgba = malloc((size_t)w * h * 4); /* caller-owned, stride 4·w */
   if (dcv_render_rgba8(doc, &opt, rgba, (size_t)w * 4) != DCV_OK) return 1;
   const unsigned char* c = rgba + ((size_t)(h / 2) * w + w / 2) * 4;
   printf("%s: %zu curves, %dx%d, centre #%02x%02x%02x\n", dcv_version(),

@@ -43,3 +43,11 @@ message(STATUS "pkg-config: ${out}")
 if(NOT out STREQUAL first)
   message(FATAL_ERROR "the two builds differ: '${first}' vs '${out}'")
 endif()
+
+# 3. The README shows this very program.
+file(READ ${SOURCE_DIR}/README.md readme)
+file(READ ${SOURCE_DIR}/tests/consumer/example.c example)
+string(FIND "${readme}" "```c\n${example}```" at)
+if(at LESS 0)
+  message(FATAL_ERROR "README.md's C example differs from tests/consumer/example.c")
+endif()
