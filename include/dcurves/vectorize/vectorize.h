@@ -35,8 +35,8 @@ struct SampleOptions {
   double outlier_sigmas = 2.0;   // outlier: |x − mean| > k·stddev in L*, a* or b* ...
   double outlier_floor = 4.0;    // ... and more than this many Lab units
   // Douglas–Peucker tolerance, CIE L*a*b* ΔE. The thesis used 30; 10 keeps
-  // the colour detail of a full-detail vectorization (+0.7 dB mean PSNR over
-  // the photos of docs/PERFORMANCE.md for 1.2× the stops).
+  // the colour detail of a full-detail vectorization (docs/PERFORMANCE.md,
+  // "Vectorizer", has what each default changed).
   double color_tolerance = 10.0;
   double blur_tolerance = 0.8;   // Douglas–Peucker tolerance on σ, canvas px
                                  // (thesis: 2 blur scales = 2·Δσ)
@@ -50,7 +50,7 @@ struct VectorizeOptions {
                                  // not the pixel centres (half a pixel off at a step)
   // Potrace-style fitting (thesis: alphamax 1, potrace's opttolerance 0.2).
   // The edge points are sub-pixel, so the straightness box is a quarter
-  // pixel, not potrace's half pixel (+0.6 dB mean PSNR in
+  // pixel, not potrace's half pixel (+0.65 dB mean PSNR over the photos of
   // docs/PERFORMANCE.md for 1.3× the control points).
   FitOptions fit{.tolerance = 0.25};
   SampleOptions sample;          // colour and blur attributes
