@@ -24,3 +24,8 @@ if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
   target_link_libraries(quality_vectorize PRIVATE dcurves::vectorize dcurves::raster dcurves::format
     opencv_core opencv_imgproc)
 endif()
+if(TARGET dcurves_convert)
+  add_executable(bench_abstract bench_abstract.cpp)
+  target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster
+    dcurves::format benchmark::benchmark opencv_core opencv_imgproc)
+endif()

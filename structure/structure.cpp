@@ -343,6 +343,7 @@ Result<Structure> extract_structure(const Image& img, const StructureOptions& o,
   S.position.assign(2 * npx, 0.f);
   S.birth.assign(npx, 0);
   if (o.keep_gradients) S.gradients.assign(6 * npx, 0.f);
+  if (o.keep_projections) S.projection.assign(2 * npx, 0.f);
   for (Track& t : tracks) {
     if (t.searching) finish(t, false, 0);  // alive to σ_N, still growing
     const std::size_t p = std::size_t(t.y) * w + t.x;
@@ -354,6 +355,10 @@ Result<Structure> extract_structure(const Image& img, const StructureOptions& o,
     S.position[2 * p] = static_cast<float>(t.x + 0.5 + t.ox);
     S.position[2 * p + 1] = static_cast<float>(t.y + 0.5 + t.oy);
     S.birth[p] = static_cast<std::uint16_t>(t.birth);
+    if (o.keep_projections) {
+      S.projection[2 * p] = static_cast<float>(t.px + 0.5);
+      S.projection[2 * p + 1] = static_cast<float>(t.py + 0.5);
+    }
     if (t.g >= 0) std::copy(pool.begin() + t.g + 6, pool.begin() + t.g + 12, S.gradients.begin() + 6 * p);
   }
   return S;

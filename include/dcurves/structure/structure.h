@@ -68,6 +68,7 @@ struct StructureOptions {
   double link_step = 2.0;
   bool keep_scales = false;     // keep every scale's edge mask (abstraction's shape mode)
   bool keep_gradients = false;  // fill Structure::gradients (contrast correction, §3.3)
+  bool keep_projections = false;  // fill Structure::projection (shape abstraction, §4.2)
   // Threads for OpenCV and the per-pixel loops: 0 = OpenCV's current setting
   // (all cores by default). A positive value sets cv::setNumThreads for the
   // duration of the call (process-wide) and restores it afterwards.
@@ -117,6 +118,13 @@ struct Structure {
   // refined B, each at its own projection); 6 floats per pixel, 0 elsewhere. For a step of amplitude
   // A blurred by σ_b, 2·B·√π·(∂I/∂n) ≈ A (contrast correction, §3.3).
   std::vector<float> gradients;
+  // When keep_projections: on edge pixels, P_σ(p), the pixel of C_σ that p
+  // projects onto at its last living scale σ = σ_{L(p)−1} (scale index
+  // lifetime − 1), as the pixel centre (x, y) in image coordinates; 2 floats
+  // per pixel, 0 elsewhere. A pixel that dies at the scale after its birth
+  // (or lives only at the finest scale) projects onto itself. Multi-scale
+  // shape abstraction (ch. 2 §4.2) draws each edge there.
+  std::vector<float> projection;
   // When keep_scales: per scale, the edge mask C_σi (W·H bytes each; the
   // raw Canny mask, without dragged edges).
   std::vector<std::vector<std::uint8_t>> scale_edges;

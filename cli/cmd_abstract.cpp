@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// abstract: structure-preserving simplification of a photo (thesis ch. 2 §4):
+// detail removal, shape abstraction, line drawing, with local control.
+#include "commands.h"
+
+#include <dcurves/convert/abstract.h>
+#include <dcurves/format/io.h>
+#include <dcurves/raster/render.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+namespace dcurves::cli {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// The control map as W·H weights in [0,1] (Rec. 709 luma of the sRGB
+// values), resampled bilinearly when its size differs from the photo's.
+Result<std::vector<float>> read_mask(const std::string& path, int w, int h) {
+  auto m = read_image(path);
+  if (!m) return m.error();
+  const int mw = m->width, mh = m->height;
+  auto grey = [&](int i, int j) {
+    const float* p = m->pixel(std::clamp(i, 0, mh - 1), std::clamp(j, 0, mw - 1));
+    return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+  };
+  std::vector<float> out(std::size_t(w) * h);
+  for (int i = 0; i < h; ++i)
+    for (int j = 0; j < w; ++j) {
+      const double y = (i + 0.5) * mh / h - 0.5, x = (j + 0.5) * mw / w - 0.5;
+      const int y0 = int(std::floor(y)), x0 = int(std::floor(x));
+      const float fy = float(y - y0), fx = float(x - x0);
+      const float v = (grey(y0, x0) * (1 - fx) + grey(y0, x0 + 1) * fx) * (1 - fy) +
+                      (grey(y0 + 1, x0) * (1 - fx) + grey(y0 + 1, x0 + 1) * fx) * fy;
+      out[std::size_t(i) * w + j] = std::clamp(v, 0.f, 1.f);
+    }
+  return out;
+}
+
+}  // namespace
+
+void add_abstract(CLI::App& app, int& status) {
+  struct Opts {
+    std::string in, out, mask, mode = "detail";
+    AbstractOptions a;
+    LineDrawingOptions l;
+    bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false;
+    int threads = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand(
+      "abstract",
+      "Simplify a photo along its scale-space structure (thesis ch. 2 §4): the multi-scale Canny\n"
+      "edges are ranked by lifetime (the number of scales they survive); the kept edges' gradients\n"
+      "are put back with their contrast (2·B·√π times the gradient at the best scale B) and the\n"
+      "image rebuilt by an exact Poisson solve, then re-blurred with each edge's best scale.\n"
+      "  --mode detail: remove the details, keeping the edges of lifetime >= --level (Fig. 2.9)\n"
+      "  --mode shape:  draw each edge at its last scale: round big shapes, keep fine ones (Fig. 2.10)\n"
+      "  --mode lines:  a line drawing (plain SVG), stroke width proportional to lifetime (Fig. 2.11)");
+  sub->add_option("input", o->in, "Input photo (any format OpenImageIO reads)")->required();
+  sub->add_option("-o,--output", o->out,
+                  "Output: an image (.png, .tif, .exr) for detail and shape, an .svg for lines;\n"
+                  "written atomically")
+      ->required();
+  sub->add_option("--mode", o->mode, "detail (default), shape or lines")
+      ->check(CLI::IsMember({"detail", "shape", "lines"}));
+  sub->add_option("--level", o->a.level,
+                  "Keep the edges whose lifetime (scales survived, 1..N) is at least L; 0 keeps\n"
+                  "them all (default 0)")
+      ->check(CLI::Range(0.0, 1024.0));
+  sub->add_option("--mask", o->mask,
+                  "Local control (Fig. 2.12): a grey-level image, white = keep the detail of the\n"
+                  "input, black = full abstraction; resized to the photo if needed")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--no-reblur", o->no_reblur,
+                "Do not re-blur the edges with their best scale: sharp, cartoon-like result");
+  sub->add_flag("--no-contrast-correction", o->no_contrast,
+                "Put back the raw gradients at the best scale, without the 2·B·√π correction\n"
+                "(the low-contrast result of Fig. 2.8b)");
+  sub->add_flag("--histogram", o->histogram,
+                "Match each channel's histogram to the input's afterwards (Fig. 2.13e)");
+  sub->add_option("--anchor", o->a.anchor,
+                  "Tie variations longer than this many pixels to the input blurred at the\n"
+                  "coarsest scale (screened Poisson; removes regional colour drift; default 32).\n"
+                  "0: the thesis's pure Poisson solve, which fixes only the mean")
+      ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--sharp-blur", o->a.sharp_blur,
+                  "Re-blur sigma of edges at the finest scale, pixels (default 0.5)")
+      ->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--despeckle", o->a.despeckle, "Drop edge chains shorter than this, pixels (default 2; lines: 5)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--max-width", o->l.max_width,
+                  "Lines: stroke width of an edge living through all N scales, pixels (default 4)")
+      ->check(CLI::Range(0.01, 1000.0));
+  sub->add_option("--min-width", o->l.min_width, "Lines: smallest stroke width, pixels (default 0.35)")
+      ->check(CLI::Range(0.01, 1000.0));
+  StructureOptions& s = o->a.structure;
+  sub->add_option("--scales", s.scales, "Number N of scales of the Gaussian scale space (default 30)")
+      ->check(CLI::Range(1, 200));
+  sub->add_option("--sigma0", s.sigma0, "Finest scale, pixels (default 1)")->check(CLI::Range(0.3, 50.0));
+  sub->add_option("--delta-sigma", s.delta_sigma, "Step between scales, pixels (default 0.4)")
+      ->check(CLI::Range(0.05, 10.0));
+  sub->add_option("--canny-high", s.canny_high,
+                  "Canny high threshold, a grey step's contrast in [0,1] (default 0.06)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--canny-low", s.canny_low, "Canny low threshold, same unit (default 0.025)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
+      ->check(CLI::Range(0, 1024));
+  sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  sub->callback([o, sub, &status] {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool lines = o->mode == "lines";
+    const std::string ext = lower_extension(o->out);
+    if (lines ? ext != ".svg" : (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")) {
+      status = report("abstract", make_error(ErrorCode::Argument,
+                                             lines ? "--mode lines writes an .svg, not '" + ext + "'"
+                                                   : "unknown image extension '" + ext +
+                                                         "' (use .png, .tif or .exr)"));
+      return;
+    }
+    auto photo = read_image(o->in);
+    if (!photo) {
+      status = report("abstract", photo.error());
+      return;
+    }
+    std::vector<float> mask;
+    if (!o->mask.empty()) {
+      auto m = read_mask(o->mask, photo->width, photo->height);
+      if (!m) {
+        status = report("abstract", m.error());
+        return;
+      }
+      mask = std::move(*m);
+    }
+    Progress bar("abstract", !o->quiet);
+    auto progress = [&](double f) { bar.update(f); };
+    if (lines) {
+      LineDrawingOptions l = o->l;
+      l.level = o->a.level;
+      l.mask = std::move(mask);
+      l.structure = o->a.structure;
+      l.threads = o->threads;
+      if (sub->count("--despeckle")) l.despeckle = o->a.despeckle;
+      auto svg = line_drawing(*photo, l, progress);
+      bar.done();
+      if (!svg) {
+        status = report("abstract", svg.error());
+        return;
+      }
+      if (Status st = write_file_atomic(o->out, *svg); !st) {
+        status = report("abstract", st.error());
+        return;
+      }
+    } else {
+      AbstractOptions a = o->a;
+      a.mode = o->mode == "shape" ? AbstractMode::Shape : AbstractMode::Detail;
+      a.mask = std::move(mask);
+      a.reblur = !o->no_reblur;
+      a.contrast_correction = !o->no_contrast;
+      a.match_histogram = o->histogram;
+      a.threads = o->threads;
+      AbstractStats st;
+      auto img = abstract_image(*photo, a, progress, &st);
+      bar.done();
+      if (!img) {
+        status = report("abstract", img.error());
+        return;
+      }
+      if (Status ws = write_image(*img, o->out); !ws) {
+        status = report("abstract", ws.error());
+        return;
+      }
+      if (o->verbose)
+        std::fprintf(stderr,
+                     "abstract: %dx%d px; %zu edge pixels, %zu chains, %zu of %zu segments kept "
+                     "(level %g); gradient energy %.4g\n"
+                     "abstract: structure %.0f ms, field %.0f ms, Poisson %.0f ms, re-blur %.0f ms\n",
+                     photo->width, photo->height, st.edge_pixels, st.chains, st.kept_segments,
+                     st.total_segments, a.level, st.gradient_energy, st.seconds_structure * 1e3,
+                     st.seconds_field * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3);
+    }
+    if (o->verbose) {
+      const double total =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "abstract: total %.2f s\n", total);
+    }
+    status = 0;
+  });
+}
+
+}  // namespace dcurves::cli
