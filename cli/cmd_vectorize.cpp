@@ -56,6 +56,9 @@ void add_sample_options(CLI::App* sub, SampleOptions& s) {
                   "A sample is an outlier when it is this many standard deviations from its\n"
                   "neighbourhood's mean in L*, a* or b* (default 2)")
       ->check(CLI::Range(0.01, 100.0));
+  sub->add_option("--outlier-floor", s.outlier_floor,
+                  "...and more than this many CIE L*a*b* units (default 4)")
+      ->check(CLI::Range(0.0, 400.0));
   sub->add_option("--color-tolerance", s.color_tolerance,
                   "Douglas-Peucker tolerance of the colour stops, CIE L*a*b* units (default 10;\n"
                   "the thesis used 30)")
@@ -76,6 +79,18 @@ void add_structure_options(CLI::App* sub, StructureOptions& s) {
                   "step's contrast in [0,1] (scale-normalized; default 0.06: a sharp step of\n"
                   "about 17/255 starts an edge)")
       ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--canny-gamma", s.canny_gamma,
+                  "Scale normalization of the edge strength, sigma^gamma (default 1: a step's\n"
+                  "strength does not fall with scale; 0: the raw gradient)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--birth-distance", s.birth_distance,
+                  "An edge farther than this (pixels) from every finer edge is born at its\n"
+                  "scale and dragged down to the finest (thesis Fig. 2.6c; default 2)")
+      ->check(CLI::Range(0, 1000));
+  sub->add_option("--link-step", s.link_step,
+                  "Lifetime: the projection onto the nearest edge may move at most this far\n"
+                  "(pixels) from one scale to the next (default 2; 0: the thesis's rule alone)")
+      ->check(CLI::Range(0.0, 1000.0));
   sub->add_option("--canny-low", s.canny_low,
                   "Canny hysteresis low threshold, same unit (default 0.025: about 7/255\n"
                   "continues an edge)")

@@ -318,7 +318,10 @@ TEST(VectorizeCli, HelpListsEveryOption) {
   for (const char* opt : {"--scales", "--sigma0", "--delta-sigma", "--canny-high", "--canny-low",
                           "--despeckle", "--alphamax", "--opttolerance", "--no-opticurve",
                           "--offset-factor", "--min-offset", "--outlier-window", "--color-tolerance",
-                          "--blur-tolerance", "--min-lifetime", "--no-blur", "--threads", "--preview"})
+                          "--blur-tolerance", "--min-lifetime", "--no-blur", "--threads", "--preview",
+                          "--canny-gamma", "--birth-distance", "--link-step", "--outlier-floor",
+                          "--outlier-sigmas", "--spacing", "--fit-tolerance", "--no-subpixel",
+                          "--sharp-blur", "--preview-size", "--quiet"})
     EXPECT_NE(out.find(opt), std::string::npos) << opt;
 }
 
