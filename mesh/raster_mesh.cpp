@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -328,13 +329,18 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
     out.image.rgb.assign(3 * N, 0.f);
     out.sigma.assign(N, 0.f);
   }
+  // A reused buffer: pixels no triangle covers (outside the mesh) must read
+  // 0. Instead of clearing the band first (16 B a pixel), a byte mask of
+  // the band records the spans written and the rest is cleared after.
+  std::vector<std::vector<std::uint8_t>> masks(fresh ? 0 : T);
   for_each_band(T, bands.count, [&](int t, int band) {
     const int b0 = band * bands.rows, b1 = std::min(H, b0 + bands.rows);
     float* rgb = out.image.rgb.data();
     float* sig = out.sigma.data();
+    std::uint8_t* covered = nullptr;
     if (!fresh) {
-      std::fill(rgb + 3 * std::size_t(b0) * W, rgb + 3 * std::size_t(b1) * W, 0.f);
-      std::fill(sig + std::size_t(b0) * W, sig + std::size_t(b1) * W, 0.f);
+      masks[t].assign(std::size_t(b1 - b0) * W, 0);
+      covered = masks[t].data();
     }
     const std::uint32_t* ids = bands.ids.data() + bands.start[band];
     const std::size_t n_ids = bands.start[band + 1] - bands.start[band];
@@ -343,6 +349,7 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
         float* p = rgb + 3 * (std::size_t(i) * W + lo);
         float* q = sig + std::size_t(i) * W + lo;
         const int n = hi - lo + 1;
+        if (covered) std::memset(covered + std::size_t(i - b0) * W + lo, 1, std::size_t(n));
         for (int k = 0; k < n; ++k) {
           const float f = float(k);
           p[3 * k + 0] = base[0] + f * sl[0];
@@ -353,6 +360,14 @@ Status rasterize_mesh(const Mesh& mesh, int W, int H, MeshRaster& out, const std
       });
         }, ids, n_ids))
       far[t] = 1;
+    if (covered) {
+      const std::size_t n = std::size_t(b1 - b0) * W, o = std::size_t(b0) * W;
+      for (std::size_t k = 0; k < n; ++k)
+        if (!covered[k]) {
+          rgb[3 * (o + k)] = rgb[3 * (o + k) + 1] = rgb[3 * (o + k) + 2] = 0.f;
+          sig[o + k] = 0.f;
+        }
+    }
   });
   if (std::count(far.begin(), far.end(), 1)) return make_error(ErrorCode::Limit, kTooFar);
   return Ok{};

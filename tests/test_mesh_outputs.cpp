@@ -221,6 +221,26 @@ TEST(MeshRaster, ViewportIsTheSameGridWindow) {
   EXPECT_LT(err, 1e-5);
 }
 
+// A reused buffer (the in-place overload) gives the same image as a fresh
+// one, including 0 where no triangle covers a pixel (a viewport beyond the
+// canvas), whatever the buffer held before.
+TEST(MeshRaster, ReusedBufferEqualsFreshOne) {
+  const Mesh m = grid_mesh(64, 48, 16, 12, ramp, {}, 0.4);
+  const Viewport beyond{-16, -8, 96, 64};
+  auto fresh = rasterize_mesh(m, 96, 64, beyond);
+  ASSERT_TRUE(fresh.ok());
+  MeshRaster reused;
+  reused.image.width = 96;
+  reused.image.height = 64;
+  reused.image.rgb.assign(96 * 64 * 3, 7.f);  // garbage from an earlier frame
+  reused.sigma.assign(96 * 64, 7.f);
+  ASSERT_TRUE(rasterize_mesh(m, 96, 64, reused, beyond).ok());
+  EXPECT_EQ(reused.image.rgb, fresh->image.rgb);
+  EXPECT_EQ(reused.sigma, fresh->sigma);
+  EXPECT_EQ(reused.image.pixel(0, 0)[0], 0.f);  // outside the canvas
+  EXPECT_GT(reused.image.pixel(32, 48)[1], 0.f);
+}
+
 TEST(MeshRaster, ErrorsAreValues) {
   Mesh m = grid_mesh(8, 8, 2, 2, ramp);
   EXPECT_EQ(rasterize_mesh(m, 0, 8).error().code, ErrorCode::Argument);
