@@ -2,6 +2,8 @@
 // Private helpers shared by the abstraction filters (convert/).
 #pragma once
 
+#include "../structure/thread_scope.h"
+
 #include <dcurves/format/result.h>
 
 #include <opencv2/core/utility.hpp>
@@ -18,22 +20,7 @@ inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Sets OpenCV's thread count for a scope (n > 0), then restores it.
-class ThreadScope {
- public:
-  explicit ThreadScope(int n) : old_(cv::getNumThreads()), set_(n > 0) {
-    if (set_) cv::setNumThreads(n);
-  }
-  ~ThreadScope() {
-    if (set_) cv::setNumThreads(old_);
-  }
-  ThreadScope(const ThreadScope&) = delete;
-  ThreadScope& operator=(const ThreadScope&) = delete;
-
- private:
-  int old_;
-  bool set_;
-};
+using structure_detail::ThreadScope;  // structure/thread_scope.h
 
 // A local-control map: empty, or W·H finite values in [0,1].
 inline Status check_mask(const std::vector<float>& mask, int w, int h, const char* who) {

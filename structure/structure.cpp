@@ -17,6 +17,7 @@
 #include <dcurves/structure/structure.h>
 
 #include "scale_space.h"
+#include "thread_scope.h"
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -36,22 +37,6 @@ constexpr double kSqrt2Pi = 2.5066282746310002;
 // E (a contrast, ≲ 2 in practice) → int16 Canny gradients.
 constexpr double kCannyUnit = 8000.0;
 
-// Restores OpenCV's thread count on scope exit.
-class ThreadScope {
- public:
-  explicit ThreadScope(int n) : old_(cv::getNumThreads()), set_(n > 0) {
-    if (set_) cv::setNumThreads(n);
-  }
-  ~ThreadScope() {
-    if (set_) cv::setNumThreads(old_);
-  }
-  ThreadScope(const ThreadScope&) = delete;
-  ThreadScope& operator=(const ThreadScope&) = delete;
-
- private:
-  int old_;
-  bool set_;
-};
 
 // One pixel of the finest mask C*_σ₁, followed through the scales.
 struct Track {

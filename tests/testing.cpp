@@ -43,7 +43,7 @@ fs::path temp_dir() {
 }
 
 fs::path cli_path() {
-  if (const char* e = std::getenv("DCURVES_CLI")) return fs::path(e);
+  if (const char* e = std::getenv("DCURVES_CLI")) return fs::absolute(fs::path(e));  // tests change folders
   return fs::path(DCURVES_BINARY_DIR) / "dcurves";
 }
 
