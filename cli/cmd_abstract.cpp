@@ -104,17 +104,7 @@ void add_abstract(CLI::App& app, int& status) {
       ->check(CLI::Range(0.01, 1000.0));
   sub->add_option("--min-width", o->l.min_width, "Lines: smallest stroke width, pixels (default 0.35)")
       ->check(CLI::Range(0.01, 1000.0));
-  StructureOptions& s = o->a.structure;
-  sub->add_option("--scales", s.scales, "Number N of scales of the Gaussian scale space (default 30)")
-      ->check(CLI::Range(1, 200));
-  sub->add_option("--sigma0", s.sigma0, "Finest scale, pixels (default 1)")->check(CLI::Range(0.3, 50.0));
-  sub->add_option("--delta-sigma", s.delta_sigma, "Step between scales, pixels (default 0.4)")
-      ->check(CLI::Range(0.05, 10.0));
-  sub->add_option("--canny-high", s.canny_high,
-                  "Canny high threshold, a grey step's contrast in [0,1] (default 0.06)")
-      ->check(CLI::Range(0.0, 10.0));
-  sub->add_option("--canny-low", s.canny_low, "Canny low threshold, same unit (default 0.025)")
-      ->check(CLI::Range(0.0, 10.0));
+  add_structure_options(sub, o->a.structure);
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
       ->check(CLI::Range(0, 1024));
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");

@@ -68,6 +68,8 @@ void add_sample_options(CLI::App* sub, SampleOptions& s) {
       ->check(CLI::Range(0.0, 1000.0));
 }
 
+}  // namespace
+
 void add_structure_options(CLI::App* sub, StructureOptions& s) {
   sub->add_option("--scales", s.scales, "Number N of scales of the Gaussian scale space (default 30)")
       ->check(CLI::Range(1, 200));
@@ -96,8 +98,6 @@ void add_structure_options(CLI::App* sub, StructureOptions& s) {
                   "continues an edge)")
       ->check(CLI::Range(0.0, 10.0));
 }
-
-}  // namespace
 
 void add_vectorize(CLI::App& app, int& status) {
   struct Opts {

@@ -24,6 +24,14 @@ void add_animate(CLI::App& app, int& status);
 #ifdef DCURVES_CLI_VECTORIZE
 void add_vectorize(CLI::App& app, int& status);
 void add_sample_colors(CLI::App& app, int& status);
+}  // namespace dcurves::cli
+namespace dcurves {
+struct StructureOptions;
+}
+namespace dcurves::cli {
+// The scale-space options (--scales, --sigma0, --delta-sigma, --canny-*,
+// --birth-distance, --link-step) of the commands built on the structure.
+void add_structure_options(CLI::App* sub, StructureOptions& s);
 #endif
 #ifdef DCURVES_HAVE_convert
 void add_abstract(CLI::App& app, int& status);
