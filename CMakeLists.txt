@@ -36,6 +36,10 @@ if(DCURVES_SANITIZE)
 endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 warns of std::string's operator+ inlined memcpy (GCC bug 105329).
+    add_compile_options(-Wno-restrict)
+  endif()
 endif()
 
 # Every dependency comes from a Debian package (scripts/setup); no network here.

@@ -422,8 +422,9 @@ TEST(MeshPeer, RenderFemMatchesMultigrid) {
       ASSERT_EQ(fem->width, mg->width);
       ASSERT_EQ(fem->height, mg->height);
       p[k] = psnr(*fem, *mg);
-      if (k == 0)
+      if (k == 0) {
         EXPECT_GE(p[0], 30.0) << name << ": " << write_diff(*fem, *mg, dt::temp_dir(), std::string("fem-mg-") + name);
+      }
     }
     std::printf("%s 512 px, blur: FEM vs multigrid PSNR %.2f dB (d = 1), %.2f dB (d = 3); %zu triangles\n", name,
                 p[0], p[1], m->triangles.size());
