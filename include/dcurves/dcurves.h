@@ -27,8 +27,17 @@ extern "C" {
 #define DCV_VERSION_PATCH 0
 #define DCV_VERSION_NUMBER (DCV_VERSION_MAJOR * 10000 + DCV_VERSION_MINOR * 100 + DCV_VERSION_PATCH)
 
+/* The enums are ints on both sides: C++ gets a fixed underlying type, so
+ * that any int a C caller passes is a valid value (and rejected as
+ * DCV_ERROR_ARGUMENT when unknown) rather than undefined behaviour. */
+#ifdef __cplusplus
+#define DCV_ENUM(name) enum name : int
+#else
+#define DCV_ENUM(name) enum name
+#endif
+
 /* Status codes: the values of dcurves::ErrorCode. */
-typedef enum dcv_status {
+typedef DCV_ENUM(dcv_status) {
   DCV_OK = 0,
   DCV_ERROR_IO = 1,          /* file cannot be opened, read, written or renamed */
   DCV_ERROR_PARSE = 2,       /* malformed XML, path data, number, colour ... */
@@ -55,7 +64,7 @@ DCURVES_API const char* dcv_status_name(dcv_status status);
 typedef struct dcv_document dcv_document; /* opaque */
 
 /* File formats. */
-typedef enum dcv_format {
+typedef DCV_ENUM(dcv_format) {
   DCV_FORMAT_AUTO = 0, /* by extension (paths) or by content (memory) */
   DCV_FORMAT_SVG = 1,  /* our SVG extension */
   DCV_FORMAT_XML = 2   /* the 2008 prototype format */
@@ -98,7 +107,7 @@ DCURVES_API dcv_status dcv_document_curve_points(const dcv_document* doc, size_t
 
 /* ---- Rendering ---------------------------------------------------------- */
 
-typedef enum dcv_renderer {
+typedef DCV_ENUM(dcv_renderer) {
   DCV_RENDERER_MULTIGRID = 0, /* the default: iterative, to the tolerance */
   DCV_RENDERER_DIRECT = 1,    /* exact sparse solve (slow; the reference) */
   DCV_RENDERER_FEM = 2        /* finite elements on a triangle mesh (when built in) */
