@@ -364,22 +364,12 @@ void add_convert(CLI::App& app, int& status) {
     if (o->no_preview) doc->preview.reset();
 #ifdef DCURVES_HAVE_raster
     if (o->preview) {
-      // The preview is the full render (blur on) at most preview_size on
-      // its longest side, never upscaled beyond the canvas.
-      RenderOptions ro;
-      const double longest = std::max(doc->canvas.width, doc->canvas.height);
-      ro.scale = std::min(1.0, o->preview_size / longest);
-      auto img = render(*doc, ro);
-      if (!img) {
-        status = report("convert", img.error());
+      auto preview = make_preview(*doc, o->preview_size);
+      if (!preview) {
+        status = report("convert", preview.error());
         return;
       }
-      auto png = encode_png(*img, 8);
-      if (!png) {
-        status = report("convert", png.error());
-        return;
-      }
-      doc->preview = Preview{"image/png", std::move(*png)};
+      doc->preview = std::move(*preview);
     }
 #endif
     if (Status st = save_document(*doc, o->out); !st) {

@@ -36,20 +36,26 @@ Status update_preview(const std::string& path, RenderOptions ro, int size) {
   so.source_name = path;
   auto doc = read_svg(*text, so);
   if (!doc) return doc.error();
-  const double longest = std::max(doc->canvas.width, doc->canvas.height);
-  ro.width = ro.height = 0;
-  ro.viewport.reset();
-  ro.scale = std::min(1.0, size / longest);
-  auto img = render(*doc, ro);
-  if (!img) return img.error();
-  auto png = encode_png(*img, 8);
-  if (!png) return png.error();
-  auto updated = set_svg_preview(*text, Preview{"image/png", std::move(*png)}, path);
+  auto preview = make_preview(*doc, size, ro);
+  if (!preview) return preview.error();
+  auto updated = set_svg_preview(*text, *preview, path);
   if (!updated) return updated.error();
   return write_file_atomic(path, *updated);
 }
 
 }  // namespace
+
+Result<Preview> make_preview(const Document& doc, int size, RenderOptions ro) {
+  const double longest = std::max(doc.canvas.width, doc.canvas.height);
+  ro.width = ro.height = 0;
+  ro.viewport.reset();
+  ro.scale = std::min(1.0, size / longest);
+  auto img = render(doc, ro);
+  if (!img) return img.error();
+  auto png = encode_png(*img, 8);
+  if (!png) return png.error();
+  return Preview{"image/png", std::move(*png)};
+}
 
 void add_render(CLI::App& app, int& status) {
   struct Opts {

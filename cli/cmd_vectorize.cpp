@@ -28,14 +28,9 @@ Status check_document_output(const std::string& path) {
 }
 
 Status embed_preview(Document& doc, int size) {
-  RenderOptions ro;
-  const double longest = std::max(doc.canvas.width, doc.canvas.height);
-  ro.scale = std::min(1.0, size / longest);
-  auto img = render(doc, ro);
-  if (!img) return img.error();
-  auto png = encode_png(*img, 8);
-  if (!png) return png.error();
-  doc.preview = Preview{"image/png", std::move(*png)};
+  auto preview = make_preview(doc, size);
+  if (!preview) return preview.error();
+  doc.preview = std::move(*preview);
   return Ok{};
 }
 

@@ -20,6 +20,14 @@ void add_keyframe(CLI::App& app, int& status);
 #ifdef DCURVES_HAVE_raster
 void add_render(CLI::App& app, int& status);
 void add_animate(CLI::App& app, int& status);
+}  // namespace dcurves::cli
+#include <dcurves/raster/render.h>
+namespace dcurves::cli {
+// The embedded preview of spec §10: the render with `base`'s blur and
+// solver settings, at most `size` px on its longest side (never upscaled
+// beyond the canvas), as PNG. (convert --preview, render --update-preview,
+// vectorize --preview.)
+Result<Preview> make_preview(const Document& doc, int size, RenderOptions base = {});
 #endif
 #ifdef DCURVES_CLI_VECTORIZE
 void add_vectorize(CLI::App& app, int& status);

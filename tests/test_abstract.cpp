@@ -178,7 +178,9 @@ TEST(AbstractContrast, CorrectionRecoversTheAmplitudeOfABlurredStep) {
     const double p_sharp = rtest::psnr(*out, img), p_blur = rtest::psnr(*blurred, img);
     std::printf("step σ_b %.1f: PSNR sharp %.1f dB, re-blurred %.1f dB\n", sb, p_sharp, p_blur);
     EXPECT_GT(p_blur, 30.0);
-    if (sb >= 3.0) EXPECT_GT(p_blur, p_sharp + 3.0) << "re-blur should restore the profile";
+    if (sb >= 3.0) {
+      EXPECT_GT(p_blur, p_sharp + 3.0) << "re-blur should restore the profile";
+    }
   }
 }
 
@@ -315,7 +317,9 @@ TEST(AbstractShape, ProjectionsLieOnTheLastLivingScale) {
     const int qx = int(px), qy = int(py);
     ASSERT_EQ(px, qx + 0.5);
     ASSERT_EQ(py, qy + 0.5);
-    if (L >= 2) EXPECT_TRUE(s->scale_edges[L - 1][std::size_t(qy) * w + qx]) << "pixel " << p;
+    if (L >= 2) {
+      EXPECT_TRUE(s->scale_edges[L - 1][std::size_t(qy) * w + qx]) << "pixel " << p;
+    }
     const double d = std::hypot(px - (p % w + 0.5), py - (p / w + 0.5));
     EXPECT_LT(d, s->sigmas[std::max(0, L - 1)] / so.delta_sigma);
     moved += d > 1.5;
@@ -421,7 +425,7 @@ TEST(AbstractCli, AllModesAndTheLineDrawingRendersInRsvg) {
   // Mask: white left half.
   Image mask = make(64, 48, [](double x, double, float* p) { p[0] = p[1] = p[2] = x < 32; });
   ASSERT_TRUE(write_image(mask, (dir / "mask.png").string()).ok());
-  for (const std::string args :
+  for (const std::string& args :
        {" --level 10 -o " + quote((dir / "d.png").string()),
         " --mode shape --no-reblur -o " + quote((dir / "s.png").string()),
         " --level 20 --mask " + quote((dir / "mask.png").string()) + " --histogram -o " +

@@ -304,7 +304,9 @@ TEST(VectorizeCli, BadInputsFailClearly) {
     const int rc = testing::run_command(cli() + " vectorize " + quote(in.string()) + " -o " + out_svg, &log);
     EXPECT_EQ(rc, 1) << c.name << ": " << log;
     EXPECT_NE(log.find("dcurves vectorize: "), std::string::npos) << c.name << ": " << log;
-    if (!c.expect.empty()) EXPECT_NE(log.find(c.expect), std::string::npos) << c.name << ": " << log;
+    if (!c.expect.empty()) {
+      EXPECT_NE(log.find(c.expect), std::string::npos) << c.name << ": " << log;
+    }
     EXPECT_FALSE(fs::exists(dir / "out.svg")) << c.name;
   }
   std::string log;

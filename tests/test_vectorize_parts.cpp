@@ -59,7 +59,9 @@ bool adjacent(const Pixel& a, const Pixel& b) {
 void expect_connected(const Chain& c) {
   for (std::size_t i = 1; i < c.pixels.size(); ++i)
     EXPECT_TRUE(adjacent(c.pixels[i - 1], c.pixels[i])) << "gap at " << i;
-  if (c.closed) EXPECT_TRUE(adjacent(c.pixels.front(), c.pixels.back()));
+  if (c.closed) {
+    EXPECT_TRUE(adjacent(c.pixels.front(), c.pixels.back()));
+  }
 }
 
 TEST(Chains, StraightLineIsOneOpenChain) {
