@@ -14,6 +14,8 @@
 #include <dcurves/raster/render.h>
 #include <dcurves/structure/structure.h>
 
+#include "bench_photos.h"
+
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -26,22 +28,7 @@ using namespace dcurves;
 
 namespace {
 
-std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("DCURVES_DATA")) return std::filesystem::path(d) / "opencv";
-  const char* home = std::getenv("HOME");
-  return std::filesystem::path(home ? home : ".") / ".cache" / "dcurves" / "opencv";
-}
-
-bool load(Image* out) {
-  auto img = read_image((data_dir() / "fruits.jpg").string());
-  if (!img) return false;
-  cv::Mat src(img->height, img->width, CV_32FC3, img->rgb.data()), dst;
-  cv::resize(src, dst, cv::Size(800, 600), 0, 0, cv::INTER_AREA);
-  out->width = 800;
-  out->height = 600;
-  out->rgb.assign(dst.ptr<float>(), dst.ptr<float>() + std::size_t(800) * 600 * 3);
-  return true;
-}
+bool load(Image* out) { return bench::load_photo("fruits.jpg", 800, 600, out); }
 
 void end_to_end(benchmark::State& state, AbstractMode mode) {
   Image img;

@@ -9,6 +9,8 @@
 #include <dcurves/raster/render.h>
 #include <dcurves/structure/structure.h>
 
+#include "bench_photos.h"
+
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,24 +23,10 @@ using namespace dcurves;
 
 namespace {
 
-std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("DCURVES_DATA")) return std::filesystem::path(d) / "opencv";
-  const char* home = std::getenv("HOME");
-  return std::filesystem::path(home ? home : ".") / ".cache" / "dcurves" / "opencv";
-}
+using bench::data_dir;
 
-// The photo resized to width×height (height 0: keep the aspect ratio).
 bool load(const std::string& name, int width, int height, Image* out) {
-  auto img = read_image((data_dir() / name).string());
-  if (!img) return false;
-  cv::Mat src(img->height, img->width, CV_32FC3, img->rgb.data());
-  if (height <= 0) height = static_cast<int>(std::lround(double(img->height) * width / img->width));
-  cv::Mat dst;
-  cv::resize(src, dst, cv::Size(width, height), 0, 0, cv::INTER_AREA);
-  out->width = width;
-  out->height = height;
-  out->rgb.assign(dst.ptr<float>(), dst.ptr<float>() + std::size_t(width) * height * 3);
-  return true;
+  return bench::load_photo(name, width, height, out);
 }
 
 void run(benchmark::State& state, const std::string& name, int width, int height) {

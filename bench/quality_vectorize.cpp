@@ -16,6 +16,8 @@
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
 
+#include "bench_photos.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
@@ -42,17 +44,7 @@ double psnr(const Image& a, const Image& b) {
   return mse > 0 ? 10 * std::log10(1 / mse) : 99;
 }
 
-Image resized(const Image& img, int width) {
-  if (img.width == width) return img;
-  const int h = std::max(1, static_cast<int>(std::lround(img.height * double(width) / img.width)));
-  cv::Mat m(img.height, img.width, CV_32FC3, const_cast<float*>(img.rgb.data())), out;
-  cv::resize(m, out, cv::Size(width, h), 0, 0, width < img.width ? cv::INTER_AREA : cv::INTER_CUBIC);
-  Image r;
-  r.width = width;
-  r.height = h;
-  r.rgb.assign(out.ptr<float>(), out.ptr<float>() + std::size_t(width) * h * 3);
-  return r;
-}
+using bench::resized;
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
