@@ -13,6 +13,8 @@
 
 #include <pugixml.hpp>
 
+#include <cctype>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,13 +26,55 @@ namespace {
 constexpr const char* kSvgNs = "http://www.w3.org/2000/svg";
 constexpr const char* kXlinkNs = "http://www.w3.org/1999/xlink";
 
+// A usable prefix: an ASCII NCName ([A-Za-z_][A-Za-z0-9._-]*) not reserved;
+// a declaration with another name is malformed and not used.
+bool is_ncname(std::string_view p) {
+  if (p.empty() || !(std::isalpha(static_cast<unsigned char>(p[0])) || p[0] == '_')) return false;
+  // Names beginning with "xml" (any case) are reserved (Namespaces in XML §3).
+  if (p.size() >= 3 && std::tolower(static_cast<unsigned char>(p[0])) == 'x' &&
+      std::tolower(static_cast<unsigned char>(p[1])) == 'm' && std::tolower(static_cast<unsigned char>(p[2])) == 'l')
+    return false;
+  for (char c : p)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
 // The prefix bound to `uri` on the root ("" = none found).
 std::string prefix_of(const pugi::xml_node& root, const char* uri) {
   for (pugi::xml_attribute a : root.attributes()) {
     const std::string_view n = a.name();
-    if (n.substr(0, 6) == "xmlns:" && std::string_view(a.value()) == uri) return std::string(n.substr(6));
+    if (n.substr(0, 6) == "xmlns:" && is_ncname(n.substr(6)) && std::string_view(a.value()) == uri)
+      return std::string(n.substr(6));
   }
   return {};
+}
+
+// Every prefix the document uses or declares (element and attribute names).
+void used_prefixes(const pugi::xml_node& n, std::set<std::string>& out) {
+  auto add = [&](std::string_view name) {
+    if (name.substr(0, 6) == "xmlns:") out.insert(std::string(name.substr(6)));
+    else if (const std::size_t c = name.find(':'); c != std::string_view::npos)
+      out.insert(std::string(name.substr(0, c)));
+  };
+  if (n.type() == pugi::node_element) {
+    add(n.name());
+    for (pugi::xml_attribute a : n.attributes()) add(a.name());
+  }
+  for (pugi::xml_node c : n.children()) used_prefixes(c, out);
+}
+
+// A prefix bound to `uri` on the root: an existing one, else `preferred`
+// (or preferred1, preferred2, ... when that name is declared for another URI
+// or used anywhere, even undeclared: binding it would change what those
+// names mean), declared on the root.
+std::string bind(pugi::xml_node& root, const char* uri, const std::string& preferred) {
+  if (std::string p = prefix_of(root, uri); !p.empty()) return p;
+  std::set<std::string> taken;
+  used_prefixes(root, taken);
+  std::string p = preferred;
+  for (int k = 1; taken.count(p); ++k) p = preferred + std::to_string(k);
+  root.append_attribute(("xmlns:" + p).c_str()) = uri;
+  return p;
 }
 
 bool is_preview(const pugi::xml_node& n) {
@@ -49,6 +93,19 @@ void collect(const pugi::xml_node& n, std::vector<pugi::xml_node>& out) {
   }
 }
 
+// The first element with two attributes of one name (not well-formed XML,
+// which pugixml does not check), or a null node.
+pugi::xml_node duplicate_attribute(const pugi::xml_node& n) {
+  if (n.type() == pugi::node_element) {
+    std::set<std::string_view> seen;
+    for (pugi::xml_attribute a : n.attributes())
+      if (!seen.insert(a.name()).second) return n;
+  }
+  for (pugi::xml_node c : n.children())
+    if (pugi::xml_node d = duplicate_attribute(c)) return d;
+  return {};
+}
+
 }  // namespace
 
 Result<std::string> set_svg_preview(std::string_view text, const Preview& preview,
@@ -65,6 +122,8 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
   if (!pr)
     return map.error_at(static_cast<std::ptrdiff_t>(pr.offset), ErrorCode::Parse,
                         std::string("malformed XML: ") + pr.description());
+  if (pugi::xml_node d = duplicate_attribute(doc))
+    return map.error_at(d, ErrorCode::Parse, "an attribute is given twice on <" + std::string(d.name()) + ">");
   pugi::xml_node root = doc.document_element();
   if (!root || detail::local_name(root.name()) != "svg" ||
       detail::namespace_of(root, root.name(), false) != kSvgNs)
@@ -92,16 +151,8 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
   } else {
     // Insert as the first child of the root, over the viewBox (or the
     // root's user space when there is none).
-    std::string dcv = prefix_of(root, kNamespaceUri);
-    if (dcv.empty()) {
-      dcv = "dcv";
-      root.append_attribute("xmlns:dcv") = kNamespaceUri;
-    }
-    std::string xlink = prefix_of(root, kXlinkNs);
-    if (xlink.empty()) {
-      xlink = "xlink";
-      root.append_attribute("xmlns:xlink") = kXlinkNs;
-    }
+    const std::string dcv = bind(root, kNamespaceUri, "dcv");
+    const std::string xlink = bind(root, kXlinkNs, "xlink");
     double vb[4] = {0, 0, 0, 0};
     const std::string_view vbs = root.attribute("viewBox").value();
     std::size_t pos = 0;

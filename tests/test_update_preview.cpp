@@ -80,6 +80,36 @@ TEST(SetSvgPreview, ReplacesTheExistingPreview) {
   EXPECT_EQ(twice->size(), once->size() - once->find("</svg>") + twice->find("</svg>"));
 }
 
+// Found by fuzz_svg_preview: the prefix "xlink" bound to another URI must
+// not be declared twice (invalid XML); a free prefix is used instead.
+TEST(SetSvgPreview, PrefixTakenByAnotherUri) {
+  const std::string text =
+      "<svg xmlns='http://www.w3.org/2000/svg' xmlns:xlink='urn:not-xlink'"
+      " xmlns:dcv='urn:other' width='4' height='4'/>";
+  auto out = set_svg_preview(text, png_of(0, 1, 0));
+  ASSERT_TRUE(out) << out.error().to_string();
+  EXPECT_NE(out->find("xmlns:xlink1=\"http://www.w3.org/1999/xlink\""), std::string::npos) << *out;
+  EXPECT_NE(out->find("xmlns:dcv1=\"urn:dcurves:diffusion-curves\""), std::string::npos) << *out;
+  EXPECT_NE(out->find("<image dcv1:role=\"preview\""), std::string::npos) << *out;
+  auto again = set_svg_preview(*out, png_of(0, 1, 0));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(*again, *out);  // idempotent
+  // An undeclared prefix in use is not bound either (it would change the
+  // meaning of those attributes).
+  auto undeclared = set_svg_preview(
+      "<svg xmlns='http://www.w3.org/2000/svg' width='4' height='4'><path dcv:left='x'/></svg>",
+      png_of(0, 1, 0));
+  ASSERT_TRUE(undeclared);
+  EXPECT_NE(undeclared->find("<image dcv1:role=\"preview\""), std::string::npos) << *undeclared;
+  EXPECT_NE(undeclared->find("<path dcv:left=\"x\"/>"), std::string::npos) << *undeclared;
+  // Reserved (xml...) and malformed prefixes bound to our URI are not used.
+  for (const char* decl : {"xmlns:xml='urn:dcurves:diffusion-curves'", "xmlns:8dcv='urn:dcurves:diffusion-curves'"}) {
+    auto r = set_svg_preview(std::string("<svg xmlns='http://www.w3.org/2000/svg' ") + decl + "/>", png_of(0, 1, 0));
+    ASSERT_TRUE(r) << decl;
+    EXPECT_NE(r->find("<image dcv:role=\"preview\""), std::string::npos) << *r;
+  }
+}
+
 TEST(SetSvgPreview, Errors) {
   auto bad = set_svg_preview("<svg xmlns='http://www.w3.org/2000/svg'>\n<g>", png_of(1, 1, 1));
   ASSERT_FALSE(bad);
@@ -96,6 +126,12 @@ TEST(SetSvgPreview, Errors) {
   auto dup = set_svg_preview(two, png_of(1, 0, 0));
   ASSERT_FALSE(dup);
   EXPECT_EQ(dup.error().code, ErrorCode::Invalid);
+  // Found by fuzz_svg_preview: an attribute given twice is not XML.
+  auto twice = set_svg_preview(
+      "<svg xmlns='http://www.w3.org/2000/svg' xmlns:dcv='urn:a' xmlns:dcv='urn:dcurves:diffusion-curves'/>",
+      png_of(1, 0, 0));
+  ASSERT_FALSE(twice);
+  EXPECT_EQ(twice.error().code, ErrorCode::Parse);
   EXPECT_FALSE(set_svg_preview(kEdited, Preview{"image/gif", {1, 2, 3}}));
   EXPECT_FALSE(set_svg_preview(kEdited, Preview{"image/png", {}}));
 }
