@@ -10,7 +10,8 @@
 //                     [--despeckle N] [--offset-factor F] [--min-offset D]
 //                     [--color-tolerance E] [--canny-high H] [--canny-low L] [--no-blur]
 //                     [--render-offset D] [--analyze] [--fit-tolerance T]
-//                     [--opttolerance T] [--sharp-blur S] PHOTO...
+//                     [--opttolerance T] [--sharp-blur S] [--color-fit N]
+//                     [--color-fit-mu M] PHOTO...
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
 #include <dcurves/raster/render.h>
@@ -179,6 +180,8 @@ int main(int argc, char** argv) {
     else if (a == "--sharp-blur" && i + 1 < argc) base.sharp_blur = std::atof(argv[++i]);
     else if (a == "--render-offset" && i + 1 < argc) render_offset = std::atof(argv[++i]);
     else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
+    else if (a == "--color-fit" && i + 1 < argc) base.color_fit.iterations = std::atoi(argv[++i]);
+    else if (a == "--color-fit-mu" && i + 1 < argc) base.color_fit.regularization = std::atof(argv[++i]);
     else if (a == "--lifetimes" && i + 1 < argc) {
       lifetimes.clear();
       std::stringstream ss(argv[++i]);
@@ -208,6 +211,7 @@ int main(int argc, char** argv) {
     for (double L : lifetimes) {
       VectorizeOptions o = base;
       o.min_lifetime = L;
+      o.color_fit.offset = render_offset;  // fit for the render measured below
       const double t0 = now();
       VectorizeStats st;
       auto doc = vectorize(img, o, {}, &st);

@@ -282,6 +282,7 @@ void dcv_vectorize_options_init(dcv_vectorize_options* o) {
   o->despeckle = d.despeckle;
   o->blur = d.blur ? 1 : 0;
   o->threads = 0;
+  o->color_fit = d.color_fit.iterations;
 }
 
 dcv_status dcv_vectorize_rgba8(const uint8_t* pixels, int width, int height, size_t stride,
@@ -304,6 +305,8 @@ dcv_status dcv_vectorize_rgba8(const uint8_t* pixels, int width, int height, siz
     v.min_lifetime = options->min_lifetime;
     v.despeckle = options->despeckle;
     v.blur = options->blur != 0;
+    v.color_fit.iterations = options->color_fit;
+    v.color_fit.threads = options->threads;
     Image img;
     img.width = width;
     img.height = height;

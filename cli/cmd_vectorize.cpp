@@ -55,11 +55,26 @@ void add_sample_options(CLI::App* sub, SampleOptions& s) {
                   "...and more than this many CIE L*a*b* units (default 4)")
       ->check(CLI::Range(0.0, 400.0));
   sub->add_option("--color-tolerance", s.color_tolerance,
-                  "Douglas-Peucker tolerance of the colour stops, CIE L*a*b* units (default 10;\n"
+                  "Douglas-Peucker tolerance of the colour stops, CIE L*a*b* units (default 1;\n"
                   "the thesis used 30)")
       ->check(CLI::Range(0.0, 400.0));
   sub->add_option("--blur-tolerance", s.blur_tolerance,
                   "Douglas-Peucker tolerance of the blur stops, pixels of sigma (default 0.8)")
+      ->check(CLI::Range(0.0, 1000.0));
+}
+
+void add_color_fit_options(CLI::App* sub, ColorFitOptions& f) {
+  sub->add_option("--color-fit", f.iterations,
+                  "Steps of the least-squares colour fit: the stops' colours are moved so that\n"
+                  "the render matches the photo (2 renders per step; default 16, 0 = keep the\n"
+                  "sampled colours)")
+      ->check(CLI::Range(0, 1000));
+  sub->add_option("--color-fit-mu", f.regularization,
+                  "Cost of moving a stop by 1, in pixels' worth of squared error (default 0.5)")
+      ->check(CLI::Range(0.0, 1e9));
+  sub->add_option("--color-fit-offset", f.offset,
+                  "Colour-source offset of the render the colours are fitted for, pixels\n"
+                  "(default 3, the renderer's)")
       ->check(CLI::Range(0.0, 1000.0));
 }
 
@@ -108,8 +123,9 @@ void add_vectorize(CLI::App& app, int& status) {
       "Turn a photo (any format OpenImageIO reads: PNG, JPEG, TIFF, EXR, ...) into diffusion\n"
       "curves on a canvas of the photo's size: multi-scale Canny edges of a Gaussian scale\n"
       "space, linked into pixel chains, fitted with Bezier curves (Potrace's method), with\n"
-      "colours sampled on both sides and blur from each edge's best scale. The defaults give\n"
-      "full detail; --min-lifetime drops short-lived (detail) curves.");
+      "colours sampled on both sides and blur from each edge's best scale, then the colours\n"
+      "fitted so that the render matches the photo (--color-fit). The defaults give full\n"
+      "detail; --min-lifetime drops short-lived (detail) curves.");
   sub->add_option("input", o->in, "Input bitmap")->required();
   sub->add_option("-o,--output", o->out, "Output document (.svg, or .xml for the 2008 format); written atomically")
       ->required();
@@ -126,7 +142,7 @@ void add_vectorize(CLI::App& app, int& status) {
   sub->add_flag("--no-opticurve", o->no_opticurve, "Do not join Bezier segments (more control points)");
   sub->add_option("--fit-tolerance", o->v.fit.tolerance,
                   "How closely curves follow the sub-pixel edge points: half-side of the box\n"
-                  "around each point that a straight piece must meet, pixels (default 0.25;\n"
+                  "around each point that a straight piece must meet, pixels (default 0.1;\n"
                   "potrace uses 0.5 for pixel-lattice input)")
       ->check(CLI::Range(0.01, 10.0));
   sub->add_flag("--no-subpixel", o->no_subpixel, "Fit pixel centres instead of sub-pixel edge points");
@@ -134,6 +150,7 @@ void add_vectorize(CLI::App& app, int& status) {
                   "Blur sigma given to edges sharper than the finest scale, pixels (default 0.5)")
       ->check(CLI::Range(0.0, 100.0));
   add_sample_options(sub, o->v.sample);
+  add_color_fit_options(sub, o->v.color_fit);
   sub->add_option("--min-lifetime", o->v.min_lifetime,
                   "Drop curves whose lifetime (scales an edge survives, 1..N) is below L\n"
                   "(default 0: keep all)")
@@ -164,6 +181,7 @@ void add_vectorize(CLI::App& app, int& status) {
     v.subpixel = !o->no_subpixel;
     v.blur = !o->no_blur;
     v.structure.threads = o->threads;
+    v.color_fit.threads = o->threads;
     VectorizeStats st;
     Result<Document> doc = Document{};
     {
@@ -190,12 +208,13 @@ void add_vectorize(CLI::App& app, int& status) {
       std::fprintf(stderr,
                    "vectorize: %dx%d px; %zu edge pixels, %zu chains (%zu shorter than %d px and "
                    "%zu below lifetime %g dropped); %zu curves, %zu control points\n"
-                   "vectorize: structure %.0f ms, chains %.0f ms, fit+attributes %.0f ms; total "
-                   "%.2f s\n",
+                   "vectorize: structure %.0f ms, chains %.0f ms, fit+attributes %.0f ms, colour fit "
+                   "%.0f ms (%d steps, RMS %.4f -> %.4f); total %.2f s\n",
                    photo->width, photo->height, st.edge_pixels, st.chains, st.dropped_short,
                    v.despeckle, st.dropped_lifetime, v.min_lifetime, st.curves, st.control_points,
                    st.seconds_structure * 1e3, st.seconds_chains * 1e3, st.seconds_attributes * 1e3,
-                   total);
+                   st.seconds_color_fit * 1e3, st.color_fit.iterations, st.color_fit.rms_before,
+                   st.color_fit.rms_after, total);
     }
     status = 0;
   });
@@ -213,12 +232,14 @@ void add_sample_colors(CLI::App& app, int& status) {
       "sample-colors",
       "Assisted tracing (thesis ch. 3 §3.2): keep the curves' geometry and read their left and\n"
       "right colours and blur off a photo, which is stretched over the canvas. Outliers are\n"
-      "rejected in CIE L*a*b* and the samples reduced to stops (Douglas-Peucker).");
+      "rejected in CIE L*a*b*, the samples reduced to stops (Douglas-Peucker), and the stops'\n"
+      "colours fitted so that the render at the photo's size matches it (--color-fit).");
   sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg or .xml)")
       ->required();
   sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads)")->required();
   sub->add_option("-o,--output", o->out, "Output document (.svg or .xml); written atomically")->required();
   add_sample_options(sub, o->s.sample);
+  add_color_fit_options(sub, o->s.color_fit);
   add_structure_options(sub, o->s.structure);
   sub->add_flag("--keep-blur", o->keep_blur,
                 "Keep the curves' blur stops instead of measuring blur from the photo");

@@ -7,6 +7,7 @@ dcurves_add_module(raster
   direct.cpp
   blur.cpp
   render.cpp
+  colorfit.cpp
   image_io.cpp
 )
 # The hot loops (smoothing, restriction, blur) are written for the

@@ -138,10 +138,11 @@ inline bool place(std::int32_t& o, std::int32_t id) {
 // Flattens curve k, claims its bands and blocks its pixels, and lists the
 // jumps on the pixel edges its flattened segments cross.
 void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int W, int H,
-                  std::int32_t* band, CurveRaster& out) {
+                  std::int32_t* band, bool keep_sources, CurveRaster& out) {
   out.samples.clear();
   out.jumps.clear();
   out.aa.clear();
+  out.sources.clear();
   const int ring = fr.ring;
   Flattener f{double(W), double(H), d + 2, fr.sx, fr.sy, &out.samples};
   for (std::size_t sgi = 0; sgi < cv.segment_count(); ++sgi) {
@@ -176,11 +177,14 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
 
   Rgb jprev(0);
   const std::vector<Sample>& S = out.samples;
-  auto push = [&](std::size_t p, std::size_t q, double t, const Rgb& g, bool aa) {
+  std::size_t v = 0;
+  auto push = [&](std::size_t p, std::size_t q, double t, double ts, double sgn, const Rgb& g,
+                  bool aa) {
     out.jumps.push_back({std::uint32_t(p), std::uint32_t(q), float(t), {float(g[0]), float(g[1]), float(g[2])}});
     out.aa.push_back(aa);
+    if (keep_sources) out.sources.push_back({std::uint32_t(v), float(ts), float(sgn)});
   };
-  for (std::size_t v = 0; v < S.size(); ++v) {
+  for (v = 0; v < S.size(); ++v) {
     const Sample& B = S[v];
     const Rgb jb = cv.left_color(B.s) - cv.right_color(B.s);
     if (B.connected && v > 0) {
@@ -200,7 +204,7 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
           const int j = ifloor(x - 0.5);
           if (j < 0 || j >= W - 1) continue;
           const std::size_t p = std::size_t(i) * W + j;
-          push(p, p + 1, x - (j + 0.5), (jprev + (jb - jprev) * t) * sgn, ydom);
+          push(p, p + 1, x - (j + 0.5), t, sgn, (jprev + (jb - jprev) * t) * sgn, ydom);
         }
       }
       // Column lines x = j + 0.5: edges (i, j)-(i+1, j), jump -(cl-cr)·sign(dx).
@@ -216,7 +220,7 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
           const int i = ifloor(y - 0.5);
           if (i < 0 || i >= H - 1) continue;
           const std::size_t p = std::size_t(i) * W + j;
-          push(p, p + W, y - (i + 0.5), (jprev + (jb - jprev) * t) * sgn, !ydom);
+          push(p, p + W, y - (i + 0.5), t, sgn, (jprev + (jb - jprev) * t) * sgn, !ydom);
         }
       }
     }
@@ -267,15 +271,11 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   if (sc.curves.size() < nc) sc.curves.resize(nc);
 #pragma omp parallel for schedule(dynamic, 4) if (par)
   for (std::size_t k = 0; k < nc; ++k)
-    raster_curve(doc.curves[k], k, fr, d, W, H, sc.band.data(), sc.curves[k]);
+    raster_curve(doc.curves[k], k, fr, d, W, H, sc.band.data(), sc.keep_sources, sc.curves[k]);
 
   // 2. Colour-source placement at distance d (stencil test).
   auto target = [&](const Sample& p, int side, std::size_t* q) {
-    const double sgn = side == 0 ? 1.0 : -1.0;
-    const int i = ifloor(p.y - sgn * d * p.tx), j = ifloor(p.x + sgn * d * p.ty);
-    if (!inside(i, j, W, H) || on_ring(i, j)) return false;
-    *q = std::size_t(i) * W + j;
-    return true;
+    return source_pixel(p, side, d, W, H, ring, q);
   };
   std::size_t dropped = 0;
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : dropped) if (par)

@@ -43,11 +43,20 @@ struct Sample {
   std::int32_t connected;  // 1: the segment from the previous sample exists
 };
 
+// Where a jump's value comes from: g = ((1 - t)·J(s_{v-1}) + t·J(s_v))·sign,
+// J = cl - cr, v the index of the segment's end sample (colorfit.cpp).
+struct JumpSource {
+  std::uint32_t v;
+  float t;
+  float sign;
+};
+
 // What one curve contributes, computed independently of the others.
 struct CurveRaster {
   std::vector<Sample> samples;
   std::vector<Crossing> jumps;
-  std::vector<std::uint8_t> aa;  // per jump: 1 where it crosses the dominant axis
+  std::vector<std::uint8_t> aa;       // per jump: 1 where it crosses the dominant axis
+  std::vector<JumpSource> sources;    // per jump, only with RasterScratch::keep_sources
 };
 
 // Reusable scratch buffers (kept between calls: no allocation in steady state).
@@ -55,7 +64,21 @@ struct RasterScratch {
   std::vector<std::int32_t> band, src;
   std::vector<CurveRaster> curves;
   std::vector<Crossing> crossings;  // those along the curve's dominant axis
+  bool keep_sources = false;        // fill CurveRaster::sources
 };
+
+// The pixel a colour source of sample p lands on: p + d·N (side 0, left) or
+// p - d·N (side 1); false outside the grid or on a preset ring.
+inline bool source_pixel(const Sample& p, int side, double d, int W, int H, int ring,
+                         std::size_t* q) {
+  const double sgn = side == 0 ? 1.0 : -1.0;
+  const double y = p.y - sgn * d * p.tx, x = p.x + sgn * d * p.ty;
+  const int i = int(y) - (y < double(int(y))), j = int(x) - (x < double(int(x)));
+  if (i < 0 || j < 0 || i >= H || j >= W) return false;
+  if (ring && (i == 0 || j == 0 || i == H - 1 || j == W - 1)) return false;
+  *q = std::size_t(i) * W + j;
+  return true;
+}
 
 // Edge anti-aliasing after the solve: the pixel that contains the curve
 // takes the other side's colour in proportion to the part of its width

@@ -204,7 +204,42 @@ TEST(Vectorize, RealPhotoPsnrFloor) {
   ASSERT_TRUE(back);
   const double p = psnr(*back, img);
   std::printf("fruits 256 px: %zu curves, PSNR %.2f dB\n", doc->curves.size(), p);
-  EXPECT_GE(p, 24.0) << write_diff(*back, img, testing::temp_dir(), "fruits");
+  EXPECT_GE(p, 27.0) << write_diff(*back, img, testing::temp_dir(), "fruits");
+  // Without the colour fit (the sampled colours): lower, but above the
+  // thesis-method floor.
+  VectorizeOptions o;
+  o.color_fit.iterations = 0;
+  auto sampled = vectorize(img, o);
+  ASSERT_TRUE(sampled);
+  auto back0 = render(*sampled);
+  ASSERT_TRUE(back0);
+  const double p0 = psnr(*back0, img);
+  std::printf("fruits 256 px, sampled colours: PSNR %.2f dB\n", p0);
+  EXPECT_GE(p0, 24.0);
+  EXPECT_GT(p, p0 + 0.5) << "the colour fit should gain";
+}
+
+TEST(SampleColors, ColourFitBringsTheRenderCloser) {
+  // A circle whose photo is brighter near its edge than at its centre (not
+  // harmonic: no boundary colour reproduces it): the sampled stops take the
+  // colour beside the edge, the fitted ones the least-squares compromise,
+  // whose render is closer (checked with render() itself).
+  const Image img = make_image(128, 128, [](double x, double y) {
+    const double r = std::hypot(x - 64, y - 64), v = 0.2 + 0.6 * (r / 40) * (r / 40);
+    return r < 40 ? Rgb(v, 0.3, 1 - v) : kB;
+  });
+  Curve c = circle(Vec2(64, 64), 40, Rgb(0), Rgb(0));
+  SampleColorsOptions so;
+  so.color_fit.iterations = 0;
+  auto sampled = sample_colors(doc_of(128, 128, {c}), img, so);
+  so.color_fit.iterations = 16;
+  auto fitted = sample_colors(doc_of(128, 128, {c}), img, so);
+  ASSERT_TRUE(sampled && fitted);
+  auto r0 = render(*sampled), r1 = render(*fitted);
+  ASSERT_TRUE(r0 && r1);
+  const double p0 = psnr(*r0, img), p1 = psnr(*r1, img);
+  std::printf("gradient disc: sampled %.2f dB, fitted %.2f dB\n", p0, p1);
+  EXPECT_GT(p1, p0 + 1.0) << write_diff(*r1, img, testing::temp_dir(), "fit");
 }
 
 TEST(SampleColors, RecoversColoursOfGivenCurves) {
@@ -232,7 +267,9 @@ TEST(SampleColors, PhotoOfAnotherSizeIsStretchedOverTheCanvas) {
   // The photo at twice the canvas size: samples land at the same places.
   const Image img = make_image(200, 160, [](double x, double) { return x < 100 ? kA : kB; });
   Curve c = line(Vec2(50, 5), Vec2(50, 75), Rgb(0), Rgb(0));  // canvas 100×80, walking down
-  auto out = sample_colors(doc_of(100, 80, {c}), img);
+  SampleColorsOptions so;
+  so.color_fit.iterations = 0;  // the samples themselves (the fit moves them: the line ends)
+  auto out = sample_colors(doc_of(100, 80, {c}), img, so);
   ASSERT_TRUE(out);
   // Walking down (+y) the left hand is +x: B.
   EXPECT_LT(glm::length(out->curves[0].left_color(0.5) - kB), 0.02);

@@ -85,6 +85,10 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
                            VectorizeStats* stats_out) {
   if (Status s = check_photo(photo); !s) return s.error();
   if (Status s = check_sample(o.sample); !s) return s.error();
+  if (o.color_fit.iterations < 0 || o.color_fit.iterations > 1000 ||
+      !(o.color_fit.regularization >= 0) || !(o.color_fit.offset >= 0))
+    return make_error(ErrorCode::Argument,
+                      "color fit: iterations must be in [0, 1000], regularization and offset >= 0");
   if (o.despeckle < 0 || !(o.min_lifetime >= 0) || !(o.sharp_blur >= 0))
     return make_error(ErrorCode::Argument, "despeckle, min_lifetime and sharp_blur must be >= 0");
   if (!(o.fit.alphamax >= 0) || !(o.fit.opttolerance >= 0) || !(o.fit.tolerance > 0))
@@ -95,8 +99,10 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
 
   // 1. Structure (ch. 2 §3.1).
   auto t0 = Clock::now();
+  const bool fit = o.color_fit.iterations > 0;
+  const double share = fit ? 0.55 : 1.0;  // of the progress before the colour fit
   auto structure = extract_structure(photo, o.structure, [&](double f) {
-    if (progress) progress(0.7 * f);
+    if (progress) progress(share * 0.7 * f);
   });
   if (!structure) return structure.error();
   const Structure& S = *structure;
@@ -142,7 +148,7 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
   }
   const std::vector<int> near = nearest_edge(chain_mask, w, h, nullptr);
   st.seconds_chains = seconds_since(t0);
-  if (progress) progress(0.75);
+  if (progress) progress(share * 0.75);
 
   // 3–4. Fit each chain, then sample its attributes (in parallel).
   t0 = Clock::now();
@@ -186,7 +192,7 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
     ++done;
     if (progress && (done % 64) == 0) {
 #pragma omp critical(dcurves_vectorize_progress)
-      progress(0.75 + 0.25 * double(done) / double(kept.size()));
+      progress(share * (0.75 + 0.25 * double(done) / double(kept.size())));
     }
   }
   st.seconds_attributes = seconds_since(t0);
@@ -201,10 +207,19 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
     doc.curves.push_back(std::move(*c));
   }
   st.curves = doc.curves.size();
-  if (progress) progress(1.0);
-  if (stats_out) *stats_out = st;
   if (Status v = validate(doc); !v)
     return make_error(ErrorCode::Internal, "vectorize produced an invalid document: " + v.error().message);
+  if (fit) {
+    t0 = Clock::now();
+    auto fitted = fit_colors(doc, photo, o.color_fit, &st.color_fit, [&](double f) {
+      if (progress) progress(share + (1 - share) * f);
+    });
+    if (!fitted) return fitted.error();
+    doc = std::move(*fitted);
+    st.seconds_color_fit = seconds_since(t0);
+  }
+  if (progress) progress(1.0);
+  if (stats_out) *stats_out = st;
   return doc;
 }
 
@@ -244,7 +259,7 @@ Result<Document> sample_colors(const Document& in, const Image& photo, const Sam
   std::vector<float> dist;
   if (o.measure_blur) {
     auto s = extract_structure(photo, o.structure, [&](double f) {
-      if (progress) progress(0.6 * f);
+      if (progress) progress(0.4 * f);
     });
     if (!s) return s.error();
     best = s->best_scale;
@@ -275,9 +290,17 @@ Result<Document> sample_colors(const Document& in, const Image& photo, const Sam
     src.self = static_cast<std::int32_t>(k);
     sample_attributes(out.curves[k], src, o.sample, o.measure_blur, blur_of);
   }
-  if (progress) progress(1.0);
   if (Status v = validate(out); !v)
     return make_error(ErrorCode::Internal, "sample_colors produced an invalid document: " + v.error().message);
+  if (o.color_fit.iterations > 0) {
+    if (progress) progress(0.5);
+    auto fitted = fit_colors(out, photo, o.color_fit, nullptr, [&](double f) {
+      if (progress) progress(0.5 + 0.5 * f);
+    });
+    if (!fitted) return fitted.error();
+    out = std::move(*fitted);
+  }
+  if (progress) progress(1.0);
   return out;
 }
 

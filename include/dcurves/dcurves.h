@@ -147,6 +147,8 @@ typedef struct dcv_vectorize_options {
   int despeckle;         /* drop pixel chains shorter than this (default 5) */
   int blur;              /* 1 (default): write blur stops */
   int threads;           /* 0 (default): all cores */
+  int color_fit;         /* steps of the least-squares colour fit (default 16;
+                            0: the sampled colours), 0..1000 */
 } dcv_vectorize_options;
 
 DCURVES_API void dcv_vectorize_options_init(dcv_vectorize_options* options);

@@ -191,7 +191,7 @@ static void test_vectorize(void) {
     }
   dcv_vectorize_options vo;
   dcv_vectorize_options_init(&vo);
-  CHECK(vo.scales == 30 && vo.despeckle == 5 && vo.blur == 1);
+  CHECK(vo.scales == 30 && vo.despeckle == 5 && vo.blur == 1 && vo.color_fit == 16);
   dcv_document* doc = NULL;
   CHECK(dcv_vectorize_rgba8(px, w, h, stride, &vo, &doc) == DCV_OK && doc != NULL);
   double cw = 0, ch = 0;
@@ -213,6 +213,9 @@ static void test_vectorize(void) {
   CHECK(dcv_vectorize_rgba8(px, 0, h, stride, &vo, &doc) == DCV_ERROR_ARGUMENT && doc == NULL);
   CHECK(dcv_vectorize_rgba8(px, w, h, 4 * 64 - 4, &vo, &doc) == DCV_ERROR_ARGUMENT);
   CHECK(dcv_vectorize_rgba8(px, 100000, 100000, 400000, &vo, &doc) == DCV_ERROR_LIMIT);
+  vo.color_fit = -1;
+  CHECK(dcv_vectorize_rgba8(px, w, h, stride, &vo, &doc) == DCV_ERROR_ARGUMENT);
+  vo.color_fit = 0;
   vo.scales = 0;
   CHECK(dcv_vectorize_rgba8(px, w, h, stride, &vo, &doc) == DCV_ERROR_ARGUMENT);
   CHECK(dcv_vectorize_rgba8(NULL, w, h, stride, NULL, &doc) == DCV_ERROR_ARGUMENT);
