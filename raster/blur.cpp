@@ -3,6 +3,7 @@
 // (OpenMP) whose inner loops over columns are branch-free for the vectorizer;
 // row temporaries are allocated once per thread and pass.
 #include "blur.h"
+#include "grid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -213,7 +214,7 @@ void variable_blur(int W, int H, float* const planes[3], const float* sigma, flo
 
 void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma) {
   const std::size_t N = std::size_t(W) * H;
-  std::vector<float> buf(6 * N);
+  BigVector<float> buf(6 * N);  // not zeroed: every level is written before it is read
   float* work[6];
   for (int k = 0; k < 6; ++k) work[k] = buf.data() + k * N;
   float* p[3] = {planes[0].data(), planes[1].data(), planes[2].data()};

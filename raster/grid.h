@@ -15,16 +15,68 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace dcurves::raster {
 
+// Memory for the large per-render buffers (multigrid.cpp). Blocks of 2 MiB
+// or more are mapped 2 MiB-aligned with transparent huge pages requested
+// (Linux, madvise(MADV_HUGEPAGE)): a fresh buffer then costs one page fault
+// per 2 MiB instead of 512. Only whole 2 MiB pages inside the block are
+// huge, so the resident size does not grow. Smaller blocks and other
+// systems: operator new.
+void* big_alloc(std::size_t bytes);
+void big_free(void* p, std::size_t bytes) noexcept;
+// The same request for the whole 2 MiB pages inside [p, p + bytes) of a
+// buffer from elsewhere (before its first touch).
+void advise_huge(const void* p, std::size_t bytes) noexcept;
+
+// Allocator over big_alloc(). Elements are default-initialized: resize(n)
+// does not zero new floats (resize(n, v) and assign(n, v) do fill).
+template <class T>
+struct BigAlloc {
+  using value_type = T;
+  BigAlloc() = default;
+  template <class U>
+  BigAlloc(const BigAlloc<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(big_alloc(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { big_free(p, n * sizeof(T)); }
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+  friend bool operator==(const BigAlloc&, const BigAlloc&) { return true; }
+  friend bool operator!=(const BigAlloc&, const BigAlloc&) { return false; }
+};
+
+template <class T>
+using BigVector = std::vector<T, BigAlloc<T>>;
+
+// A float plane: a BigVector that copies to and from std::vector<float>.
+struct Plane : BigVector<float> {
+  using BigVector<float>::BigVector;
+  Plane() = default;
+  Plane(const std::vector<float>& v) : BigVector<float>(v.begin(), v.end()) {}
+  Plane& operator=(const std::vector<float>& v) {
+    assign(v.begin(), v.end());
+    return *this;
+  }
+  operator std::vector<float>() const { return std::vector<float>(begin(), end()); }
+};
+
 struct Grid {
   int W = 0, H = 0;
   int channels = 0;
-  std::vector<float> u[3];  // unknowns; Dirichlet values at fixed pixels
-  std::vector<float> b[3];  // right-hand side b_p (ignored at fixed pixels)
-  std::vector<float> a;     // 1/n_p at free pixels, 0 at fixed (Dirichlet) pixels
+  Plane u[3];  // unknowns; Dirichlet values at fixed pixels
+  Plane b[3];  // right-hand side b_p (ignored at fixed pixels)
+  Plane a;     // 1/n_p at free pixels, 0 at fixed (Dirichlet) pixels
 
   std::size_t size() const { return static_cast<std::size_t>(W) * H; }
   void resize(int w, int h, int ch);

@@ -6,6 +6,8 @@
 // picks the same format), then renamed: a failure leaves no partial file.
 #include <dcurves/raster/render.h>
 
+#include "grid.h"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
@@ -51,11 +53,12 @@ Status check_image(const Image& img) {
 
 // The pixels in the file's sample type: quantized here (so rounding is ours
 // and exact), or linear floats for EXR.
+// Not zeroed on resize (BigVector): convert() writes every sample.
 struct Pixels {
   OIIO::TypeDesc type;
-  std::vector<std::uint8_t> u8;
-  std::vector<std::uint16_t> u16;
-  std::vector<float> f32;
+  raster::BigVector<std::uint8_t> u8;
+  raster::BigVector<std::uint16_t> u16;
+  raster::BigVector<float> f32;
   const void* data() const {
     return type == OIIO::TypeDesc::UINT8    ? static_cast<const void*>(u8.data())
            : type == OIIO::TypeDesc::UINT16 ? static_cast<const void*>(u16.data())

@@ -15,16 +15,89 @@
 #include <omp.h>
 #endif
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace dcurves::raster {
+
+// The stopping rule's floor: the error left after step k is at least
+// taken as 1.2·δ_k (a slow mode can surface after fast-shrinking steps:
+// measured up to 1.11·δ_k on the peer files at 2048–4096 px, where the
+// geometric-tail estimate alone said less than the error).
+constexpr double kTailFloor = 1.2;
+
+namespace {
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+// Mapped length of a big block: whole 4 KiB pages, or whole 2 MiB pages
+// when that wastes at most 1/16 of the block.
+std::size_t map_length(std::size_t bytes) {
+  const std::size_t small = (bytes + 4095) & ~std::size_t(4095);
+  const std::size_t huge = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+  return huge - bytes <= bytes / 16 ? huge : small;
+}
+}  // namespace
+
+void* big_alloc(std::size_t bytes) {
+  if (bytes < kHugePage) return ::operator new(bytes);
+#ifdef __linux__
+  // Map 2 MiB more than needed, then unmap the ends so the block starts on
+  // a 2 MiB boundary and the mapping covers it exactly.
+  const std::size_t len = map_length(bytes);
+  void* m = mmap(nullptr, len + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (m == MAP_FAILED) throw std::bad_alloc();
+  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(m);
+  const std::uintptr_t a = (b + kHugePage - 1) & ~std::uintptr_t(kHugePage - 1);
+  if (a > b) munmap(m, a - b);
+  if (b + kHugePage > a) munmap(reinterpret_cast<void*>(a + len), b + kHugePage - a);
+  madvise(reinterpret_cast<void*>(a), len, MADV_HUGEPAGE);  // a hint: may fail
+  return reinterpret_cast<void*>(a);
+#else
+  return ::operator new(bytes, std::align_val_t(kHugePage));
+#endif
+}
+
+void advise_huge(const void* p, std::size_t bytes) noexcept {
+#ifdef __linux__
+  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t a = (b + kHugePage - 1) & ~std::uintptr_t(kHugePage - 1);
+  const std::uintptr_t e = (b + bytes) & ~std::uintptr_t(kHugePage - 1);
+  if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+void big_free(void* p, std::size_t bytes) noexcept {
+  if (!p) return;
+  if (bytes < kHugePage) {
+    ::operator delete(p);
+    return;
+  }
+#ifdef __linux__
+  munmap(p, map_length(bytes));
+#else
+  ::operator delete(p, std::align_val_t(kHugePage));
+#endif
+}
 
 namespace {
 // Scales of the Galerkin sums P0ᵀ A P0. Edges between unknowns: 1/2, the
-// bilinear-interpolation Galerkin scale for smooth errors. Leak edges: the
-// fixed pixel centres lie ~3/4 of a coarse cell from the coarse centre,
-// which gives 2/3 to 1 (0.67–1 all take 4 steps on fish.xml at 512–2048 px;
-// 3/4 has the lowest ρ). Any positive scales keep the preconditioner SPD.
+// bilinear-interpolation Galerkin scale for smooth errors. Leak edges, per
+// level: level 1: the fixed pixel centres lie ~3/4 of a coarse cell from
+// the coarse centre, which gives 2/3 to 1; 3/4 has the lowest ρ. Levels 2
+// and 3 (cells of 4 and 8 px, about the width of a curve's pair of source
+// lines, 2·3 px apart): 1 and 0.6. With 3/4 there too, fish.xml at 4096 px
+// (gaps open between curve ends) takes 6 steps (ρ 0.26) instead of 4
+// (0.19); 1 alone costs a step at 256–512 px, which 0.6 on level 3
+// restores. Levels 4+: 3/4. Tuned on fish.xml (0.95 or 1.05 on level 2,
+// 0.55 or 0.65 on level 3 lose a step at 512 or 4096 px); any positive
+// scales keep the preconditioner SPD.
 constexpr float kEdge = 0.5f;
-constexpr float kLeak = 0.75f;
+constexpr float kLeakScale[4] = {0.75f, 1.0f, 0.6f, 0.75f};  // level 1, 2, 3, 4+
+inline float leak_scale(std::size_t level) { return kLeakScale[std::min<std::size_t>(level, 4) - 1]; }
+constexpr float kLeak = kLeakScale[0];
 // b is the divergence of jumps on curves, a line density: restricted as the
 // sum over the children / 2, which keeps the height of a step.
 constexpr float kLine = 0.5f;
@@ -53,7 +126,8 @@ void Grid::resize(int w, int h, int ch) {
   W = w;
   H = h;
   channels = ch;
-  // Contents are left as they are: every user writes all of u, b and a.
+  // Contents are left as they are, new elements not zeroed: every user
+  // writes all of u, b and a.
   const std::size_t n = size();
   for (int c = 0; c < 3; ++c) {
     u[c].resize(c < ch ? n : 0);
@@ -121,10 +195,11 @@ void first_level(const Grid& f, Multigrid::Level& c, bool fmg, std::vector<float
 }  // namespace
 
 // Level l+1 from level l. Cell sums over the 2x2 children (those inside):
-//   leak' = kLeak Σ_free leak,   w'_PQ = kEdge Σ_{free-free child edges} w,
-// and, for the full-multigrid problems, B' = kLine Σ_free B (restricted b)
-// and LD' = kLeak Σ_free LD (leak-weighted Dirichlet values): the coarse
-// right-hand side is B' - LD', so a constant Dirichlet value is reproduced.
+//   leak' = s Σ_free leak,   w'_PQ = kEdge Σ_{free-free child edges} w,
+// s = leak_scale(l+1), and, for the full-multigrid problems, B' = kLine
+// Σ_free B (restricted b) and LD' = s Σ_free LD (leak-weighted Dirichlet
+// values): the coarse right-hand side is B' - LD', so a constant Dirichlet
+// value is reproduced.
 void Multigrid::build(bool fmg_data) {
   const Grid& f = fine_;
   const int C = f.channels;
@@ -157,6 +232,7 @@ void Multigrid::build(bool fmg_data) {
     auto ffree = [&](int i, int j) { return p->dg[fidx(i, j)] > 0.f; };
     auto fwe = [&](int i, int j) { return p->we[fidx(i, j)]; };
     auto fws = [&](int i, int j) { return p->ws[fidx(i, j)]; };
+    const float sl = leak_scale(l + 1);
     if (!p) first_level(f, c, fmg_data, nleak, nB, nLD);
     for (int I = 0; p && I < c.H; ++I) {
       for (int J = 0; J < c.W; ++J) {
@@ -190,13 +266,13 @@ void Multigrid::build(bool fmg_data) {
             if (ffree(2 * I + 1, j) && ffree(2 * I + 2, j)) ws += fws(2 * I + 1, j);
         c.we[q] = kEdge * we;
         c.ws[q] = kEdge * ws;
-        nleak[q] = nfree ? kLeak * lk : 0.f;
+        nleak[q] = nfree ? sl * lk : 0.f;
         c.idg[q] = nfree ? 1.f : 0.f;  // free marker until the diagonal is known
         if (fmg_data)
           for (int ch = 0; ch < C; ++ch) {
             nB[ch][q] = kLine * bs[ch];
-            nLD[ch][q] = kLeak * ld[ch];
-            c.fb[ch][q] = nfree ? kLine * bs[ch] - kLeak * ld[ch] : val[ch] / float(nfix);
+            nLD[ch][q] = sl * ld[ch];
+            c.fb[ch][q] = nfree ? kLine * bs[ch] - sl * ld[ch] : val[ch] / float(nfix);
           }
       }
     }
@@ -638,7 +714,8 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
       }
       if (prev > 0) {
         rep.rho = std::pow(d / first, 1.0 / (rep.cycles - 1));
-        rep.error_estimate = rep.rho < 1 ? 2 * d * rep.rho / (1 - rep.rho) : HUGE_VAL;
+        rep.error_estimate =
+            rep.rho < 1 ? std::max(2 * d * rep.rho / (1 - rep.rho), kTailFloor * d) : HUGE_VAL;
         if (rep.cycles >= 3 && rep.error_estimate < tolerance) {
           rep.converged = true;
           break;

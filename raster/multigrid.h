@@ -8,15 +8,16 @@
 //    whose diagonal keeps the "leak" to fixed neighbours, so partly
 //    constrained cells and narrow channels keep their coupling): edges
 //    between unknowns × 1/2 (the scale of bilinear interpolation, Braess's
-//    over-correction), leak edges × kLeak (multigrid.cpp).
+//    over-correction), leak edges × a scale per level (multigrid.cpp).
 //  - Preconditioner: a symmetric V(1,1) cycle: red-black Gauss-Seidel
 //    (red, black before; black, red after), bilinear prolongation P to the
 //    free cells and restriction R = Pᵀ, exact solve on 1x1. It is SPD for any
 //    SPD coarse operators, so CG converges whatever their quality near the
 //    constraints; the scales above only set the rate. Why CG: as a
-//    stationary iteration the same cycle depends on kLeak (fish.xml at
-//    2048 px: ρ ≈ 0.28 at 3/4, divergent at 0.6), and unscaled Galerkin
-//    operators converge slowly (ρ ≈ 0.94 at 512 px).
+//    stationary iteration the same cycle depends on the leak scale
+//    (fish.xml at 2048 px: ρ ≈ 0.28 at 3/4 on every level, divergent at
+//    0.6), and unscaled Galerkin operators converge slowly (ρ ≈ 0.94 at
+//    512 px).
 //  - Start: full multigrid (the same cycles, as a stationary solver, on the
 //    restricted problems: b summed over the free children / 2 (a line
 //    density: keeps the height of a step), Dirichlet values entering
@@ -27,8 +28,10 @@
 //    max error is ≤ Σ_{j>k} δ_j ≈ δ_k ρ/(1-ρ) for a geometric tail; the
 //    estimate is twice that, because single ratios δ_j/δ_{j-1} of CG
 //    fluctuate (0.1 to 1.0 on the test files: neither the last ratios nor
-//    their maximum is a usable ρ). Checked against the direct solve in
-//    tests/test_raster_solver.cpp. Steps stop when the estimate is below the
+//    their maximum is a usable ρ), and at least 1.2·δ_k (a slow mode that
+//    surfaces late left up to 1.11·δ_k on the peer files at 2048–4096 px).
+//    Checked against the direct solve (256–512 px) and a solve to 10⁻⁴/255
+//    (2048 px) in tests/test_raster_solver.cpp. Steps stop when the estimate is below the
 //    tolerance, at the earliest after 3 steps (cap: max_cycles).
 //    SolveReport (the slowest channel): cycles = CG steps (one V-cycle
 //    each), rho = ρ.
@@ -85,19 +88,19 @@ class Multigrid {
   // w_PQ on the edge to the east (we) and south (ws) neighbours.
   struct Level {
     int W = 0, H = 0, S = 0;
-    std::vector<float> fb[3];  // FMG: b at free cells, Dirichlet value at fixed
-    std::vector<float> idg;    // 1/D_P at free cells, 0 at fixed
-    std::vector<float> dg;     // D_P at free cells, 0 at fixed
-    std::vector<float> we, ws;
+    Plane fb[3];  // FMG: b at free cells, Dirichlet value at fixed
+    Plane idg;    // 1/D_P at free cells, 0 at fixed
+    Plane dg;     // D_P at free cells, 0 at fixed
+    Plane we, ws;
   };
 
  private:
   // What one channel's solve writes: CG vectors (fine size), the coarse
   // unknowns and right-hand sides (Level layout), scratch rows per thread.
   struct Work {
-    std::vector<float> r, z, p;
+    Plane r, z, p;
     std::vector<double> rows;  // per-row sums, added in order (deterministic)
-    std::vector<std::vector<float>> u, b;  // [l-1]: level l
+    std::vector<Plane> u, b;   // [l-1]: level l
     std::vector<float> scratch;
     std::size_t row = 0;
     int threads = 1;

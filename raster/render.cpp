@@ -291,6 +291,8 @@ struct Renderer::Impl {
     Image img;
     img.width = W;
     img.height = H;
+    img.rgb.reserve(std::size_t(W) * H * 3);
+    raster::advise_huge(img.rgb.data(), img.rgb.capacity() * sizeof(float));
     img.rgb.resize(std::size_t(W) * H * 3);
 #pragma omp parallel for schedule(static) if (std::size_t(W) * H > 16384)
     for (int i = 0; i < H; ++i) {
@@ -318,13 +320,17 @@ Status apply_blur(Image& img, const std::vector<float>& sigma_px, int threads) {
   }
   if (smax < kBlurMin) return Ok{};
   set_threads(threads);
-  std::vector<float> planes[3];
-  for (auto& p : planes) p.resize(N);
+  // Planes and the blur's work planes in one buffer (not zeroed: all written).
+  raster::BigVector<float> buf(9 * N);
+  float* const planes[3] = {buf.data(), buf.data() + N, buf.data() + 2 * N};
+  float* work[6];
+  for (int k = 0; k < 6; ++k) work[k] = buf.data() + (3 + k) * N;
 #pragma omp parallel for schedule(static) if (N > 16384)
   for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
     for (int c = 0; c < 3; ++c) planes[c][q] = img.rgb[3 * q + c];
   // The same pyramid as render()'s blur step.
-  raster::variable_blur(img.width, img.height, planes, sigma_px.data());
+  raster::BlurScratch scratch;
+  raster::variable_blur(img.width, img.height, planes, sigma_px.data(), work, scratch);
 #pragma omp parallel for schedule(static) if (N > 16384)
   for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
     for (int c = 0; c < 3; ++c) img.rgb[3 * q + c] = planes[c][q];

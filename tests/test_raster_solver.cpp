@@ -129,6 +129,33 @@ TEST(RasterSolver, WithinToleranceOfDirectOnPeerFiles) {
   }
 }
 
+// At 2048 px a direct solve is too heavy for the suite; the reference is the
+// same solver run to 10⁻⁴/255. The two files where the stopping rule once
+// under-estimated the error (zephyr, face: 0.58 and 0.64/255 left at a
+// 0.5/255 tolerance, before the 1.2·δ floor of multigrid.h).
+TEST(RasterSolver, WithinToleranceAt2048) {
+  if (dcurves::testing::peer_samples_dir().empty())
+    GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
+  for (const char* name : {"zephyr.xml", "face.xml"}) {
+    auto doc = peer(name);
+    ASSERT_TRUE(doc);
+    Multigrid mg;
+    fill(mg, *doc, 2048);
+    const Grid input = mg.fine();
+    mg.build(true);
+    mg.solve(1e-4 / 255, true, false, 400);
+    const Grid ref = mg.fine();
+    mg.fine() = input;
+    mg.build(true);
+    const raster::SolveReport rep = mg.solve(0.5 / 255, true, false);
+    const double m = max_diff(mg.fine(), ref);
+    std::printf("%s at 2048 px: %d steps, max |mg - reference| = %.4f/255 (estimate %.4f)\n", name,
+                rep.cycles, m * 255, rep.error_estimate * 255);
+    EXPECT_TRUE(rep.converged) << name;
+    EXPECT_LE(m, 0.5 / 255 - 1e-4 / 255) << name;
+  }
+}
+
 // fish.xml (1220 curves): the same step count (±1) at every size.
 TEST(RasterSolver, RobustOnFishUpTo2048) {
   auto doc = peer("fish.xml");
