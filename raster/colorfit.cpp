@@ -6,23 +6,12 @@
 // (geometry and blur stops do not change).
 #include "colorfit_model.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace dcurves {
 
 namespace raster {
 
 namespace {
 constexpr std::size_t kPar = 16384;
-
-double max_sigma(const Document& doc) {
-  double s = 0;
-  for (const Curve& c : doc.curves)
-    for (const BlurStop& b : c.blur) s = std::max(s, b.sigma);
-  return s;
-}
 }  // namespace
 
 int stop_weights(const std::vector<ColorStop>& st, double s, std::size_t idx[2], double w[2]) {
@@ -69,29 +58,35 @@ ColorModel::ColorModel(const Document& doc, int W, int H, const ColorFitOptions&
   Grid& g = mg_.fine();
   g.resize(W, H, 3);
   Grid* bg = nullptr;
-  if (o.blur && max_sigma(doc) > 0) {
+  if (o.blur && max_document_sigma(doc) > 0) {
     bg = &mgb_.fine();
     bg->resize(W, H, 1);
   }
   const double k = std::sqrt(fr_.sx * fr_.sy);
   const RasterResult rr = rasterize(work_, fr_, d_, g, bg, k, sc_);
   sources_ = rr.sources;
-  if (bg && rr.max_sigma >= kFitBlurMin) {
+  if (bg && rr.max_sigma >= kBlurMin) {
     mgb_.build(true);
-    mgb_.solve(kFitBlurTolerance, true, false);
+    mgb_.solve(kBlurTolerance, true, false);
     sigma_ = bg->u[0];
   }
   mgb_ = Multigrid();  // not needed any more
+  // The kept colour sources (rasterize()'s steps 2–3) and their count per pixel.
   count_.assign(g.size(), 0.f);
-  for (std::size_t c = 0; c < doc.curves.size(); ++c)
-    for (const Sample& p : sc_.curves[c].samples) {
-      if (p.tx == 0 && p.ty == 0) continue;
+  kept_.resize(doc.curves.size());
+  for (std::size_t c = 0; c < doc.curves.size(); ++c) {
+    const std::vector<Sample>& S = sc_.curves[c].samples;
+    for (std::size_t v = 0; v < S.size(); ++v) {
+      if (S[v].tx == 0 && S[v].ty == 0) continue;
       for (int side = 0; side < 2; ++side) {
         std::size_t q;
-        if (source_pixel(p, side, d_, W_, H_, 0, &q) && sc_.src[q] == std::int32_t(2 * c + side))
+        if (source_pixel(S[v], side, d_, W_, H_, 0, &q) && sc_.src[q] == std::int32_t(2 * c + side)) {
           count_[q] += 1.f;
+          kept_[c].push_back({std::uint32_t(v), std::uint32_t(side), q});
+        }
       }
     }
+  }
 }
 
 std::vector<double> ColorModel::colors() const {
@@ -120,18 +115,14 @@ std::vector<double> ColorModel::influence() const {
   std::vector<double> d(3 * stops_, 0.0);
   for (std::size_t k = 0; k < work_.curves.size(); ++k) {
     const Curve& cv = work_.curves[k];
-    for (const Sample& p : sc_.curves[k].samples) {
-      if (p.tx == 0 && p.ty == 0) continue;
-      for (int side = 0; side < 2; ++side) {
-        std::size_t q;
-        if (!source_pixel(p, side, d_, W_, H_, 0, &q) || sc_.src[q] != std::int32_t(2 * k + side))
-          continue;
-        std::size_t idx[2];
-        double w[2];
-        const int m = stop_weights(side == 0 ? cv.left : cv.right, p.s, idx, w);
-        for (int e = 0; e < m; ++e)
-          for (int c = 0; c < 3; ++c) d[3 * (base_[2 * k + side] + idx[e]) + c] += w[e] / count_[q];
-      }
+    for (const Source& src : kept_[k]) {
+      std::size_t idx[2];
+      double w[2];
+      const int m = stop_weights(src.side == 0 ? cv.left : cv.right,
+                                 sc_.curves[k].samples[src.sample].s, idx, w);
+      for (int e = 0; e < m; ++e)
+        for (int c = 0; c < 3; ++c)
+          d[3 * (base_[2 * k + src.side] + idx[e]) + c] += w[e] / count_[src.q];
     }
   }
   return d;
@@ -150,15 +141,10 @@ void ColorModel::fill(const std::vector<double>& x) {
 #pragma omp parallel for schedule(dynamic, 8) if (N > kPar)
   for (std::ptrdiff_t k = 0; k < nc; ++k) {
     const Curve& cv = work_.curves[k];
-    for (const Sample& p : sc_.curves[k].samples) {
-      if (p.tx == 0 && p.ty == 0) continue;
-      for (int side = 0; side < 2; ++side) {
-        std::size_t q;
-        if (!source_pixel(p, side, d_, W_, H_, 0, &q) || sc_.src[q] != std::int32_t(2 * k + side))
-          continue;
-        const Rgb col = side == 0 ? cv.left_color(p.s) : cv.right_color(p.s);
-        for (int c = 0; c < 3; ++c) g.u[c][q] += float(col[c]);
-      }
+    for (const Source& src : kept_[k]) {
+      const double sv = sc_.curves[k].samples[src.sample].s;
+      const Rgb col = src.side == 0 ? cv.left_color(sv) : cv.right_color(sv);
+      for (int c = 0; c < 3; ++c) g.u[c][src.q] += float(col[c]);
     }
   }
 #pragma omp parallel for schedule(static) if (N > kPar)
@@ -286,15 +272,9 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
       for (int e = 0; e < m; ++e)
         for (int c = 0; c < 3; ++c) gs[side][3 * idx[e] + c] += f * w[e] * v[c];
     };
-    for (const Sample& p : cr.samples) {  // colour sources
-      if (p.tx == 0 && p.ty == 0) continue;
-      for (int side = 0; side < 2; ++side) {
-        std::size_t q;
-        if (!source_pixel(p, side, d_, W_, H_, 0, &q) || sc_.src[q] != std::int32_t(2 * k + side))
-          continue;
-        const double v[3] = {gq[0][q], gq[1][q], gq[2][q]};
-        add(side, p.s, v, 1.0);
-      }
+    for (const Source& src : kept_[k]) {  // colour sources
+      const double v[3] = {gq[0][src.q], gq[1][src.q], gq[2][src.q]};
+      add(int(src.side), cr.samples[src.sample].s, v, 1.0);
     }
     // Jumps g = ((1−t)·J(s_A) + t·J(s_B))·sign, J = cl − cr: b_p += g,
     // b_q −= g gives ∂E/∂g = λ_p − λ_q; the anti-aliasing u_p += max(0, ½ −
@@ -319,17 +299,6 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
 
 }  // namespace raster
 
-namespace {
-
-void set_threads(int threads) {
-#ifdef _OPENMP
-  static const int default_threads = omp_get_max_threads();
-  omp_set_num_threads(threads > 0 ? threads : default_threads);
-#endif
-}
-
-}  // namespace
-
 Result<Document> fit_colors(const Document& doc, const Image& target, const ColorFitOptions& o,
                             ColorFitReport* report, const std::function<void(double)>& progress) {
   const std::size_t N = std::size_t(std::max(0, target.width)) * std::max(0, target.height);
@@ -344,7 +313,7 @@ Result<Document> fit_colors(const Document& doc, const Image& target, const Colo
     return make_error(ErrorCode::Limit,
                       "fit_colors: the target exceeds 65536 px per side or 2^28 pixels");
   if (Status v = validate(doc); !v) return v.error();
-  set_threads(o.threads);
+  raster::set_threads(o.threads);
   if (report) *report = ColorFitReport{};
   if (doc.curves.empty()) return doc;
 

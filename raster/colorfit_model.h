@@ -7,6 +7,7 @@
 #include "blur.h"
 #include "constraints.h"
 #include "multigrid.h"
+#include "pipeline.h"
 
 #include <dcurves/raster/colorfit.h>
 
@@ -16,9 +17,6 @@
 #include <vector>
 
 namespace dcurves::raster {
-
-constexpr double kFitBlurTolerance = 0.05;  // as render.cpp: blur map tolerance, output px
-constexpr double kFitBlurMin = 0.05;        // as render.cpp: no blur below, output px
 
 // The stops interpolate() (format/document.cpp) blends at s: indices and
 // weights, 1 or 2 of them.
@@ -58,6 +56,13 @@ class ColorModel {
   Multigrid mg_, ma_, mgb_;
   RasterScratch sc_;
   std::vector<float> sigma_, count_;
+  // Per curve: the samples whose colour source the stencil kept, and where.
+  struct Source {
+    std::uint32_t sample;
+    std::uint32_t side;
+    std::size_t q;
+  };
+  std::vector<std::vector<Source>> kept_;
   std::vector<std::vector<float>> jump_g_;  // per curve: 3 floats per jump (antialias)
   std::vector<float> blur_work_;            // 6 planes for variable_blur
   BlurScratch blur_scratch_;

@@ -7,6 +7,7 @@
 #include "constraints.h"
 #include "direct.h"
 #include "multigrid.h"
+#include "pipeline.h"
 
 #include <algorithm>
 #include <chrono>
@@ -22,13 +23,15 @@ namespace {
 
 using raster::Frame;
 using raster::Grid;
+using raster::kBlurMin;
+using raster::kBlurTolerance;
+using raster::max_document_sigma;
+using raster::set_threads;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-constexpr double kBlurTolerance = 0.05;  // blur map tolerance, output px
-constexpr double kBlurMin = 0.05;        // blur skipped when max sigma is below, output px
 constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
 
 struct Rect {
@@ -47,22 +50,6 @@ Result<Rect> render_rect(const Document& doc, const RenderOptions& o) {
   if (!(r.w > 0) || !(r.h > 0) || !std::isfinite(r.w) || !std::isfinite(r.h))
     return make_error(ErrorCode::Argument, "the canvas has no area");
   return r;
-}
-
-// threads = 0: the OpenMP default at the first call (all hardware threads
-// unless OMP_NUM_THREADS says otherwise).
-void set_threads(int threads) {
-#ifdef _OPENMP
-  static const int default_threads = omp_get_max_threads();
-  omp_set_num_threads(threads > 0 ? threads : default_threads);
-#endif
-}
-
-double max_document_sigma(const Document& doc) {
-  double s = 0;
-  for (const Curve& c : doc.curves)
-    for (const BlurStop& b : c.blur) s = std::max(s, b.sigma);
-  return s;
 }
 
 }  // namespace
