@@ -213,14 +213,14 @@ void ColorModel::forward(const std::vector<double>& x, Planes& out, double tol) 
   mg_.build(true);
   mg_.solve(tol, true, false);
   antialias_jumps();
-  for (int c = 0; c < 3; ++c) out[c] = g.u[c];
+  for (int c = 0; c < 3; ++c) out[c].assign(g.u[c].begin(), g.u[c].end());  // keeps out's buffers
   blur(out);
 }
 
 void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycles) {
   const std::size_t N = std::size_t(W_) * H_;
-  Planes pre;
-  for (int c = 0; c < 3; ++c) pre[c] = rho[c];
+  Planes& pre = pre_;
+  for (int c = 0; c < 3; ++c) pre[c].assign(rho[c].begin(), rho[c].end());
   blur(pre);  // Bᵀ ≈ B
   // The pattern (g.a) is the geometry's: the same after every rasterize().
   const Grid& g = mg_.fine();
@@ -240,7 +240,7 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
   ma_.build(true);
   ma_.solve(std::max(1e-12, 1e-3 * scale), true, false, cycles);
   const float* a = g.a.data();
-  Planes gq;  // ∂E/∂C_q shared by the q's n samples (C_q is their mean)
+  Planes& gq = gq_;  // ∂E/∂C_q shared by the q's n samples (C_q is their mean)
   for (int c = 0; c < 3; ++c) gq[c].assign(N, 0.f);
 #pragma omp parallel for schedule(static) if (N > kPar)
   for (int i = 0; i < H_; ++i)

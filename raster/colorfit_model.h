@@ -65,6 +65,7 @@ class ColorModel {
   std::vector<std::vector<Source>> kept_;
   std::vector<std::vector<float>> jump_g_;  // per curve: 3 floats per jump (antialias)
   std::vector<float> blur_work_;            // 6 planes for variable_blur
+  Planes pre_, gq_;                         // adjoint(): Bᵀ rho, ∂E/∂C per source pixel
   BlurScratch blur_scratch_;
 
   // The constraint values of colours x on the fixed pattern (what
