@@ -15,8 +15,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(DCURVES_BUILD_TESTS "Build the unit and integration tests" ON)
-option(DCURVES_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Tests and benchmarks default to on only when dcurves is the top project.
+option(DCURVES_BUILD_TESTS "Build the unit and integration tests" ${PROJECT_IS_TOP_LEVEL})
+option(DCURVES_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(DCURVES_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # The finite-element renderer (mesh/, thesis ch. 3 §5.2; CGAL). Off gives a
 # build without CGAL.
@@ -47,9 +48,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(glm REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenImageIO REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio video optflow ximgproc)
-find_package(CGAL REQUIRED)
+# OpenImageIO is looked for by image/ (its plugin only), CGAL by mesh/.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 find_package(Threads REQUIRED)
 if(DCURVES_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -65,6 +65,8 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/DcurvesModule.cmake)
+add_subdirectory(core)
+add_subdirectory(image)
 add_subdirectory(format)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raster/CMakeLists.txt)
   add_subdirectory(raster)
@@ -103,6 +105,34 @@ install(FILES include/dcurves/export.h include/dcurves/dcurves.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dcurves)
 install(EXPORT dcurvesTargets NAMESPACE dcurves::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
+# pkg-config: the C API (dcurves/dcurves.h) and what it needs; the static
+# libraries' own dependencies are private (pkg-config --static --libs).
+if(BUILD_SHARED_LIBS)
+  set(DCURVES_STATIC_LIBS 0)
+  set(DCURVES_PC_LIBS "-ldcurves_capi")
+  set(DCURVES_PC_CFLAGS "")
+else()
+  set(DCURVES_STATIC_LIBS 1)
+  set(DCURVES_PC_LIBS "")
+  foreach(m capi mesh raster format image core)
+    if(TARGET dcurves_${m})
+      string(APPEND DCURVES_PC_LIBS " -ldcurves_${m}")
+    endif()
+  endforeach()
+  set(DCURVES_PC_CFLAGS "-DDCURVES_STATIC")
+endif()
+set(DCURVES_PC_REQUIRES_PRIVATE "pugixml spng libjpeg zlib")
+set(DCURVES_PC_LIBS_PRIVATE "-lstdc++ -lm -lpthread -ldl")
+if(TARGET dcurves_mesh)
+  string(APPEND DCURVES_PC_LIBS_PRIVATE " -lgmp -lmpfr")
+endif()
+if(TARGET dcurves_structure)
+  set(DCURVES_HAVE_VISION 1)
+else()
+  set(DCURVES_HAVE_VISION 0)
+endif()
+configure_file(cmake/dcurves.pc.in ${PROJECT_BINARY_DIR}/dcurves.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/dcurves.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/dcurvesConfig.cmake.in
   ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake
@@ -111,19 +141,6 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake ${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
-# pkg-config: the libraries in link order (dependents first).
-set(DCURVES_PC_LIBS "")
-foreach(m capi convert vectorize structure mesh raster format)
-  if(TARGET dcurves_${m})
-    string(APPEND DCURVES_PC_LIBS " -ldcurves_${m}")
-  endif()
-endforeach()
-set(DCURVES_PC_REQUIRES "OpenImageIO opencv4 pugixml")  # static libraries: needed to link
-if(TARGET dcurves_mesh)
-  string(APPEND DCURVES_PC_LIBS " -lgmp -lmpfr -lz")
-endif()
-configure_file(cmake/dcurves.pc.in ${PROJECT_BINARY_DIR}/dcurves.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/dcurves.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(DCURVES_BUILD_TESTS)
   enable_testing()

@@ -4,28 +4,28 @@ if(TARGET dcurves_raster)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   add_executable(bench_raster bench_raster.cpp)
   target_compile_definitions(bench_raster PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::format benchmark::benchmark
+  target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::image dcurves::format benchmark::benchmark
     OpenMP::OpenMP_CXX)
 endif()
 if(TARGET dcurves_mesh AND TARGET dcurves_raster)
   add_executable(bench_mesh bench_mesh.cpp)
   target_compile_definitions(bench_mesh PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(bench_mesh PRIVATE dcurves::mesh dcurves::raster dcurves::format benchmark::benchmark)
+  target_link_libraries(bench_mesh PRIVATE dcurves::mesh dcurves::raster dcurves::image dcurves::format benchmark::benchmark)
 endif()
 if(TARGET dcurves_structure)
   add_executable(bench_structure bench_structure.cpp)
   target_compile_definitions(bench_structure PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(bench_structure PRIVATE dcurves::structure dcurves::raster dcurves::format
+  target_link_libraries(bench_structure PRIVATE dcurves::structure dcurves::raster dcurves::image dcurves::format
     benchmark::benchmark opencv_core opencv_imgproc)
 endif()
 if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
   # Not a Google Benchmark: quality (PSNR) and speed over photos, scripts/quality.
   add_executable(quality_vectorize quality_vectorize.cpp)
-  target_link_libraries(quality_vectorize PRIVATE dcurves::vectorize dcurves::raster dcurves::format
+  target_link_libraries(quality_vectorize PRIVATE dcurves::vectorize dcurves::raster dcurves::image dcurves::format
     opencv_core opencv_imgproc)
 endif()
 if(TARGET dcurves_convert)
   add_executable(bench_abstract bench_abstract.cpp)
   target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster
-    dcurves::format benchmark::benchmark opencv_core opencv_imgproc)
+    dcurves::image dcurves::format benchmark::benchmark opencv_core opencv_imgproc)
 endif()

@@ -4,6 +4,7 @@
 // area filter.
 #pragma once
 
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <opencv2/core.hpp>

@@ -14,6 +14,7 @@
 //                     [--color-fit-mu M] PHOTO...
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
 

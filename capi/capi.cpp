@@ -2,13 +2,16 @@
 // The C API (include/dcurves/dcurves.h) over the C++ modules. Every entry
 // point catches everything: no exception crosses into C; the message of the
 // last failure is kept per thread.
+#include <dcurves/core/plugin.h>
 #include <dcurves/dcurves.h>
 
 #include <dcurves/format/io.h>
 #include <dcurves/format/orzan2008.h>
 #include <dcurves/format/svg.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
+#include <dcurves/vectorize/vision_plugin.h>
 #ifdef DCURVES_HAVE_mesh
 #include <dcurves/mesh/mesh.h>
 #include <dcurves/mesh/outputs.h>
@@ -20,6 +23,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -30,6 +34,20 @@ struct dcv_document {
 namespace {
 
 using namespace dcurves;
+
+const PluginInfo kVision{"vision", "the dcurves vision plugin (built with OpenCV)"};
+
+Result<Document> vectorize_in_plugin(const Image& img, const VectorizeOptions& v) {
+  auto h = load_plugin(kVision);
+  if (!h) return h.error();
+  auto f = plugin_symbol(*h, "dcurves_vision_vectorize", kVision);
+  if (!f) return f.error();
+  std::optional<Result<Document>> out;
+  reinterpret_cast<DcurvesVisionVectorizeFn>(*f)(img, v, out);
+  if (!out) return make_error(ErrorCode::Internal, "the vision plugin returned nothing");
+  return std::move(*out);
+}
+
 
 thread_local std::string last_error;
 
@@ -318,7 +336,9 @@ dcv_status dcv_vectorize_rgba8(const uint8_t* pixels, int width, int height, siz
         for (int c = 0; c < 3; ++c) img.pixel(i, j)[c] = row[4 * j + c] / 255.f * a + (1 - a);
       }
     }
-    auto doc = vectorize(img, v);
+    // The vectorizer (OpenCV) runs in the vision plugin, loaded on first use,
+    // so a program that only renders never loads OpenCV.
+    auto doc = vectorize_in_plugin(img, v);
     if (!doc) return fail(doc.error());
     *out = new dcv_document{std::move(*doc)};
     return ok();

@@ -1,32 +1,28 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The dcurves command-line tool, built at build/dcurves.
-add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_animate.cpp)
+# The dcurves command-line tool, built at build/dcurves. The commands built on
+# OpenCV (vectorize, sample-colors, abstract) are in the vision plugin
+# (dcurves-vision.so), loaded only when one of them runs.
+set(DCURVES_CLI_COMMON common.cpp)
+add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
 set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dcurves_cli PRIVATE dcurves::format CLI11::CLI11)
-if(TARGET dcurves_mesh AND TARGET dcurves_raster)
-  # The mesh outputs (mesh/raster_mesh.cpp, pdf.cpp) use the raster blur
-  # (include/dcurves/mesh/outputs.h includes render.h) and zlib.
-  find_package(ZLIB REQUIRED)
-  target_link_libraries(dcurves_mesh PUBLIC dcurves::raster PRIVATE ZLIB::ZLIB)
-endif()
-foreach(lib raster structure vectorize convert mesh)
-  if(TARGET dcurves_${lib})
-    target_link_libraries(dcurves_cli PRIVATE dcurves::${lib})
-    target_compile_definitions(dcurves_cli PRIVATE DCURVES_HAVE_${lib})
-  endif()
-endforeach()
-if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
-  target_sources(dcurves_cli PRIVATE cmd_vectorize.cpp)
-  target_compile_definitions(dcurves_cli PRIVATE DCURVES_CLI_VECTORIZE)
-endif()
-if(TARGET dcurves_convert)
-  target_sources(dcurves_cli PRIVATE cmd_abstract.cpp)
-endif()
-if(TARGET dcurves_raster)
-  target_sources(dcurves_cli PRIVATE cmd_render.cpp)
-  # animate writes video through OpenCV's VideoWriter.
-  target_link_libraries(dcurves_cli PRIVATE opencv_core opencv_videoio)
+target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}" DCURVES_HAVE_raster)
+target_link_libraries(dcurves_cli PRIVATE dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
+if(TARGET dcurves_mesh)
+  target_link_libraries(dcurves_cli PRIVATE dcurves::mesh)
+  target_compile_definitions(dcurves_cli PRIVATE DCURVES_HAVE_mesh)
 endif()
 install(TARGETS dcurves_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
+  dcurves_add_plugin(vision vision_main.cpp cmd_vectorize.cpp cmd_abstract.cpp ${DCURVES_CLI_COMMON})
+  target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::vectorize dcurves::convert
+    dcurves::structure dcurves::raster dcurves::image dcurves::format CLI11::CLI11)
+  # The executable needs the plugin at run time.
+  add_dependencies(dcurves_cli dcurves_plugin_vision)
+endif()
+foreach(p oiio videoio)
+  if(TARGET dcurves_plugin_${p})
+    add_dependencies(dcurves_cli dcurves_plugin_${p})
+  endif()
+endforeach()

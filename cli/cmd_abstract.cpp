@@ -2,9 +2,11 @@
 // abstract: structure-preserving simplification of a photo (thesis ch. 2 §4):
 // detail removal, shape abstraction, line drawing, with local control.
 #include "commands.h"
+#include "vision_commands.h"
 
 #include <dcurves/convert/abstract.h>
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <algorithm>
@@ -58,18 +60,10 @@ void add_abstract(CLI::App& app, int& status) {
     int threads = 0;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand(
-      "abstract",
-      "Simplify a photo along its scale-space structure (thesis ch. 2 §4): the multi-scale Canny\n"
-      "edges are ranked by lifetime (the number of scales they survive); the kept edges' gradients\n"
-      "are put back with their contrast (2·B·√π times the gradient at the best scale B) and the\n"
-      "image rebuilt by an exact Poisson solve, then re-blurred with each edge's best scale.\n"
-      "  --mode detail: remove the details, keeping the edges of lifetime >= --level (Fig. 2.9)\n"
-      "  --mode shape:  draw each edge at its last scale: round big shapes, keep fine ones (Fig. 2.10)\n"
-      "  --mode lines:  a line drawing (plain SVG), stroke width proportional to lifetime (Fig. 2.11)");
+  CLI::App* sub = app.add_subcommand("abstract", kAbstractHelp);
   sub->add_option("input", o->in, "Input photo (any format OpenImageIO reads)")->required();
   sub->add_option("-o,--output", o->out,
-                  "Output: an image (.png, .tif, .exr) for detail and shape, an .svg for lines;\n"
+                  "Output: an image (.png, .jpg, .tif, .exr, ...) for detail and shape, an .svg for lines;\n"
                   "written atomically")
       ->required();
   sub->add_option("--mode", o->mode, "detail (default), shape or lines")
@@ -113,11 +107,13 @@ void add_abstract(CLI::App& app, int& status) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool lines = o->mode == "lines";
     const std::string ext = lower_extension(o->out);
-    if (lines ? ext != ".svg" : (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")) {
+    if (lines && ext != ".svg") {
       status = report("abstract", make_error(ErrorCode::Argument,
-                                             lines ? "--mode lines writes an .svg, not '" + ext + "'"
-                                                   : "unknown image extension '" + ext +
-                                                         "' (use .png, .tif or .exr)"));
+                                             "--mode lines writes an .svg, not '" + ext + "'"));
+      return;
+    }
+    if (Status st = lines ? Status{} : check_image_output(o->out); !st) {
+      status = report("abstract", st.error());
       return;
     }
     auto photo = read_image(o->in);

@@ -7,10 +7,10 @@
 #include <dcurves/format/animation.h>
 #include <dcurves/format/io.h>
 #ifdef DCURVES_HAVE_raster
+#include <dcurves/image/image_io.h>
+#include <dcurves/image/video.h>
 #include <dcurves/raster/render.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #endif
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -208,20 +209,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-// Float sRGB -> 8-bit BGR, round(clamp(v)·255).
-cv::Mat to_bgr8(const Image& img) {
-  cv::Mat m(img.height, img.width, CV_8UC3);
-  for (int i = 0; i < img.height; ++i) {
-    auto* row = m.ptr<unsigned char>(i);
-    for (int j = 0; j < img.width; ++j) {
-      const float* p = img.pixel(i, j);
-      for (int c = 0; c < 3; ++c)
-        row[3 * j + 2 - c] = static_cast<unsigned char>(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255));
-    }
-  }
-  return m;
-}
-
 }  // namespace
 
 void add_animate(CLI::App& app, int& status) {
@@ -264,9 +251,8 @@ void add_animate(CLI::App& app, int& status) {
       auto p = parse_pattern(o->out);
       if (!p) return fail(p.error());
       pat = *p;
-      if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
-        return fail(make_error(ErrorCode::Argument,
-                               "-o " + o->out + ": frames are .png, .tif, .tiff or .exr images"));
+      if (Status st = check_image_output(o->out); !st)
+        return fail(make_error(ErrorCode::Argument, "-o " + o->out + ": " + st.error().message));
     } else if (ext != ".mp4" && ext != ".avi") {
       return fail(make_error(ErrorCode::Argument, "-o " + o->out +
                                                       ": expected a frame pattern such as "
@@ -291,24 +277,11 @@ void add_animate(CLI::App& app, int& status) {
     if (!size) return fail(size.error());
 
     std::vector<std::string> written;  // removed again on failure
-    const fs::path video_tmp =
-        pattern ? fs::path() : fs::path(o->out).parent_path() / ("." + fs::path(o->out).stem().string() +
-                                                                 ".partial" + fs::path(o->out).extension().string());
-    cv::VideoWriter video;
+    std::optional<VideoWriter> video;  // loads the videoio plugin (OpenCV) only here
     if (!pattern) {
-      const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                       : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-      video.open(video_tmp.string(), fourcc, o->fps, cv::Size(size->width, size->height), true);
-      if (!video.isOpened()) {
-        std::error_code ec;
-        fs::remove(video_tmp, ec);
-        return fail(make_error(ErrorCode::Unsupported,
-                               std::string("cannot open a video writer (OpenCV has no ") +
-                                   (ext == ".mp4" ? "mp4v encoder for .mp4" : "MJPG encoder for .avi") +
-                                   " here; write frames with a pattern such as frames/%04d.png)",
-                               o->out));
-      }
-      written.push_back(video_tmp.string());
+      auto v = VideoWriter::open(o->out, o->fps, size->width, size->height);
+      if (!v) return fail(v.error());
+      video.emplace(std::move(*v));
     }
     auto cleanup = [&written] {
       std::error_code ec;
@@ -338,20 +311,18 @@ void add_animate(CLI::App& app, int& status) {
           return fail(st.error());
         }
         written.push_back(name);
-      } else {
-        video.write(to_bgr8(*img));
+      } else if (Status st = video->write(*img); !st) {
+        cleanup();
+        return fail(st.error());
       }
       progress.update(double(k + 1) / frames);
     }
     progress.done();
-    if (!pattern) {
-      video.release();
-      std::error_code ec;
-      fs::rename(video_tmp, o->out, ec);
-      if (ec) {
+    if (video) {
+      // Checks that the file holds every frame, then renames it into place.
+      if (Status st = video->close(); !st) {
         cleanup();
-        return fail(make_error(ErrorCode::Io, "cannot rename " + video_tmp.string() + ": " + ec.message(),
-                               o->out));
+        return fail(st.error());
       }
     }
     if (o->verbose) {

@@ -4,6 +4,7 @@
 
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #ifdef DCURVES_HAVE_mesh
 #include <dcurves/mesh/mesh.h>
@@ -45,18 +46,6 @@ Status update_preview(const std::string& path, RenderOptions ro, int size) {
 
 }  // namespace
 
-Result<Preview> make_preview(const Document& doc, int size, RenderOptions ro) {
-  const double longest = std::max(doc.canvas.width, doc.canvas.height);
-  ro.width = ro.height = 0;
-  ro.viewport.reset();
-  ro.scale = std::min(1.0, size / longest);
-  auto img = render(doc, ro);
-  if (!img) return img.error();
-  auto png = encode_png(*img, 8);
-  if (!png) return png.error();
-  return Preview{"image/png", std::move(*png)};
-}
-
 void add_render(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out, viewport, renderer = "multigrid";
@@ -70,11 +59,12 @@ void add_render(CLI::App& app, int& status) {
       "render",
       "Render a diffusion-curve file (.svg or 2008 .xml) to an image: colour sources beside\n"
       "each curve, the Poisson diffusion between them, then the curves' blur. The output\n"
-      "format follows the extension: .png (8/16-bit), .tif/.tiff (8/16-bit), .exr (half or\n"
-      "float, linear values). Default size: the canvas size in pixels.");
+      "format follows the extension: .png (8/16-bit) and .jpg built in; through OpenImageIO\n"
+      ".tif/.tiff (8/16-bit), .exr (half or float, linear values), .webp, .hdr, .ppm, .bmp,\n"
+      ".tga. Default size: the canvas size in pixels.");
   sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
   sub->add_option("-o,--output", o->out,
-                  "Output image (.png, .tif, .tiff or .exr); written atomically. Required unless\n"
+                  "Output image (.png, .jpg, .tif, .exr, ...); written atomically. Required unless\n"
                   "--update-preview is given");
   sub->add_flag("--update-preview", o->update_preview,
                 "Re-render the input .svg's embedded preview image (spec §10) and rewrite the\n"
@@ -179,22 +169,11 @@ void add_render(CLI::App& app, int& status) {
       }
     }
     // The output format is checked before the input is read and rendered.
-    std::string ext = std::filesystem::path(o->out).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr") {
-      status = report("render", make_error(ErrorCode::Argument, "unknown output extension '" + ext +
-                                                                    "' (use .png, .tif, .tiff or .exr)"));
-      return;
-    }
-    const bool exr = ext == ".exr";
     ImageWriteOptions wo;
-    wo.bits = o->bits ? o->bits : (exr ? 16 : 8);
-    if (!exr && wo.bits == 32) {
-      status = report("render", make_error(ErrorCode::Argument, "--bits 32 is for .exr output only"));
-      return;
-    }
-    if (exr && wo.bits == 8) {
-      status = report("render", make_error(ErrorCode::Argument, "EXR output takes --bits 16 or 32"));
+    const std::string ext = std::filesystem::path(o->out).extension().string();
+    wo.bits = o->bits ? o->bits : (ext == ".exr" ? 16 : ext == ".hdr" ? 32 : 8);
+    if (Status st = check_image_output(o->out, wo); !st) {
+      status = report("render", st.error());
       return;
     }
     auto doc = load_document(o->in);

@@ -2,8 +2,10 @@
 // vectorize: photo → diffusion curves (thesis ch. 3 §3.3);
 // sample-colors: colours and blur from a photo along given curves (§3.2).
 #include "commands.h"
+#include "vision_commands.h"
 
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
 
@@ -118,14 +120,7 @@ void add_vectorize(CLI::App& app, int& status) {
     int preview_size = 1024, threads = 0;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand(
-      "vectorize",
-      "Turn a photo (any format OpenImageIO reads: PNG, JPEG, TIFF, EXR, ...) into diffusion\n"
-      "curves on a canvas of the photo's size: multi-scale Canny edges of a Gaussian scale\n"
-      "space, linked into pixel chains, fitted with Bezier curves (Potrace's method), with\n"
-      "colours sampled on both sides and blur from each edge's best scale, then the colours\n"
-      "fitted so that the render matches the photo (--color-fit). The defaults give full\n"
-      "detail; --min-lifetime drops short-lived (detail) curves.");
+  CLI::App* sub = app.add_subcommand("vectorize", kVectorizeHelp);
   sub->add_option("input", o->in, "Input bitmap")->required();
   sub->add_option("-o,--output", o->out, "Output document (.svg, or .xml for the 2008 format); written atomically")
       ->required();
@@ -228,12 +223,7 @@ void add_sample_colors(CLI::App& app, int& status) {
     double sigma = 1.0;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand(
-      "sample-colors",
-      "Assisted tracing (thesis ch. 3 §3.2): keep the curves' geometry and read their left and\n"
-      "right colours and blur off a photo, which is stretched over the canvas. Outliers are\n"
-      "rejected in CIE L*a*b*, the samples reduced to stops (Douglas-Peucker), and the stops'\n"
-      "colours fitted so that the render at the photo's size matches it (--color-fit).");
+  CLI::App* sub = app.add_subcommand("sample-colors", kSampleColorsHelp);
   sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg or .xml)")
       ->required();
   sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads)")->required();

@@ -5,7 +5,7 @@
 // 2 usage error — CLI11's own).
 #pragma once
 
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <CLI/CLI.hpp>
 
@@ -17,7 +17,6 @@ void add_info(CLI::App& app, int& status);
 void add_validate(CLI::App& app, int& status);
 void add_convert(CLI::App& app, int& status);
 void add_keyframe(CLI::App& app, int& status);
-#ifdef DCURVES_HAVE_raster
 void add_render(CLI::App& app, int& status);
 void add_animate(CLI::App& app, int& status);
 }  // namespace dcurves::cli
@@ -28,8 +27,7 @@ namespace dcurves::cli {
 // beyond the canvas), as PNG. (convert --preview, render --update-preview,
 // vectorize --preview.)
 Result<Preview> make_preview(const Document& doc, int size, RenderOptions base = {});
-#endif
-#ifdef DCURVES_CLI_VECTORIZE
+// The vision plugin's commands (vision_commands.h).
 void add_vectorize(CLI::App& app, int& status);
 void add_sample_colors(CLI::App& app, int& status);
 }  // namespace dcurves::cli
@@ -40,10 +38,7 @@ namespace dcurves::cli {
 // The scale-space options (--scales, --sigma0, --delta-sigma, --canny-*,
 // --birth-distance, --link-step) of the commands built on the structure.
 void add_structure_options(CLI::App* sub, StructureOptions& s);
-#endif
-#ifdef DCURVES_HAVE_convert
 void add_abstract(CLI::App& app, int& status);
-#endif
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);

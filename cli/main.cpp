@@ -1,50 +1,38 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // dcurves: the command-line front end. One subcommand per job; each has --help.
+// The commands built on OpenCV run in the vision plugin (vision_commands.h),
+// so every other command starts without loading OpenCV or OpenImageIO.
 #include "commands.h"
+#include "vision_commands.h"
+
+#include <dcurves/core/plugin.h>
 
 #include <cstdio>
-#include <unistd.h>
+#include <cstring>
 
 #ifndef DCURVES_VERSION
 #define DCURVES_VERSION "unknown"
 #endif
 
-namespace dcurves::cli {
+namespace {
 
-int report(const char* command, const Error& e) {
-  std::fprintf(stderr, "dcurves %s: %s\n", command, e.to_string().c_str());
-  return 1;
+const dcurves::PluginInfo kVision{"vision", "the dcurves vision plugin (built with OpenCV)"};
+
+// `dcurves COMMAND ...` for a vision command: the plugin parses and runs it.
+int run_vision(int argc, char** argv) {
+  auto h = dcurves::load_plugin(kVision);
+  if (!h) return dcurves::cli::report(argv[1], h.error());
+  auto f = dcurves::plugin_symbol(*h, "dcurves_vision_main", kVision);
+  if (!f) return dcurves::cli::report(argv[1], f.error());
+  return reinterpret_cast<DcurvesVisionMainFn>(*f)(argc, argv);
 }
 
-Progress::Progress(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled && ::isatty(STDERR_FILENO)) {}
-
-Progress::~Progress() { done(); }
-
-void Progress::update(double fraction) {
-  if (!enabled_) return;
-  int pct = static_cast<int>(fraction * 100 + 0.5);
-  if (pct < 0) pct = 0;
-  if (pct > 100) pct = 100;
-  if (pct == last_) return;
-  last_ = pct;
-  const int width = 30;
-  int fill = pct * width / 100;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), fill,
-               "##############################", width - fill, "", pct);
-  std::fflush(stderr);
-}
-
-void Progress::done() {
-  if (!enabled_ || last_ < 0) return;
-  std::fprintf(stderr, "\r%*s\r", static_cast<int>(label_.size()) + 40, "");
-  std::fflush(stderr);
-  last_ = -1;
-}
-
-}  // namespace dcurves::cli
+}  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1)
+    for (const auto& c : dcurves::cli::kVisionCommands)
+      if (std::strcmp(argv[1], c.name) == 0) return run_vision(argc, argv);
   CLI::App app{
       "dcurves " DCURVES_VERSION " - diffusion curves: vector images whose curves carry a colour\n"
       "on each side and a blur, rendered by solving a Poisson equation between the curves.\n"
@@ -58,17 +46,10 @@ int main(int argc, char** argv) {
   dcurves::cli::add_validate(app, status);
   dcurves::cli::add_convert(app, status);
   dcurves::cli::add_keyframe(app, status);
-#ifdef DCURVES_HAVE_raster
   dcurves::cli::add_render(app, status);
   dcurves::cli::add_animate(app, status);
-#endif
-#ifdef DCURVES_CLI_VECTORIZE
-  dcurves::cli::add_vectorize(app, status);
-  dcurves::cli::add_sample_colors(app, status);
-#endif
-#ifdef DCURVES_HAVE_convert
-  dcurves::cli::add_abstract(app, status);
-#endif
+  // Listed here, run by the plugin (main() hands them over before parsing).
+  for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,3 +27,18 @@ function(dcurves_add_module name)
   endif()
   set_property(GLOBAL APPEND PROPERTY DCURVES_MODULES ${name})
 endfunction()
+
+# dcurves_add_plugin(NAME SOURCES...): the loadable module dcurves-NAME.so
+# (include/dcurves/core/plugin.h), built into build/plugins/ and installed in
+# lib/dcurves/. Only its entry points (extern "C", default visibility) are
+# exported.
+function(dcurves_add_plugin name)
+  add_library(dcurves_plugin_${name} MODULE ${ARGN})
+  set_target_properties(dcurves_plugin_${name} PROPERTIES
+    PREFIX "" OUTPUT_NAME dcurves-${name}
+    LIBRARY_OUTPUT_DIRECTORY ${DCURVES_PLUGIN_DIR})
+  target_link_libraries(dcurves_plugin_${name} PRIVATE dcurves::core)
+  target_link_options(dcurves_plugin_${name} PRIVATE -Wl,--no-undefined)
+  install(TARGETS dcurves_plugin_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dcurves)
+  set_property(GLOBAL APPEND PROPERTY DCURVES_PLUGINS dcurves_plugin_${name})
+endfunction()

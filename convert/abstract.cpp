@@ -3,8 +3,9 @@
 // edge chains → step gradient field with contrast correction → Poisson
 // solve → re-blur. Header: include/dcurves/convert/abstract.h.
 #include <dcurves/convert/abstract.h>
+#include <dcurves/raster/render.h>
 
-#include "../vectorize/chains.h"
+#include <dcurves/vectorize/chains.h>
 #include "convert_util.h"
 
 #include <opencv2/core.hpp>
@@ -24,8 +25,8 @@ using convert_detail::check_mask;
 using convert_detail::Clock;
 using convert_detail::seconds_since;
 using convert_detail::ThreadScope;
-using vectorize_detail::Chain;
-using vectorize_detail::trace_chains;
+using chains::Chain;
+using chains::trace_chains;
 
 namespace {
 

@@ -2,9 +2,9 @@
 // Private helpers shared by the abstraction filters (convert/).
 #pragma once
 
-#include "../structure/thread_scope.h"
+#include <dcurves/structure/thread_scope.h>
 
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <opencv2/core/utility.hpp>
 
@@ -20,7 +20,7 @@ inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-using structure_detail::ThreadScope;  // structure/thread_scope.h
+using ThreadScope = CvThreadScope;  // include/dcurves/structure/thread_scope.h
 
 // A local-control map: empty, or W·H finite values in [0,1].
 inline Status check_mask(const std::vector<float>& mask, int w, int h, const char* who) {

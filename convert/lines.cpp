@@ -5,7 +5,7 @@
 // out from details.
 #include <dcurves/convert/abstract.h>
 
-#include "../vectorize/chains.h"
+#include <dcurves/vectorize/chains.h>
 #include "convert_util.h"
 
 #include <algorithm>
@@ -16,8 +16,8 @@
 namespace dcurves {
 
 using convert_detail::check_mask;
-using vectorize_detail::Chain;
-using vectorize_detail::trace_chains;
+using chains::Chain;
+using chains::trace_chains;
 
 namespace {
 

@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # dcurves::format — the document model, its readers and writers.
 dcurves_add_module(format
-  result.cpp
   document.cpp
   geometry.cpp
   io.cpp
@@ -17,4 +16,4 @@ dcurves_add_module(format
   base64.cpp
   orzan2008.cpp
 )
-target_link_libraries(dcurves_format PUBLIC glm::glm PRIVATE pugixml::pugixml)
+target_link_libraries(dcurves_format PUBLIC dcurves::core glm::glm PRIVATE pugixml::pugixml)

@@ -14,7 +14,7 @@
 #pragma once
 
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <cstddef>
 #include <string>

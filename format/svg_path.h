@@ -6,7 +6,7 @@
 #include "svg_transform.h"
 
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <cstddef>
 #include <string_view>

@@ -3,7 +3,7 @@
 #pragma once
 
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <string_view>
 

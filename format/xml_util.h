@@ -4,7 +4,7 @@
 // node's byte offset back to a 1-based line and column for error messages.
 #pragma once
 
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <pugixml.hpp>
 

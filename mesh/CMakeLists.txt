@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # dcurves::mesh — finite-element diffusion curves on a CGAL triangle mesh
 # (thesis ch. 3 §5.2). CGAL is confined to build.cpp (slow templates).
+find_package(CGAL REQUIRED)
 dcurves_add_module(mesh
   build.cpp
   solve.cpp
@@ -9,6 +10,9 @@ dcurves_add_module(mesh
   pdf.cpp
   svg_mesh.cpp
 )
+# The mesh outputs use the raster blur (include/dcurves/mesh/outputs.h
+# includes render.h) and zlib (PDF streams).
+find_package(ZLIB REQUIRED)
 target_link_libraries(dcurves_mesh
-  PUBLIC dcurves::format
-  PRIVATE CGAL::CGAL Eigen3::Eigen)
+  PUBLIC dcurves::format dcurves::raster
+  PRIVATE CGAL::CGAL Eigen3::Eigen ZLIB::ZLIB)

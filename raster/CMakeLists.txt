@@ -8,7 +8,6 @@ dcurves_add_module(raster
   blur.cpp
   render.cpp
   colorfit.cpp
-  image_io.cpp
 )
 # The hot loops (smoothing, restriction, blur) are written for the
 # vectorizer; -O3 and finite math let GCC vectorize the max reductions.
@@ -17,4 +16,4 @@ set_source_files_properties(multigrid.cpp blur.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format
-  PRIVATE Eigen3::Eigen OpenImageIO::OpenImageIO OpenMP::OpenMP_CXX)
+  PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -6,7 +6,7 @@
 
 #include "grid.h"
 
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 namespace dcurves::raster {
 

@@ -10,5 +10,5 @@ dcurves_add_module(structure
 set_source_files_properties(scale_space.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 target_link_libraries(dcurves_structure
-  PUBLIC dcurves::raster dcurves::format
+  PUBLIC dcurves::core dcurves::format
   PRIVATE opencv_core opencv_imgproc)

@@ -4,7 +4,7 @@
 // and the tests.
 #pragma once
 
-#include <dcurves/raster/render.h>  // Image
+#include <dcurves/core/image.h>
 
 #include <vector>
 

@@ -17,7 +17,7 @@
 #include <dcurves/structure/structure.h>
 
 #include "scale_space.h"
-#include "thread_scope.h"
+#include <dcurves/structure/thread_scope.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -103,7 +103,7 @@ Status check(const Image& img, const StructureOptions& o) {
 Result<Structure> extract_structure(const Image& img, const StructureOptions& o,
                                     const ProgressFn& progress) {
   if (Status s = check(img, o); !s) return s.error();
-  ThreadScope threads(o.threads);
+  CvThreadScope threads(o.threads);
   const int w = img.width, h = img.height, N = o.scales;
   const std::size_t npx = std::size_t(w) * h;
 

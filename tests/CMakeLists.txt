@@ -3,6 +3,9 @@
 # (cmake --build build --target test_svg_path). Shared helpers: testing.h.
 include(GoogleTest)
 
+# OpenImageIO: the tests' independent image reader (a second implementation
+# beside our own codecs).
+find_package(OpenImageIO REQUIRED)
 add_library(dcurves_testing STATIC testing.cpp)
 target_include_directories(dcurves_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dcurves_testing PUBLIC
@@ -11,7 +14,7 @@ target_compile_definitions(dcurves_testing PUBLIC
 target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
 
 set(DCURVES_TEST_LIBS dcurves::format)
-foreach(lib raster structure vectorize convert mesh)
+foreach(lib core image raster structure vectorize convert mesh)
   if(TARGET dcurves_${lib})
     list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
   endif()
@@ -26,7 +29,7 @@ foreach(src ${DCURVES_TEST_SOURCES})
   endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/image
     ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize)
   target_link_libraries(${name} PRIVATE dcurves_testing ${DCURVES_TEST_LIBS} GTest::gtest_main
     pugixml::pugixml Eigen3::Eigen Threads::Threads)
@@ -39,6 +42,10 @@ foreach(src ${DCURVES_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "DCURVES_CLI=$<TARGET_FILE:dcurves_cli>" LABELS ${labels})
   add_dependencies(${name} dcurves_cli)
+  get_property(_plugins GLOBAL PROPERTY DCURVES_PLUGINS)
+  if(_plugins)
+    add_dependencies(${name} ${_plugins})
+  endif()
 endforeach()
 
 
@@ -63,6 +70,7 @@ if(TARGET dcurves_capi)
   add_test(NAME Install.ConsumerBuilds COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+    -DPC_STATIC=$<IF:$<BOOL:${BUILD_SHARED_LIBS}>,,--static>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600)
 endif()

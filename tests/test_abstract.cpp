@@ -9,6 +9,7 @@
 #include "testing.h"
 
 #include <dcurves/convert/abstract.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/structure/structure.h>
 

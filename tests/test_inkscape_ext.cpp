@@ -19,6 +19,7 @@
 
 #include "base64.h"  // private header of the format module
 
+#include <dcurves/image/image_io.h>
 #include <dcurves/format/document.h>
 #include <dcurves/format/svg.h>
 

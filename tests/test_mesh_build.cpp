@@ -10,6 +10,7 @@
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
 #include <dcurves/mesh/mesh.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <gtest/gtest.h>

@@ -10,6 +10,7 @@
 #include <dcurves/format/io.h>
 #include <dcurves/mesh/mesh.h>
 #include <dcurves/mesh/outputs.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <OpenImageIO/imageio.h>

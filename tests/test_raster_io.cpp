@@ -4,6 +4,7 @@
 #include "test_raster_util.h"
 #include "testing.h"
 
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <OpenImageIO/filesystem.h>
@@ -150,7 +151,7 @@ TEST(RasterIo, ErrorsLeaveNoFile) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   auto count = [&] { return std::distance(fs::directory_iterator(dir), fs::directory_iterator()); };
-  EXPECT_FALSE(write_image(img, (dir / "x.jpg").string()).ok());
+  EXPECT_FALSE(write_image(img, (dir / "x.gif").string()).ok());
   EXPECT_FALSE(write_image(img, (dir / "x").string()).ok());
   ImageWriteOptions o;
   o.bits = 12;
@@ -225,6 +226,8 @@ TEST(RasterRead, GreyAndAlphaAreExpandedAndComposited) {
     ASSERT_TRUE(out);
     OIIO::ImageSpec spec(2, 1, 2, OIIO::TypeDesc::FLOAT);
     spec.alpha_channel = 1;
+    // PNG alpha is unassociated: store the values as given.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     ASSERT_TRUE(out->open(path.string(), spec));
     const float px[4] = {0.2f, 1.0f, 0.2f, 0.5f};
     ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px));

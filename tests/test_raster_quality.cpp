@@ -7,6 +7,7 @@
 #include "blur.h"
 
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <gtest/gtest.h>

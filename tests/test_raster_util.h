@@ -4,6 +4,7 @@
 #pragma once
 
 #include <dcurves/format/document.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <gtest/gtest.h>

@@ -6,6 +6,7 @@
 #include "gradient.h"
 #include "testing.h"
 
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/structure/structure.h>
 

@@ -3,6 +3,7 @@
 // `dcurves render IN --update-preview`.
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include "testing.h"

@@ -3,6 +3,7 @@
 // answers, one real photo, sample-colors, and the CLI's handling of bad input.
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
 

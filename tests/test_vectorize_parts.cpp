@@ -2,7 +2,7 @@
 // The vectorizer's stages on their own: CIE L*a*b* conversion, pixel-chain
 // tracing, Douglas–Peucker, and colour sampling along a curve.
 #include "attributes.h"
-#include "chains.h"
+#include <dcurves/vectorize/chains.h>
 #include "lab.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include <random>
 
 namespace dcurves::vectorize_detail {
+using namespace chains;
 namespace {
 
 // Reference values: CIE L*a*b* (D65) of sRGB primaries, as published by

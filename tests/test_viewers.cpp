@@ -13,6 +13,7 @@
 // headless Chromium is only used when `chromium` is on PATH).
 #include "testing.h"
 
+#include <dcurves/image/image_io.h>
 #include <dcurves/format/document.h>
 #include <dcurves/format/geometry.h>
 #include <dcurves/format/svg.h>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "chains.h"
+#include <dcurves/vectorize/chains.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdlib>
 
-namespace dcurves::vectorize_detail {
+namespace dcurves::chains {
 
 namespace {
 
@@ -174,4 +174,4 @@ std::vector<Chain> trace_chains(const std::uint8_t* mask, int width, int height,
   return out;
 }
 
-}  // namespace dcurves::vectorize_detail
+}  // namespace dcurves::chains

@@ -4,7 +4,7 @@
 #include <dcurves/vectorize/vectorize.h>
 
 #include "attributes.h"
-#include "chains.h"
+#include <dcurves/vectorize/chains.h>
 
 #include <dcurves/format/geometry.h>
 
@@ -22,6 +22,7 @@ namespace dcurves {
 namespace {
 
 using namespace vectorize_detail;
+using namespace chains;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {

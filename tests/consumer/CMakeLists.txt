@@ -2,8 +2,8 @@
 # A program built against an installed dcurves (tests/consumer/run.cmake):
 # the README's C example, linked through the CMake package.
 cmake_minimum_required(VERSION 3.16)
-project(dcurves_consumer LANGUAGES C CXX)
+# A C-only project: the package must not need a C++ language or OpenMP here.
+project(dcurves_consumer LANGUAGES C)
 find_package(dcurves 0.1 REQUIRED)
 add_executable(example example.c)
 target_link_libraries(example PRIVATE dcurves::capi)
-set_target_properties(example PROPERTIES LINKER_LANGUAGE CXX)

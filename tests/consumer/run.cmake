@@ -29,15 +29,25 @@ if(NOT out MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+: [0-9]+ curves, 256x[0-9]+, centre
   message(FATAL_ERROR "unexpected output: ${out}")
 endif()
 set(first "${out}")
+# A program that loads and renders links no heavy library: OpenImageIO,
+# OpenCV and what they pull in (ffmpeg, GDAL) are behind plugins.
+run(ldd ${WORK_DIR}/build/example)
+string(REGEX MATCHALL "\n" lines "\n${out}")
+list(LENGTH lines nlibs)
+message(STATUS "ldd example: ${nlibs} libraries")
+if(nlibs GREATER 20 OR out MATCHES "OpenImageIO|opencv|avcodec|gdal")
+  message(FATAL_ERROR "the consumer links ${nlibs} libraries (at most 20, none heavy):\n${out}")
+endif()
 
-# 2. pkg-config, compiled as C by the C compiler, linked by the C++ driver
-#    (the libraries are static C++).
+# 2. pkg-config, compiled and linked by the C compiler.
+# The default build installs static libraries: --static adds their private
+# dependencies.
 run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/lib/pkgconfig
-    pkg-config --cflags --libs dcurves)
+    pkg-config --cflags --libs ${PC_STATIC} dcurves)
 string(STRIP "${out}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CC} -std=c11 -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
-run(${CXX} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
+run(${CC} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
 run(${WORK_DIR}/example-pc ${sample})
 message(STATUS "pkg-config: ${out}")
 if(NOT out STREQUAL first)

@@ -26,8 +26,8 @@
 #pragma once
 
 #include <dcurves/export.h>
-#include <dcurves/format/result.h>
-#include <dcurves/raster/render.h>  // Image
+#include <dcurves/core/result.h>
+#include <dcurves/core/image.h>
 #include <dcurves/structure/structure.h>
 #include <dcurves/vectorize/fit.h>  // FitOptions
 

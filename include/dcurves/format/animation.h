@@ -8,7 +8,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 #include <dcurves/format/svg.h>
 
 #include <string>

@@ -14,7 +14,9 @@
 #pragma once
 
 #include <dcurves/export.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/file.h>
+#include <dcurves/core/result.h>
+#include <dcurves/core/vec2.h>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -28,7 +30,6 @@
 
 namespace dcurves {
 
-using Vec2 = glm::dvec2;
 using Rgb = glm::dvec3;  // sRGB-encoded components in [0,1]
 
 struct ColorStop {
@@ -104,7 +105,7 @@ struct Limits {
   std::size_t max_curves = 1000000;
   std::size_t max_segments_per_curve = 1000000;
   std::size_t max_stops_per_curve = 65536; // each of left, right, blur
-  std::size_t max_file_bytes = 256u << 20; // 256 MiB
+  std::size_t max_file_bytes = kDefaultMaxFileBytes; // 256 MiB
   double max_coordinate = 1e7;             // |x|, |y| of control points, canvas pixels
 };
 

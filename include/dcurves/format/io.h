@@ -6,7 +6,8 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/file.h>
+#include <dcurves/core/result.h>
 
 #include <cstddef>
 #include <string>
@@ -14,9 +15,7 @@
 
 namespace dcurves {
 
-DCURVES_API Result<std::string> read_file(const std::string& path,
-                                          std::size_t max_bytes = Limits{}.max_file_bytes);
-DCURVES_API Status write_file_atomic(const std::string& path, std::string_view bytes);
+// read_file() and write_file_atomic() are in <dcurves/core/file.h>.
 
 // Format chosen by file extension: ".svg" (dcurves SVG) or ".xml" (2008).
 enum class FileFormat { Unknown, Svg, Orzan2008 };

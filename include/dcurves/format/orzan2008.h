@@ -10,7 +10,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <string>
 #include <string_view>

@@ -6,7 +6,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <string>
 #include <string_view>

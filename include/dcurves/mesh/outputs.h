@@ -5,7 +5,7 @@
 #pragma once
 
 #include <dcurves/export.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 #include <dcurves/mesh/mesh.h>
 #include <dcurves/raster/render.h>
 

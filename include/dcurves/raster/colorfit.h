@@ -23,7 +23,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 #include <dcurves/raster/render.h>
 
 #include <functional>

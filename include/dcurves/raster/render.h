@@ -9,7 +9,8 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/image.h>
+#include <dcurves/core/result.h>
 
 #include <cstdint>
 #include <memory>
@@ -43,18 +44,6 @@ struct RenderOptions {
   int threads = 0;     // 0: the OpenMP default (OMP_NUM_THREADS, else all cores);
                        // the image does not depend on it
   bool preview = false;  // full-multigrid start + 2 steps, no convergence test
-};
-
-// Row-major, top row first, 3 floats per pixel, sRGB-encoded (not clamped:
-// EXR keeps any overshoot; 8/16-bit writers clamp to [0,1]).
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<float> rgb;
-  float* pixel(int i, int j) { return rgb.data() + 3 * (static_cast<std::size_t>(i) * width + j); }
-  const float* pixel(int i, int j) const {
-    return rgb.data() + 3 * (static_cast<std::size_t>(i) * width + j);
-  }
 };
 
 // What one render did (for tests, benchmarks and --verbose output).
@@ -107,36 +96,5 @@ DCURVES_API Result<OutputSize> output_size(const Document& doc, const RenderOpti
 // Errors: Argument if sigma_px does not have W·H values, a value is negative
 // or not finite, or threads < 0.
 DCURVES_API Status apply_blur(Image& img, const std::vector<float>& sigma_px, int threads = 0);
-
-struct ImageWriteOptions {
-  int bits = 8;  // PNG/TIFF: 8 or 16; EXR: 16 (half; 8 too) or 32 (float)
-};
-
-// Writes by extension (.png, .tif/.tiff, .exr; libpng, libtiff, OpenEXR),
-// atomically (temporary file in the same folder, then rename; nothing is
-// left on error). PNG/TIFF store the sRGB-encoded values,
-// round(clamp(v)·(2^bits−1)), zlib level 2; EXR stores linear values (sRGB
-// EOTF applied), half (bits 8 or 16) or float (32), ZIP.
-DCURVES_API Status write_image(const Image& image, const std::string& path,
-                               const ImageWriteOptions& options = {});
-// Reading bitmaps (the vectorizer's and filters' input).
-struct ImageReadOptions {
-  long long max_pixels = 1LL << 26;  // width·height limit for untrusted files (64 Mpx)
-  int max_side = 32768;              // each side
-};
-// Reads the first subimage of any file OpenImageIO can open into sRGB-encoded
-// float RGB in [0,1]: grey is replicated, alpha is composited over white,
-// channels beyond the fourth are ignored; float files whose colour space is
-// linear (EXR, or oiio:ColorSpace "linear") are encoded with the sRGB OETF.
-// Errors: Io (missing or unreadable file, decoder failure), Limit (a side or
-// the pixel count beyond the options), Invalid (0×0 or no channels).
-DCURVES_API Result<Image> read_image(const std::string& path, const ImageReadOptions& options = {});
-// The same from encoded bytes in memory (any format OpenImageIO reads from
-// memory: PNG, JPEG, TIFF, EXR, ...).
-DCURVES_API Result<Image> decode_image(const std::uint8_t* data, std::size_t size,
-                                       const ImageReadOptions& options = {});
-
-// PNG bytes in memory (8 or 16 bit).
-DCURVES_API Result<std::vector<std::uint8_t>> encode_png(const Image& image, int bits = 8);
 
 }  // namespace dcurves

@@ -25,8 +25,8 @@
 #pragma once
 
 #include <dcurves/export.h>
-#include <dcurves/format/result.h>
-#include <dcurves/raster/render.h>  // Image
+#include <dcurves/core/result.h>
+#include <dcurves/core/image.h>
 
 #include <cstdint>
 #include <functional>

@@ -9,7 +9,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>  // Vec2
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 #include <vector>
 

@@ -14,7 +14,7 @@
 
 #include <dcurves/export.h>
 #include <dcurves/format/document.h>
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 #include <dcurves/raster/colorfit.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/structure/structure.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <dcurves/format/result.h>
+#include <dcurves/core/result.h>
 
 namespace dcurves {
 

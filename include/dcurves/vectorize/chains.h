@@ -4,12 +4,16 @@
 // lines are 8-connected and one pixel thin, then traced into chains that end at free ends and at
 // junctions (a junction pixel ends every chain that meets it, so curves
 // meeting there share that point); what is left are closed loops.
+// Public: the abstraction filters (convert/) trace their edges with it too.
 #pragma once
 
+#include <dcurves/export.h>
+
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
-namespace dcurves::vectorize_detail {
+namespace dcurves::chains {
 
 struct Pixel {
   int x = 0, y = 0;  // column, row
@@ -29,7 +33,7 @@ struct ChainStats {
 // mask: W·H bytes, non-zero = edge. Chains with fewer than min_pixels pixels
 // are dropped (despeckle). Deterministic: chains come in raster order of
 // their first pixel.
-std::vector<Chain> trace_chains(const std::uint8_t* mask, int width, int height, int min_pixels,
+DCURVES_API std::vector<Chain> trace_chains(const std::uint8_t* mask, int width, int height, int min_pixels,
                                 ChainStats* stats = nullptr);
 
-}  // namespace dcurves::vectorize_detail
+}  // namespace dcurves::chains

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The commands built on OpenCV's photo analysis (vectorize, sample-colors,
+// abstract) live in the "vision" plugin (dcurves-vision.so), so the other
+// commands start without loading OpenCV. Their --help text is here, shared
+// by the placeholder the executable lists and the command itself.
+#pragma once
+
+namespace dcurves::cli {
+
+inline constexpr const char* kVectorizeHelp =
+    "Turn a photo (PNG, JPEG, or any format OpenImageIO reads: TIFF, EXR, WebP, ...) into\n"
+      "diffusion "
+      "curves on a canvas of the photo's size: multi-scale Canny edges of a Gaussian scale\n"
+      "space, linked into pixel chains, fitted with Bezier curves (Potrace's method), with\n"
+      "colours sampled on both sides and blur from each edge's best scale, then the colours\n"
+      "fitted so that the render matches the photo (--color-fit). The defaults give full\n"
+      "detail; --min-lifetime drops short-lived (detail) curves.";
+
+inline constexpr const char* kSampleColorsHelp =
+    "Assisted tracing (thesis ch. 3 §3.2): keep the curves' geometry and read their left and\n"
+      "right colours and blur off a photo, which is stretched over the canvas. Outliers are\n"
+      "rejected in CIE L*a*b*, the samples reduced to stops (Douglas-Peucker), and the stops'\n"
+      "colours fitted so that the render at the photo's size matches it (--color-fit).";
+
+inline constexpr const char* kAbstractHelp =
+    "Simplify a photo along its scale-space structure (thesis ch. 2 §4): the multi-scale Canny\n"
+      "edges are ranked by lifetime (the number of scales they survive); the kept edges' gradients\n"
+      "are put back with their contrast (2·B·√π times the gradient at the best scale B) and the\n"
+      "image rebuilt by an exact Poisson solve, then re-blurred with each edge's best scale.\n"
+      "  --mode detail: remove the details, keeping the edges of lifetime >= --level (Fig. 2.9)\n"
+      "  --mode shape:  draw each edge at its last scale: round big shapes, keep fine ones (Fig. 2.10)\n"
+      "  --mode lines:  a line drawing (plain SVG), stroke width proportional to lifetime (Fig. 2.11)";
+
+struct VisionCommand {
+  const char* name;
+  const char* help;
+};
+inline constexpr VisionCommand kVisionCommands[] = {
+    {"vectorize", kVectorizeHelp},
+    {"sample-colors", kSampleColorsHelp},
+    {"abstract", kAbstractHelp},
+};
+
+}  // namespace dcurves::cli
+
+// The plugin's entry point: runs `dcurves COMMAND ARGS...` (argv[1] is one of
+// kVisionCommands) and returns the exit status.
+extern "C" {
+using DcurvesVisionMainFn = int (*)(int argc, char** argv);
+}

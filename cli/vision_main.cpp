@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The vision plugin (dcurves-vision.so): the commands built on OpenCV's photo
+// analysis, run by the dcurves executable through dcurves_vision_main().
+#include <dcurves/core/plugin.h>
+
+#include "commands.h"
+#include "vision_commands.h"
+
+#include <dcurves/vectorize/vision_plugin.h>
+
+DCURVES_DEFINE_PLUGIN_ABI()
+
+extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int argc, char** argv) {
+  CLI::App app{"dcurves", "dcurves"};
+  app.require_subcommand(1);
+  int status = 0;
+  dcurves::cli::add_vectorize(app, status);
+  dcurves::cli::add_sample_colors(app, status);
+  dcurves::cli::add_abstract(app, status);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return status;
+}
+
+extern "C" __attribute__((visibility("default"))) void dcurves_vision_vectorize(
+    const dcurves::Image& image, const dcurves::VectorizeOptions& options,
+    std::optional<dcurves::Result<dcurves::Document>>& out) {
+  out.emplace(dcurves::vectorize(image, options));
+}

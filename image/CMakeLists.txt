@@ -1,0 +1,33 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# dcurves::image — image files: PNG (libspng) and JPEG (libjpeg-turbo) built
+# in; every other format through OpenImageIO in the "oiio" plugin
+# (dcurves-oiio.so), loaded on first use.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+find_package(JPEG REQUIRED)
+dcurves_add_module(image
+  image_io.cpp
+  png.cpp
+  jpeg.cpp
+  video.cpp
+)
+target_link_libraries(dcurves_image
+  PUBLIC dcurves::core
+  PRIVATE PkgConfig::SPNG JPEG::JPEG)
+
+# The plugin: OpenImageIO is looked for only here; without it (or with
+# DCURVES_WITH_OIIO=OFF) the other formats report what to install.
+option(DCURVES_WITH_OIIO "Build the OpenImageIO plugin (TIFF, EXR, WebP, ... )" ON)
+if(DCURVES_WITH_OIIO)
+  find_package(OpenImageIO REQUIRED)
+  dcurves_add_plugin(oiio oiio_plugin.cpp)
+  target_include_directories(dcurves_plugin_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dcurves_plugin_oiio PRIVATE OpenImageIO::OpenImageIO)
+endif()
+
+# Video files through OpenCV's videoio, in the "videoio" plugin.
+option(DCURVES_WITH_VIDEO "Build the OpenCV videoio plugin (.mp4, .avi)" ON)
+if(DCURVES_WITH_VIDEO)
+  dcurves_add_plugin(videoio video_plugin.cpp)
+  target_link_libraries(dcurves_plugin_videoio PRIVATE opencv_core opencv_videoio)
+endif()

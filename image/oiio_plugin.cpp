@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The "oiio" plugin (dcurves-oiio.so): every image format that is not built
+// in, through OpenImageIO. Loaded by image_io.cpp on first use only.
+#include <dcurves/core/plugin.h>
+
+#include "codecs.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+namespace dcurves::image_detail {
+
+namespace {
+
+Result<Image> read_with(OIIO::ImageInput& in, const std::string& what, const ImageReadOptions& o) {
+  const OIIO::ImageSpec& spec = in.spec();
+  if (spec.nchannels <= 0)
+    return make_error(ErrorCode::Invalid, what + ": the image has no channels");
+  if (Status s = check_read_size(spec.width, spec.height, o, what); !s) return s.error();
+  const int nch = std::min(spec.nchannels, 4);
+  const std::size_t npx = std::size_t(spec.width) * spec.height;
+  std::vector<float> raw(npx * nch);
+  if (!in.read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, raw.data()))
+    return make_error(ErrorCode::Io, what + ": " + in.geterror());
+  const std::string cs = spec.get_string_attribute("oiio:ColorSpace");
+  const bool linear = spec.format.is_floating_point() &&
+                      (cs.empty() || OIIO::Strutil::iequals(cs, "linear") ||
+                       OIIO::Strutil::istarts_with(cs, "lin_") ||
+                       OIIO::Strutil::iequals(cs, "scene_linear"));
+  Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.rgb.resize(npx * 3);
+  for (std::size_t p = 0; p < npx; ++p) {
+    float s[4];
+    for (int c = 0; c < nch; ++c) s[c] = raw[p * nch + c];
+    if (linear)
+      for (int c = 0; c < (nch <= 2 ? 1 : 3); ++c) s[c] = linear_to_srgb(s[c]);
+    store_rgb(s, nch, &img.rgb[3 * p]);
+  }
+  return img;
+}
+
+Result<Image> plugin_read(const std::string& path, const std::uint8_t* data, std::size_t size,
+                          const ImageReadOptions& o) {
+  if (data) {
+    OIIO::Filesystem::IOMemReader proxy(const_cast<std::uint8_t*>(data), size);
+    // OpenImageIO picks readers by file name: try the ones that read memory.
+    for (const char* name : {"memory.tif", "memory.exr", "memory.webp", "memory.bmp", "memory.gif",
+                             "memory.hdr", "memory.tga", "memory.pnm"}) {
+      proxy.seek(0);
+      auto in = OIIO::ImageInput::open(name, nullptr, &proxy);
+      if (!in) continue;
+      auto r = read_with(*in, "image in memory", o);
+      in->close();
+      return r;
+    }
+    (void)OIIO::geterror();
+    return make_error(ErrorCode::Io, "image bytes of an unknown format");
+  }
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    std::string e = OIIO::geterror();
+    return make_error(ErrorCode::Io, "cannot read the image: " + (e.empty() ? "unknown format" : e),
+                      path);
+  }
+  auto r = read_with(*in, path, o);
+  in->close();
+  return r;
+}
+
+Status plugin_write(const Image& img, const std::string& file, const std::string& ext,
+                    const ImageWriteOptions& o) {
+  const bool flt = ext == ".exr" || ext == ".hdr";
+  const OIIO::TypeDesc file_type = flt ? (o.bits == 32 || ext == ".hdr" ? OIIO::TypeDesc::FLOAT
+                                                                        : OIIO::TypeDesc::HALF)
+                                       : (o.bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(img.width, img.height, 3, file_type);
+  if (flt) {
+    spec.attribute("compression", "zip");
+    spec.attribute("oiio:ColorSpace", "Linear");
+  } else {
+    // zlib level 2: about 4x faster than 6 and 10–20% larger on smooth images.
+    spec.attribute("compression", "zip:2");
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("CompressionQuality", o.quality);
+  }
+  auto out = OIIO::ImageOutput::create(file);
+  if (!out) return make_error(ErrorCode::Io, "no image writer for '" + ext + "': " + OIIO::geterror());
+  if (!out->open(file, spec)) return make_error(ErrorCode::Io, out->geterror());
+  const std::size_t n = img.rgb.size();
+  bool ok;
+  if (flt) {
+    std::vector<float> px(n);
+    for (std::size_t k = 0; k < n; ++k) px[k] = srgb_to_linear(img.rgb[k]);
+    ok = out->write_image(OIIO::TypeDesc::FLOAT, px.data());
+  } else if (o.bits == 16) {
+    std::vector<std::uint16_t> px(n);
+    for (std::size_t k = 0; k < n; ++k) px[k] = to_u16(img.rgb[k]);
+    ok = out->write_image(OIIO::TypeDesc::UINT16, px.data());
+  } else {
+    std::vector<std::uint8_t> px(n);
+    for (std::size_t k = 0; k < n; ++k) px[k] = to_u8(img.rgb[k]);
+    ok = out->write_image(OIIO::TypeDesc::UINT8, px.data());
+  }
+  if (!ok) {
+    std::string e = out->geterror();
+    out->close();
+    return make_error(ErrorCode::Io, e);
+  }
+  if (!out->close()) return make_error(ErrorCode::Io, out->geterror());
+  return Ok{};
+}
+
+const char* plugin_version() {
+  static const std::string v = "OpenImageIO " + std::string(OIIO_VERSION_STRING);
+  return v.c_str();
+}
+
+const OiioPlugin kPlugin{plugin_read, plugin_write, plugin_version};
+
+}  // namespace
+
+}  // namespace dcurves::image_detail
+
+DCURVES_DEFINE_PLUGIN_ABI()
+
+extern "C" __attribute__((visibility("default"))) const dcurves::image_detail::OiioPlugin*
+dcurves_oiio_plugin_v1() {
+  return &dcurves::image_detail::kPlugin;
+}
