@@ -7,6 +7,12 @@ if(TARGET dcurves_raster)
   target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::image dcurves::format benchmark::benchmark
     OpenMP::OpenMP_CXX)
 endif()
+if(TARGET dcurves_image AND TARGET dcurves_raster)
+  add_executable(bench_image bench_image.cpp)
+  target_compile_definitions(bench_image PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_image PRIVATE dcurves::image dcurves::raster dcurves::format
+    benchmark::benchmark)
+endif()
 if(TARGET dcurves_mesh AND TARGET dcurves_raster)
   add_executable(bench_mesh bench_mesh.cpp)
   target_compile_definitions(bench_mesh PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,6 +8,8 @@
 #include "codecs.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <sys/stat.h>
@@ -151,13 +153,28 @@ Result<Image> read_image_with_warning(const std::string& path, std::string& warn
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return make_error(ErrorCode::Io, "no such image file", path);
   if (S_ISDIR(st.st_mode)) return make_error(ErrorCode::Io, "is a directory, not an image", path);
-  // Compressed data beyond 1 GiB does not fit the pixel limits anyway.
-  auto bytes = read_file(path, std::size_t(1) << 30);
-  if (!bytes) return bytes.error();
-  const auto* d = reinterpret_cast<const std::uint8_t*>(bytes->data());
-  if (bytes->empty()) return make_error(ErrorCode::Io, "the image file is empty", path);
-  const bool builtin = is_png(d, bytes->size()) || is_jpeg(d, bytes->size());
-  auto r = decode(d, bytes->size(), builtin ? std::string() : path, path, o, warning);
+  // The magic number picks the codec; only PNG and JPEG are read whole
+  // here (compressed data beyond 1 GiB does not fit the pixel limits
+  // anyway), other formats are opened by name by the plugin.
+  std::uint8_t magic[8] = {};
+  std::size_t got = 0;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    got = std::fread(magic, 1, sizeof magic, f);
+    std::fclose(f);
+  } else {
+    return make_error(ErrorCode::Io, std::string("cannot open: ") + std::strerror(errno), path);
+  }
+  if (got == 0) return make_error(ErrorCode::Io, "the image file is empty", path);
+  const bool builtin = is_png(magic, got) || is_jpeg(magic, got);
+  std::string bytes;
+  if (builtin) {
+    auto b = read_file(path, std::size_t(1) << 30);
+    if (!b) return b.error();
+    bytes = std::move(*b);
+  }
+  const auto* d = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  auto r = builtin ? decode(d, bytes.size(), {}, path, o, warning)
+                   : decode(magic, got, path, path, o, warning);
   if (!r) {
     Error e = r.error();
     if (e.file.empty()) e.file = path;

@@ -15,4 +15,9 @@ dcurves_add_module(mesh
 find_package(ZLIB REQUIRED)
 target_link_libraries(dcurves_mesh
   PUBLIC dcurves::format dcurves::raster
-  PRIVATE CGAL::CGAL Eigen3::Eigen ZLIB::ZLIB)
+  PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:Eigen3::Eigen> ZLIB::ZLIB)
+# CGAL and Eigen are header-only here; what CGAL links (GMP, MPFR) is what an
+# installed static libdcurves_mesh needs.
+if(NOT BUILD_SHARED_LIBS)
+  target_link_libraries(dcurves_mesh INTERFACE $<INSTALL_INTERFACE:gmp> $<INSTALL_INTERFACE:mpfr>)
+endif()

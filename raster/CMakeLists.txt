@@ -16,4 +16,7 @@ set_source_files_properties(multigrid.cpp blur.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format
-  PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
+  PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:OpenMP::OpenMP_CXX>)
+if(NOT BUILD_SHARED_LIBS)
+  target_link_libraries(dcurves_raster INTERFACE $<INSTALL_INTERFACE:gomp>)
+endif()

@@ -10,6 +10,6 @@ if(DCURVES_VECTORIZE_SOURCES)
     target_link_libraries(dcurves_vectorize PUBLIC dcurves::structure)
   endif()
   find_package(OpenMP REQUIRED COMPONENTS CXX)
-  target_link_libraries(dcurves_vectorize PRIVATE OpenMP::OpenMP_CXX
-    opencv_core opencv_imgproc Eigen3::Eigen)
+  target_link_libraries(dcurves_vectorize PRIVATE $<BUILD_INTERFACE:OpenMP::OpenMP_CXX>
+    opencv_core opencv_imgproc $<BUILD_INTERFACE:Eigen3::Eigen>)
 endif()

@@ -54,7 +54,27 @@ if(NOT out STREQUAL first)
   message(FATAL_ERROR "the two builds differ: '${first}' vs '${out}'")
 endif()
 
-# 3. The README shows this very program.
+# 3. A C++ program through the CMake package: the same picture, and no heavy
+#    library either.
+file(COPY ${SOURCE_DIR}/tests/consumer/cpp DESTINATION ${WORK_DIR}/src)
+run(${CMAKE_COMMAND} -S ${WORK_DIR}/src/cpp -B ${WORK_DIR}/build-cpp -G Ninja -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build-cpp)
+run(${WORK_DIR}/build-cpp/example_cpp ${sample} ${WORK_DIR}/cpp.png)
+message(STATUS "C++: ${out}")
+string(REGEX REPLACE "^[0-9.]+: " "" first_tail "${first}")
+if(NOT out STREQUAL first_tail OR NOT EXISTS ${WORK_DIR}/cpp.png)
+  message(FATAL_ERROR "the C++ program differs: '${first_tail}' vs '${out}'")
+endif()
+run(ldd ${WORK_DIR}/build-cpp/example_cpp)
+string(REGEX MATCHALL "\n" lines "\n${out}")
+list(LENGTH lines nlibs)
+message(STATUS "ldd example_cpp: ${nlibs} libraries")
+if(nlibs GREATER 20 OR out MATCHES "OpenImageIO|opencv|avcodec|gdal")
+  message(FATAL_ERROR "the C++ consumer links ${nlibs} libraries (at most 20, none heavy):\n${out}")
+endif()
+
+# 4. The README shows this very program.
 file(READ ${SOURCE_DIR}/README.md readme)
 file(READ ${SOURCE_DIR}/tests/consumer/example.c example)
 string(FIND "${readme}" "```c\n${example}```" at)

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Image codec benchmarks (docs/PERFORMANCE.md, "Start-up and image files"):
+// PNG encode of a 1024-px render of fish.xml (../shared/peer-samples, or
+// $DCURVES_PEER_SAMPLES) at each zlib level, PNG decode, JPEG encode and
+// decode. Counters: encoded size (bytes).
+#include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
+#include <dcurves/raster/render.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace dcurves;
+
+namespace {
+
+const Image* fish() {
+  static const Image img = [] {
+    namespace fs = std::filesystem;
+    const fs::path d = std::getenv("DCURVES_PEER_SAMPLES")
+                           ? fs::path(std::getenv("DCURVES_PEER_SAMPLES"))
+                           : fs::path(DCURVES_SOURCE_DIR).parent_path() / "shared" / "peer-samples" /
+                                 "orzan2008";
+    auto doc = load_document((d / "fish.xml").string());
+    if (!doc) return Image{};
+    RenderOptions o;
+    o.width = 1024;
+    auto r = render(*doc, o);
+    return r ? *r : Image{};
+  }();
+  return img.width ? &img : nullptr;
+}
+
+void png_encode(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  std::size_t bytes = 0;
+  for (auto _ : st) {
+    auto b = encode_png(*img, int(st.range(1)), int(st.range(0)));
+    bytes = b->size();
+    benchmark::DoNotOptimize(b->data());
+  }
+  st.counters["bytes"] = double(bytes);
+}
+
+void png_decode(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  const auto b = encode_png(*img, 8, 1).value();
+  for (auto _ : st) benchmark::DoNotOptimize(decode_image(b.data(), b.size())->rgb.data());
+}
+
+void jpeg_encode(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  std::size_t bytes = 0;
+  for (auto _ : st) {
+    auto b = encode_jpeg(*img, 90);
+    bytes = b->size();
+    benchmark::DoNotOptimize(b->data());
+  }
+  st.counters["bytes"] = double(bytes);
+}
+
+void jpeg_decode(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  const auto b = encode_jpeg(*img, 90).value();
+  for (auto _ : st) benchmark::DoNotOptimize(decode_image(b.data(), b.size())->rgb.data());
+}
+
+}  // namespace
+
+BENCHMARK(png_encode)
+    ->ArgsProduct({{0, 1, 2, 3, 6}, {8}})
+    ->Args({1, 16})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(png_decode)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(jpeg_encode)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(jpeg_decode)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
