@@ -65,6 +65,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/DcurvesModule.cmake)
+add_subdirectory(core)
 add_subdirectory(format)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raster/CMakeLists.txt)
   add_subdirectory(raster)
@@ -113,7 +114,7 @@ install(FILES ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake ${PROJECT_BINARY_DIR}/dc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
 # pkg-config: the libraries in link order (dependents first).
 set(DCURVES_PC_LIBS "")
-foreach(m capi convert vectorize structure mesh raster format)
+foreach(m capi convert vectorize structure mesh raster format core)
   if(TARGET dcurves_${m})
     string(APPEND DCURVES_PC_LIBS " -ldcurves_${m}")
   endif()

@@ -11,7 +11,7 @@ target_compile_definitions(dcurves_testing PUBLIC
 target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
 
 set(DCURVES_TEST_LIBS dcurves::format)
-foreach(lib raster structure vectorize convert mesh)
+foreach(lib core raster structure vectorize convert mesh)
   if(TARGET dcurves_${lib})
     list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
   endif()
