@@ -1,11 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Google Benchmark programs (figures in docs/PERFORMANCE.md; scripts/bench).
 if(TARGET dcurves_raster)
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
   add_executable(bench_raster bench_raster.cpp)
   target_compile_definitions(bench_raster PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_raster PRIVATE dcurves::raster dcurves::format benchmark::benchmark
-    OpenMP::OpenMP_CXX)
+    dcurves::core)
 endif()
 if(TARGET dcurves_mesh AND TARGET dcurves_raster)
   add_executable(bench_mesh bench_mesh.cpp)

@@ -8,6 +8,7 @@
 // Every iteration is a cold, converged render (no warm start) by one
 // Renderer, so buffers are reused as in an animation. Counters: the phases
 // of the last render (ms), V-cycles, and ns per output pixel.
+#include <dcurves/core/parallel.h>
 #include <dcurves/format/io.h>
 #include <dcurves/raster/render.h>
 
@@ -122,8 +123,9 @@ void stream_pass(benchmark::State& st) {
   for (auto _ : st) {
     const float* a = in.data();
     float* b = out.data();
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) b[k] = a[k] * 0.999f;
+    dcurves::parallel_for(n, 65536, [&](std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) b[k] = a[k] * 0.999f;
+    });
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }

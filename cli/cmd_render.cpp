@@ -121,8 +121,8 @@ void add_render(CLI::App& app, int& status) {
   sub->add_option("--offset", o->offset,
                   "Distance d of the colour sources from the curve, output pixels (default 3)")
       ->check(CLI::Range(0.0, 1000.0));
-  sub->add_option("--threads", o->threads, "Worker threads (0 = the OpenMP default: all cores, or OMP_NUM_THREADS;\n"
-                  "the default); the image does not depend on it")
+  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores, or $DCURVES_THREADS; the default);\n"
+                  "the image does not depend on it")
       ->check(CLI::Range(0, 1024));
   sub->add_option("--bits", o->bits,
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")

@@ -11,4 +11,4 @@ dcurves_add_module(mesh
 )
 target_link_libraries(dcurves_mesh
   PUBLIC dcurves::format
-  PRIVATE CGAL::CGAL Eigen3::Eigen)
+  PRIVATE dcurves::core CGAL::CGAL Eigen3::Eigen)

@@ -5,6 +5,7 @@
 // of rows, which threads take one at a time.
 #include "raster_mesh.h"
 
+#include <dcurves/core/parallel.h>
 #include <dcurves/mesh/outputs.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -44,8 +45,7 @@ Status check_mesh(const Mesh& m) {
 
 int thread_count(int threads) {
   if (threads > 0) return threads;
-  const unsigned h = std::thread::hardware_concurrency();
-  return h ? int(std::min(h, 256u)) : 1;
+  return std::min(dcurves::max_threads(), 256);
 }
 
 std::string number(double v, int decimals) {
@@ -63,14 +63,6 @@ std::string number(double v, int decimals) {
 }  // namespace meshout
 
 namespace {
-
-// Runs f(t) for t in [0, T) on T threads (the caller runs t = 0).
-void run_threads(int T, const std::function<void(int)>& f) {
-  std::vector<std::thread> pool;
-  for (int t = 1; t < T; ++t) pool.emplace_back(f, t);
-  f(0);
-  for (auto& th : pool) th.join();
-}
 
 constexpr std::int64_t kSub = 256;                       // fixed point: 1/256 px
 constexpr double kMaxPx = double(std::int64_t(1) << 21);  // |coordinate| bound, px
@@ -250,13 +242,13 @@ Bands bin_triangles(const Mesh& m, int W, int H, const Viewport& r) {
   return b;
 }
 
-// Runs band(t, q) for every band q on T threads, bands taken in order.
+// Runs band(t, q) for every band q on up to T threads of the pool, bands
+// taken in order; t < T: the thread's slot (per-thread scratch).
 template <class F>
 void for_each_band(int T, int count, F&& band) {
-  std::atomic<int> next{0};
-  run_threads(T, [&](int t) {
-    for (int q; (q = next.fetch_add(1)) < count;) band(t, q);
-  });
+  dcurves::parallel_for_slot(std::size_t(std::max(count, 0)), 1, [&](int t, std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) band(t, int(q));
+  }, std::max(T, 1));
 }
 
 Result<Viewport> resolve_rect(const Mesh& mesh, const std::optional<Viewport>& rect) {

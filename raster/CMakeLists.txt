@@ -1,6 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # dcurves::raster — the diffusion-curve raster renderer (thesis ch. 3 §2.2).
-find_package(OpenMP REQUIRED COMPONENTS CXX)
 dcurves_add_module(raster
   constraints.cpp
   multigrid.cpp
@@ -17,4 +16,7 @@ set_source_files_properties(multigrid.cpp blur.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format
-  PRIVATE Eigen3::Eigen OpenImageIO::OpenImageIO OpenMP::OpenMP_CXX)
+  PRIVATE dcurves::core Eigen3::Eigen OpenImageIO::OpenImageIO)
+# Threads come from dcurves::core; `#pragma omp simd` (vector reductions in
+# the inner loops) needs no OpenMP runtime.
+target_compile_options(dcurves_raster PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)

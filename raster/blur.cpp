@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // See blur.h (thesis ch. 3 §2.2.3). Every pass is a loop over output rows
-// (OpenMP) whose inner loops over columns are branch-free for the vectorizer;
-// row temporaries are allocated once per thread and pass.
+// (the thread pool: fixed chunks of rows) whose inner loops over columns are
+// branch-free for the vectorizer; row temporaries are allocated once per
+// thread and pass.
 #include "blur.h"
 #include "grid.h"
+#include "rows.h"
 
 #include <algorithm>
 #include <cmath>
@@ -60,11 +62,19 @@ void blur_row(const float* src, int W, int H, int i, const std::vector<float>& k
 // dst = src blurred by k, then (decimate) 2x2 box-averaged.
 void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool decimate) {
   const int W = src.W, H = src.H, r = int(k.size() / 2);
-#pragma omp parallel if (std::size_t(W) * H > kParallelMin)
-  {
-    std::vector<float> ext(W + 2 * r), r0(W), r1(W);
-#pragma omp for schedule(static)
-    for (int I = 0; I < dst.H; ++I) {
+  struct Rows {
+    std::vector<float> ext, r0, r1;
+  };
+  std::vector<Rows> tmp(std::size_t(dcurves::max_threads()));  // per thread, made on first use
+  dcurves::parallel_for_slot(std::size_t(dst.H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
+    Rows& rw = tmp[std::size_t(t)];
+    if (rw.ext.empty()) {
+      rw.ext.resize(std::size_t(W) + 2 * r);
+      rw.r0.resize(W);
+      rw.r1.resize(W);
+    }
+    std::vector<float>&ext = rw.ext, &r0 = rw.r0, &r1 = rw.r1;
+    for (int I = int(b); I < int(e); ++I) {
       for (int ch = 0; ch < 3; ++ch) {
         float* out = dst.c[ch] + std::size_t(I) * dst.W;
         if (!decimate) {
@@ -79,7 +89,7 @@ void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool
         if (full < dst.W) out[full] = 0.5f * (r0[W - 1] + r1[W - 1]);
       }
     }
-  }
+  }, std::size_t(W) * H > kParallelMin ? 0 : 1);
 }
 
 // Weight of the level with variance vk between neighbours vm < vk < vp
@@ -96,22 +106,32 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
   const float vk = float(L.var);
   const float f = float(L.f);
   const float inv = 1.f / f;
-#pragma omp parallel if (std::size_t(W) * H > kParallelMin)
-  {
-    std::vector<float> wk(W), w0(W), row(W), tmp(L.W);
-    std::vector<int> ja(W), jb(W);
-    std::vector<float> tx(W);
-    if (L.f > 1) {
-      for (int j = 0; j < W; ++j) {
-        const float x = (j + 0.5f) * inv - 0.5f;
-        const int x0 = int(std::floor(x));
-        tx[j] = x - float(x0);
-        ja[j] = std::clamp(x0, 0, L.W - 1);
-        jb[j] = std::clamp(x0 + 1, 0, L.W - 1);
-      }
+  // Column interpolation of level k (the same for every row).
+  std::vector<int> ja(W), jb(W);
+  std::vector<float> tx(W);
+  if (L.f > 1) {
+    for (int j = 0; j < W; ++j) {
+      const float x = (j + 0.5f) * inv - 0.5f;
+      const int x0 = int(std::floor(x));
+      tx[j] = x - float(x0);
+      ja[j] = std::clamp(x0, 0, L.W - 1);
+      jb[j] = std::clamp(x0 + 1, 0, L.W - 1);
     }
-#pragma omp for schedule(static)
-    for (int i = 0; i < H; ++i) {
+  }
+  struct Rows {
+    std::vector<float> wk, w0, row, tmp;
+  };
+  std::vector<Rows> rows(std::size_t(dcurves::max_threads()));  // per thread, made on first use
+  dcurves::parallel_for_slot(std::size_t(H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
+    Rows& rw = rows[std::size_t(t)];
+    if (rw.wk.empty()) {
+      rw.wk.resize(W);
+      rw.w0.resize(W);
+      rw.row.resize(W);
+      rw.tmp.resize(L.W);
+    }
+    std::vector<float>&wk = rw.wk, &w0 = rw.w0, &row = rw.row, &tmp = rw.tmp;
+    for (int i = int(b); i < int(e); ++i) {
       if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
       const float* s = sigma + std::size_t(i) * W;
       for (int j = 0; j < W; ++j) {
@@ -138,7 +158,7 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
         for (int j = 0; j < W; ++j) o[j] = w0[j] * o[j] + wk[j] * lv[j];
       }
     }
-  }
+  }, std::size_t(W) * H > kParallelMin ? 0 : 1);
 }
 
 }  // namespace
@@ -155,20 +175,22 @@ void variable_blur(int W, int H, float* const planes[3], const float* sigma, flo
   const std::size_t N = std::size_t(W) * H;
   // Per-row range of the variances (the levels a row needs).
   std::vector<float> rmin(H), rmax(H);
-  float smax = 0;
-#pragma omp parallel for schedule(static) reduction(max : smax) if (N > kParallelMin)
-  for (int i = 0; i < H; ++i) {
-    const float* s = sigma + std::size_t(i) * W;
-    float lo = std::numeric_limits<float>::max(), hi = 0.f;
-    for (int j = 0; j < W; ++j) {
-      const float v = std::max(s[j], 0.f);
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+  const float smax = dcurves::parallel_reduce(std::size_t(H), row_grain(W), 0.f, [&](std::size_t b, std::size_t e) {
+    float m = 0.f;
+    for (std::size_t i = b; i < e; ++i) {
+      const float* s = sigma + i * W;
+      float lo = std::numeric_limits<float>::max(), hi = 0.f;
+      for (int j = 0; j < W; ++j) {
+        const float v = std::max(s[j], 0.f);
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      rmin[i] = lo * lo;
+      rmax[i] = hi * hi;
+      m = std::max(m, hi);
     }
-    rmin[i] = lo * lo;
-    rmax[i] = hi * hi;
-    smax = std::max(smax, hi);
-  }
+    return m;
+  }, [](float a, float b) { return std::max(a, b); }, N > kParallelMin ? 0 : 1);
   if (smax < 0.05f) return;
 
   // Nominal variances of the levels up to the first with sigma >= smax.

@@ -5,6 +5,7 @@
 // multigrid solve → antialias → variable blur with the blur map solved once
 // (geometry and blur stops do not change).
 #include "colorfit_model.h"
+#include "rows.h"
 
 namespace dcurves {
 
@@ -138,23 +139,21 @@ void ColorModel::fill(const std::vector<double>& x) {
   }
   const std::ptrdiff_t nc = std::ptrdiff_t(work_.curves.size());
   // Sources: a pixel's samples all come from one curve and side (stencil).
-#pragma omp parallel for schedule(dynamic, 8) if (N > kPar)
-  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+  parallel_rows(nc, 8, N > kPar, [&](std::ptrdiff_t k) {
     const Curve& cv = work_.curves[k];
     for (const Source& src : kept_[k]) {
       const double sv = sc_.curves[k].samples[src.sample].s;
       const Rgb col = src.side == 0 ? cv.left_color(sv) : cv.right_color(sv);
       for (int c = 0; c < 3; ++c) g.u[c][src.q] += float(col[c]);
     }
-  }
-#pragma omp parallel for schedule(static) if (N > kPar)
-  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
+  });
+  parallel_rows(std::ptrdiff_t(N), 8192, N > kPar, [&](std::ptrdiff_t q) {
     if (count_[q] > 0)
       for (int c = 0; c < 3; ++c) g.u[c][q] /= count_[q];
+  });
   // Jumps, summed in curve order as rasterize() does.
   jump_g_.resize(nc);
-#pragma omp parallel for schedule(dynamic, 8) if (N > kPar)
-  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+  parallel_rows(nc, 8, N > kPar, [&](std::ptrdiff_t k) {
     const Curve& cv = work_.curves[k];
     const CurveRaster& cr = sc_.curves[k];
     std::vector<float>& jg = jump_g_[k];
@@ -167,7 +166,7 @@ void ColorModel::fill(const std::vector<double>& x) {
       const Rgb v = (ja + (jb - ja) * double(js.t)) * double(js.sign);
       for (int c = 0; c < 3; ++c) jg[3 * x + c] = float(v[c]);
     }
-  }
+  });
   for (std::ptrdiff_t k = 0; k < nc; ++k) {
     const CurveRaster& cr = sc_.curves[k];
     const std::vector<float>& jg = jump_g_[k];
@@ -242,8 +241,7 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
   const float* a = g.a.data();
   Planes& gq = gq_;  // ∂E/∂C_q shared by the q's n samples (C_q is their mean)
   for (int c = 0; c < 3; ++c) gq[c].assign(N, 0.f);
-#pragma omp parallel for schedule(static) if (N > kPar)
-  for (int i = 0; i < H_; ++i)
+  parallel_rows(H_, row_grain(W_), N > kPar, [&](int i) {
     for (int j = 0; j < W_; ++j) {
       const std::size_t q = std::size_t(i) * W_ + j;
       if (!(count_[q] > 0)) continue;
@@ -257,11 +255,11 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
         gq[c][q] = float((pre[c][q] - s) / count_[q]);
       }
     }
+  });
   grad.assign(3 * stops_, 0.0);
   const std::ptrdiff_t nc = std::ptrdiff_t(work_.curves.size());
   // Each curve writes only its own stops: curves in parallel.
-#pragma omp parallel for schedule(dynamic, 8) if (N > kPar)
-  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+  parallel_rows(nc, 8, N > kPar, [&](std::ptrdiff_t k) {
     const Curve& cv = work_.curves[k];
     const CurveRaster& cr = sc_.curves[k];
     double* gs[2] = {grad.data() + 3 * base_[2 * k], grad.data() + 3 * base_[2 * k + 1]};
@@ -294,7 +292,7 @@ void ColorModel::adjoint(const Planes& rho, std::vector<double>& grad, int cycle
       add(1, sa, v, -fa);
       add(1, sb, v, -fb);
     }
-  }
+  });
 }
 
 }  // namespace raster

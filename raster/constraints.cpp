@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Constraint rasterization (thesis ch. 3 §2.2.1). See constraints.h.
 #include "constraints.h"
+#include "rows.h"
 
 #include <algorithm>
 #include <array>
@@ -247,15 +248,14 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   // step 3 (the preset ring keeps its u and a).
   sc.band.resize(N);
   sc.src.resize(N);
-#pragma omp parallel for schedule(static) if (par)
-  for (int i = 0; i < H; ++i) {
+  parallel_rows(H, row_grain(W), par, [&](int i) {
     const std::size_t o = std::size_t(i) * W;
     std::fill_n(sc.band.data() + o, W, kNone);
     std::fill_n(sc.src.data() + o, W, kNone);
     for (int c = 0; c < 3; ++c) std::fill_n(g.b[c].data() + o, W, 0.f);
     const int j0 = ring && i > 0 && i < H - 1 ? 1 : 0;
     const int j1 = ring && i > 0 && i < H - 1 ? W - 1 : W;
-    if (ring && (i == 0 || i == H - 1)) continue;
+    if (ring && (i == 0 || i == H - 1)) return;
     for (int c = 0; c < 3; ++c) std::fill(g.u[c].data() + o + j0, g.u[c].data() + o + j1, 0.f);
     std::fill(g.a.data() + o + j0, g.a.data() + o + j1, 0.f);
     if (blur) {
@@ -263,40 +263,40 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
       std::fill(blur->u[0].data() + o + j0, blur->u[0].data() + o + j1, 0.f);
       std::fill(blur->a.data() + o + j0, blur->a.data() + o + j1, 0.f);
     }
-  }
+  });
   if (ring && blur)  // the ring rows' b (skipped above)
     for (int i : {0, H - 1}) std::fill_n(blur->b[0].data() + std::size_t(i) * W, W, 0.f);
 
   // 1. Per curve: samples, band claims and blocks, jumps.
   if (sc.curves.size() < nc) sc.curves.resize(nc);
-#pragma omp parallel for schedule(dynamic, 4) if (par)
-  for (std::size_t k = 0; k < nc; ++k)
+  parallel_rows(nc, 4, par, [&](std::size_t k) {
     raster_curve(doc.curves[k], k, fr, d, W, H, sc.band.data(), sc.keep_sources, sc.curves[k]);
+  });
 
   // 2. Colour-source placement at distance d (stencil test).
   auto target = [&](const Sample& p, int side, std::size_t* q) {
     return source_pixel(p, side, d, W, H, ring, q);
   };
-  std::size_t dropped = 0;
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : dropped) if (par)
-  for (std::size_t k = 0; k < nc; ++k) {
-    for (const Sample& p : sc.curves[k].samples) {
-      if (p.tx == 0 && p.ty == 0) continue;
-      for (int side = 0; side < 2; ++side) {
-        std::size_t q;
-        if (!target(p, side, &q)) continue;
-        const std::int32_t id = std::int32_t(2 * k + side);
-        if (sc.band[q] != kNone && sc.band[q] != id) ++dropped;
-        else dropped += place(sc.src[q], id);
+  const auto sum = [](std::size_t a, std::size_t b) { return a + b; };
+  res.dropped = dcurves::parallel_reduce(nc, 4, std::size_t(0), [&](std::size_t k0, std::size_t k1) {
+    std::size_t dropped = 0;
+    for (std::size_t k = k0; k < k1; ++k)
+      for (const Sample& p : sc.curves[k].samples) {
+        if (p.tx == 0 && p.ty == 0) continue;
+        for (int side = 0; side < 2; ++side) {
+          std::size_t q;
+          if (!target(p, side, &q)) continue;
+          const std::int32_t id = std::int32_t(2 * k + side);
+          if (sc.band[q] != kNone && sc.band[q] != id) ++dropped;
+          else dropped += place(sc.src[q], id);
+        }
       }
-    }
-  }
-  res.dropped = dropped;
+    return dropped;
+  }, sum, par ? 0 : 1);
 
   // 3. Accumulate the kept sources: a pixel's sources all come from one
   // claimant, hence one curve, so its sum is taken by one thread in order.
-#pragma omp parallel for schedule(dynamic, 4) if (par)
-  for (std::size_t k = 0; k < nc; ++k) {
+  parallel_rows(nc, 4, par, [&](std::size_t k) {
     const Curve& cv = doc.curves[k];
     for (const Sample& p : sc.curves[k].samples) {
       if (p.tx == 0 && p.ty == 0) continue;
@@ -308,28 +308,28 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
         g.a[q] += 1.f;
       }
     }
-  }
+  });
 
   // 4. Resolve: fixed pixels hold the averaged source, free pixels a = 1/n.
-  std::size_t sources = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sources) if (par)
-  for (int i = 0; i < H; ++i) {
-    for (int j = 0; j < W; ++j) {
-      if (on_ring(i, j)) continue;
-      const std::size_t q = std::size_t(i) * W + j;
-      if (sc.src[q] >= 0) {
-        const float inv = 1.f / g.a[q];
-        for (int c = 0; c < 3; ++c) g.u[c][q] *= inv;
-        g.a[q] = 0.f;
-        ++sources;
-      } else {
-        for (int c = 0; c < 3; ++c) g.u[c][q] = 0.f;
-        const int n = g.neighbours(i, j);
-        g.a[q] = n ? 1.f / float(n) : 0.f;
+  res.sources = dcurves::parallel_reduce(std::size_t(H), row_grain(W), std::size_t(0), [&](std::size_t i0, std::size_t i1) {
+    std::size_t sources = 0;
+    for (int i = int(i0); i < int(i1); ++i)
+      for (int j = 0; j < W; ++j) {
+        if (on_ring(i, j)) continue;
+        const std::size_t q = std::size_t(i) * W + j;
+        if (sc.src[q] >= 0) {
+          const float inv = 1.f / g.a[q];
+          for (int c = 0; c < 3; ++c) g.u[c][q] *= inv;
+          g.a[q] = 0.f;
+          ++sources;
+        } else {
+          for (int c = 0; c < 3; ++c) g.u[c][q] = 0.f;
+          const int n = g.neighbours(i, j);
+          g.a[q] = n ? 1.f / float(n) : 0.f;
+        }
       }
-    }
-  }
-  res.sources = sources;
+    return sources;
+  }, sum, par ? 0 : 1);
   if (res.sources == 0 && !ring && N > 0) {
     g.a[0] = 0.f;  // regular system: pixel (0,0) fixed to 0 (black)
     for (int c = 0; c < 3; ++c) g.u[c][0] = 0.f;
@@ -365,27 +365,33 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
         bg.a[q] += 1.f;
       }
     }
-    float smax = 0;
-    int any = 0;
-#pragma omp parallel for schedule(static) reduction(max : smax, any) if (par)
-    for (int i = 0; i < H; ++i) {
-      for (int j = 0; j < W; ++j) {
-        const std::size_t q = std::size_t(i) * W + j;
-        if (on_ring(i, j)) {
-          smax = std::max(smax, bg.u[0][q]);
-          continue;
+    struct MaxAny {
+      float smax = 0;
+      int any = 0;
+    };
+    const MaxAny ma = dcurves::parallel_reduce(std::size_t(H), row_grain(W), MaxAny{}, [&](std::size_t i0, std::size_t i1) {
+      MaxAny m;
+      for (int i = int(i0); i < int(i1); ++i)
+        for (int j = 0; j < W; ++j) {
+          const std::size_t q = std::size_t(i) * W + j;
+          if (on_ring(i, j)) {
+            m.smax = std::max(m.smax, bg.u[0][q]);
+            continue;
+          }
+          if (bg.a[q] > 0) {
+            bg.u[0][q] /= bg.a[q];
+            bg.a[q] = 0.f;
+            m.smax = std::max(m.smax, bg.u[0][q]);
+            m.any = 1;
+          } else {
+            const int n = bg.neighbours(i, j);
+            bg.a[q] = n ? 1.f / float(n) : 0.f;
+          }
         }
-        if (bg.a[q] > 0) {
-          bg.u[0][q] /= bg.a[q];
-          bg.a[q] = 0.f;
-          smax = std::max(smax, bg.u[0][q]);
-          any = 1;
-        } else {
-          const int n = bg.neighbours(i, j);
-          bg.a[q] = n ? 1.f / float(n) : 0.f;
-        }
-      }
-    }
+      return m;
+    }, [](MaxAny a, MaxAny b) { return MaxAny{std::max(a.smax, b.smax), std::max(a.any, b.any)}; }, par ? 0 : 1);
+    const float smax = ma.smax;
+    const int any = ma.any;
     res.max_sigma = smax;
     if (!any && !ring && N > 0) bg.a[0] = 0.f;
   }

@@ -1,19 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Multigrid kernels (thesis ch. 3 §2.2.2). Every kernel is a loop over rows
-// (OpenMP, static schedule) with a branch-free inner loop over columns that
+// (the thread pool: fixed chunks of rows) with a branch-free inner loop over columns that
 // GCC vectorizes. Fine level: borders use a ghost equal to the pixel itself,
 // so u_q - u_p = 0 there (Neumann) and a_p = 1/n_p keeps the update an exact
 // Gauss-Seidel step. Coarse levels: a ghost ring with zero weights.
 #include "multigrid.h"
+#include "rows.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <atomic>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -106,19 +105,11 @@ constexpr std::size_t kParallelMin = 16384;
 
 inline float free_mask(float a) { return a > 0.f ? 1.f : 0.f; }
 
-int max_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-int thread_id() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
+// max(m, v) into m, from any thread.
+void atomic_max(std::atomic<float>& m, float v) {
+  float cur = m.load(std::memory_order_relaxed);
+  while (v > cur && !m.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+  }
 }
 }  // namespace
 
@@ -144,8 +135,7 @@ void first_level(const Grid& f, Multigrid::Level& c, bool fmg, std::vector<float
                  std::vector<float>* B, std::vector<float>* LD) {
   const int W = f.W, H = f.H, C = f.channels;
   auto fixed = [&](int i, int j) { return i >= 0 && j >= 0 && i < H && j < W && f.a[std::size_t(i) * W + j] == 0.f; };
-#pragma omp parallel for schedule(static) if (f.size() > kParallelMin)
-  for (int I = 0; I < c.H; ++I) {
+  parallel_rows(c.H, row_grain(f.W), f.size() > kParallelMin, [&](int I) {
     for (int J = 0; J < c.W; ++J) {
       const std::size_t q = std::size_t(I + 1) * c.S + J + 1;
       int nfree = 0, nfix = 0;
@@ -190,7 +180,7 @@ void first_level(const Grid& f, Multigrid::Level& c, bool fmg, std::vector<float
           c.fb[ch][q] = nfree ? kLine * bs[ch] - kLeak * ld[ch] : val[ch] / float(nfix);
         }
     }
-  }
+  });
 }
 }  // namespace
 
@@ -397,34 +387,28 @@ inline void relax_fine_row(const Grid& g, float* u0, const float* b0, int i, int
   if ((j & 1) == s) u[j] += a[j] * (up[j] + dn[j] + u[j - 1] - 3.f * u[j] - b[j]);
 }
 
-// Runs f(s, i) for the stages s = 0..S-1 of a row pipeline over rows
-// [0, H): stage s at row i may read rows i-1..i+1 as left by stage s-1 (and
-// by itself only the colour it does not write). Each thread takes a
-// contiguous block of rows and runs row i's stage 0 with row i-1's stage 1,
-// ...; the rows whose dependencies reach a neighbouring block run after a
-// barrier per stage.
+// Runs f(t, s, i) for the stages s = 0..S-1 of a row pipeline over rows
+// [0, H) (t: the thread's index in its team, for scratch): stage s at row i
+// may read rows i-1..i+1 as left by stage s-1 (and by itself only the
+// colour it does not write). Each thread takes a contiguous block of rows
+// and runs row i's stage 0 with row i-1's stage 1, ...; the rows whose
+// dependencies reach a neighbouring block run after a barrier per stage.
 template <class F>
 void pipeline(int H, int S, bool par, F&& f) {
-#pragma omp parallel if (par)
-  {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-#else
-    const int nt = 1, t = 0;
-#endif
+  dcurves::parallel_region(par ? 0 : 1, [&](int t, int nt, dcurves::Barrier& bar) {
     const int i0 = int(std::int64_t(H) * t / nt), i1 = int(std::int64_t(H) * (t + 1) / nt);
     auto deferred = [&](int s, int r) { return (i0 > 0 && r - s < i0) || (i1 < H && r + s > i1 - 1); };
     for (int i = i0; i < i1 + S - 1; ++i)
       for (int s = 0; s < S; ++s) {
         const int r = i - s;
-        if (r >= i0 && r < i1 && !deferred(s, r)) f(s, r);
+        if (r >= i0 && r < i1 && !deferred(s, r)) f(t, s, r);
       }
     for (int s = 1; s < S; ++s) {
-#pragma omp barrier
+      bar.wait();
       for (int r = i0; r < i1; ++r)
-        if (deferred(s, r)) f(s, r);
+        if (deferred(s, r)) f(t, s, r);
     }
-  }
+  });
 }
 }  // namespace
 
@@ -531,19 +515,17 @@ std::size_t Multigrid::bytes() const {
 // (i + j) & 1 == color.
 void Multigrid::relax(Work& w, int l, float* u0, const float* b0, int color) {
   if (l == 0) {
-#pragma omp parallel for schedule(static) if (w.par(fine_.size()))
-    for (int i = 0; i < fine_.H; ++i) relax_fine_row(fine_, u0, b0, i, color);
+    parallel_rows(fine_.H, row_grain(fine_.W), w.par(fine_.size()), [&](int i) { relax_fine_row(fine_, u0, b0, i, color); });
     return;
   }
   const Level& g = coarse_[l - 1];
   const int W = g.W, H = g.H, S = g.S;
-#pragma omp parallel for schedule(static) if (w.par(std::size_t(W) * H))
-  for (int i = 0; i < H; ++i) {
+  parallel_rows(H, row_grain(W), w.par(std::size_t(W) * H), [&](int i) {
     const std::size_t o = std::size_t(i + 1) * S + 1;
     float* u = u0 + o;
     coarse_rb_row(u, u - S, u + S, b0 + o, g.idg.data() + o, g.we.data() + o, g.ws.data() + o,
                   g.ws.data() + o - S, (i + color) & 1, W);
-  }
+  });
 }
 
 // Residual of level l, restricted by R = Pᵀ into level l+1's b (its u = 0).
@@ -556,18 +538,16 @@ void Multigrid::restrict_residual(Work& w, int l, const float* u, const float* b
   const int Wc = c.W;
   float* bc0 = w.b[l].data();
   float* uc0 = w.u[l].data();
-#pragma omp parallel if (w.par(std::size_t(Wf) * Hf))
-  {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-#else
-    const int nt = 1, t = 0;
-#endif
+  // Chunks of coarse rows (each starts its 4 rows y afresh: 2 extra fine
+  // rows per chunk).
+  const std::size_t grain = std::max<std::size_t>(4, 32768 / std::size_t(std::max(Wf, 1)));
+  const bool par = w.par(std::size_t(Wf) * Hf);
+  dcurves::parallel_for_slot(std::size_t(c.H), grain, [&](int t, std::size_t lo, std::size_t hi) {
     float* base = w.scratch.data() + w.row * t;
     float* x = base + 1;
     float* y[4];
     for (int k = 0; k < 4; ++k) y[k] = base + Wf + 4 + k * std::size_t(Wc);
-    const int I0 = int(std::int64_t(c.H) * t / nt), I1 = int(std::int64_t(c.H) * (t + 1) / nt);
+    const int I0 = int(lo), I1 = int(hi);
     int have = 2 * I0 - 2;  // last row of y computed
     for (int I = I0; I < I1; ++I) {
       for (int i = std::max(have + 1, 2 * I - 1); i <= 2 * I + 2; ++i) {
@@ -594,7 +574,7 @@ void Multigrid::restrict_residual(Work& w, int l, const float* u, const float* b
         uc[J] = 0.f;
       }
     }
-  }
+  }, par ? 0 : 1);
 }
 
 // Row i of level l from level l+1 at the free cells of level l: u += P e
@@ -617,12 +597,11 @@ void Multigrid::correct_row(const Work& w, int l, float* u0, int i, bool solutio
 void Multigrid::correct(Work& w, int l, float* u0, bool solution) {
   const int H = l ? coarse_[l - 1].H : fine_.H;
   const std::size_t n = l ? std::size_t(coarse_[l - 1].W) * H : fine_.size();
-#pragma omp parallel if (w.par(n))
-  {
-    float* tp = w.scratch.data() + w.row * thread_id();
-#pragma omp for schedule(static)
-    for (int i = 0; i < H; ++i) correct_row(w, l, u0, i, solution, tp);
-  }
+  const int W = l ? coarse_[l - 1].W : fine_.W;
+  dcurves::parallel_for_slot(std::size_t(H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
+    float* tp = w.scratch.data() + w.row * t;
+    for (std::size_t i = b; i < e; ++i) correct_row(w, l, u0, int(i), solution, tp);
+  }, w.par(n) ? 0 : 1);
 }
 
 // One symmetric V(1,1) cycle on level l for Au = b: red, black, coarse
@@ -672,12 +651,11 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
   float* p = w.p.data();
   double* rows = w.rows.data();  // per-row partial sums of the dot products
   const float* a = g.a.data();
-#pragma omp parallel for schedule(static) if (par)
-  for (int i = 0; i < H; ++i) {
+  parallel_rows(H, row_grain(W), par, [&](int i) {
     const std::size_t o = std::size_t(i) * W;
     fine_residual_row(g, x, b, i, r + o);
     std::fill(p + o, p + o + W, 0.f);
-  }
+  });
   if (singular) {  // pure Neumann: the consistent part of r (A p has zero mean)
     const float m = float(mean(r, N));
     for (std::size_t k = 0; k < N; ++k) r[k] -= m;
@@ -691,22 +669,20 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
   double rz = 0, pAp = 0, prev = -1, first = 0;
   float alpha = 0.f;
   for (int k = 0; max_cycles > 0; ++k) {
-    float mx = 0.f;
-    pipeline(H, 2, par, [&](int s, int i) {
+    std::atomic<float> mx{0.f};
+    pipeline(H, 2, par, [&](int t, int s, int i) {
       const std::size_t o = std::size_t(i) * W;
       if (s == 1) {
         relax_fine_row(g, z, r, i, 1);
         return;
       }
-      float* ap = w.scratch.data() + w.row * thread_id();
+      float* ap = w.scratch.data() + w.row * t;
       apply_row(g, p, i, ap);
-      const float m = cg_update_row(x + o, r + o, z + o, p + o, ap, a + o, alpha, i & 1, W);
-#pragma omp critical(dcurves_mg_max)
-      mx = std::max(mx, m);
+      atomic_max(mx, cg_update_row(x + o, r + o, z + o, p + o, ap, a + o, alpha, i & 1, W));
     });
     if (k > 0) {
       ++rep.cycles;
-      const double d = mx;
+      const double d = mx.load();
       if (d == 0) {  // r = 0: exact
         rep.converged = true;
         rep.error_estimate = 0;
@@ -732,9 +708,9 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
       vcycle(w, 1, w.u[0].data(), w.b[0].data());
     }
     double rz1 = 0;
-    pipeline(H, 3, par, [&](int s, int i) {
+    pipeline(H, 3, par, [&](int t, int s, int i) {
       if (s == 0) {
-        if (L > 1) correct_row(w, 0, z, i, false, w.scratch.data() + w.row * thread_id());
+        if (L > 1) correct_row(w, 0, z, i, false, w.scratch.data() + w.row * t);
       } else if (s == 1) {
         relax_fine_row(g, z, r, i, 1);
       } else {
@@ -747,13 +723,13 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
     const float beta = k > 0 ? float(rz1 / rz) : 0.f;
     rz = rz1;
     pAp = 0;
-    pipeline(H, 2, par, [&](int s, int i) {
+    pipeline(H, 2, par, [&](int t, int s, int i) {
       const std::size_t o = std::size_t(i) * W;
       if (s == 0) {
         axpy_row(p + o, z + o, beta, W);
         return;
       }
-      float* ap = w.scratch.data() + w.row * thread_id();
+      float* ap = w.scratch.data() + w.row * t;
       apply_row(g, p, i, ap);
       rows[i] = dot(p + o, ap, W);
     });
@@ -774,7 +750,7 @@ SolveReport Multigrid::solve_channel(Work& w, int ch, double tolerance, bool fmg
 }
 
 SolveReport Multigrid::solve(double tolerance, bool fmg, bool preview, int max_cycles) {
-  const int C = fine_.channels, T = max_threads();
+  const int C = fine_.channels, T = dcurves::max_threads();
   // Channels in parallel (one thread each, no barriers) when there are
   // several; a single channel is split by rows.
   const int teams = std::max(1, std::min(C, T));
@@ -787,9 +763,10 @@ SolveReport Multigrid::solve(double tolerance, bool fmg, bool preview, int max_c
     w.resize(fine_, coarse_, w.threads);
   }
   SolveReport reps[3];
-#pragma omp parallel for schedule(dynamic, 1) num_threads(teams) if (teams > 1)
-  for (int c = 0; c < C; ++c)
-    reps[c] = solve_channel(work_[thread_id()], c, tolerance, fmg, preview, max_cycles);
+  dcurves::parallel_for_slot(std::size_t(C), 1, [&](int t, std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c)
+      reps[c] = solve_channel(work_[t], int(c), tolerance, fmg, preview, max_cycles);
+  }, teams);
   SolveReport rep;
   rep.converged = true;
   for (int c = 0; c < C; ++c) {

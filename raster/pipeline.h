@@ -7,25 +7,17 @@
 
 #include <algorithm>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <dcurves/core/parallel.h>
 
 namespace dcurves::raster {
 
 constexpr double kBlurTolerance = 0.05;  // blur map tolerance, output px
 constexpr double kBlurMin = 0.05;        // blur skipped when max sigma is below, output px
 
-// threads = 0: the OpenMP default at the first call (all hardware threads
-// unless OMP_NUM_THREADS says otherwise).
-inline void set_threads(int threads) {
-#ifdef _OPENMP
-  static const int default_threads = omp_get_max_threads();
-  omp_set_num_threads(threads > 0 ? threads : default_threads);
-#else
-  (void)threads;
-#endif
-}
+// The calling thread's thread count for the parallel loops that follow
+// (0: dcurves::default_threads(), all hardware threads unless
+// DCURVES_THREADS says otherwise).
+inline void set_threads(int threads) { dcurves::set_max_threads(threads); }
 
 inline double max_document_sigma(const Document& doc) {
   double s = 0;

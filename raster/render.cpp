@@ -8,14 +8,12 @@
 #include "direct.h"
 #include "multigrid.h"
 #include "pipeline.h"
+#include "rows.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace dcurves {
 
@@ -26,6 +24,8 @@ using raster::Grid;
 using raster::kBlurMin;
 using raster::kBlurTolerance;
 using raster::max_document_sigma;
+using raster::parallel_rows;
+using raster::row_grain;
 using raster::set_threads;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
@@ -156,10 +156,10 @@ struct Renderer::Impl {
       const bool warm = allow_warm && prevW == GW && prevH == GH;
       if (warm) {
         const std::ptrdiff_t n = std::ptrdiff_t(g.size());
-#pragma omp parallel for schedule(static)
-        for (std::ptrdiff_t p = 0; p < n; ++p)
+        parallel_rows(n, 8192, true, [&](std::ptrdiff_t p) {
           for (int c = 0; c < 3; ++c)
             if (g.a[p] != 0.f) g.u[c][p] = prev[c][p];
+        });
       }
       mg.build(!warm);
       raster::SolveReport rep = mg.solve(o.tolerance, !warm, o.preview);
@@ -281,13 +281,12 @@ struct Renderer::Impl {
     img.rgb.reserve(std::size_t(W) * H * 3);
     raster::advise_huge(img.rgb.data(), img.rgb.capacity() * sizeof(float));
     img.rgb.resize(std::size_t(W) * H * 3);
-#pragma omp parallel for schedule(static) if (std::size_t(W) * H > 16384)
-    for (int i = 0; i < H; ++i) {
+    parallel_rows(H, row_grain(W), std::size_t(W) * H > 16384, [&](int i) {
       const std::size_t src = std::size_t(i + off) * GW + off;
       float* dst = img.rgb.data() + std::size_t(i) * W * 3;
       for (int j = 0; j < W; ++j)
         for (int c = 0; c < 3; ++c) dst[3 * j + c] = g.u[c][src + j];
-    }
+    });
     return img;
   }
 };
@@ -312,15 +311,15 @@ Status apply_blur(Image& img, const std::vector<float>& sigma_px, int threads) {
   float* const planes[3] = {buf.data(), buf.data() + N, buf.data() + 2 * N};
   float* work[6];
   for (int k = 0; k < 6; ++k) work[k] = buf.data() + (3 + k) * N;
-#pragma omp parallel for schedule(static) if (N > 16384)
-  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
+  parallel_rows(std::ptrdiff_t(N), 8192, N > 16384, [&](std::ptrdiff_t q) {
     for (int c = 0; c < 3; ++c) planes[c][q] = img.rgb[3 * q + c];
+  });
   // The same pyramid as render()'s blur step.
   raster::BlurScratch scratch;
   raster::variable_blur(img.width, img.height, planes, sigma_px.data(), work, scratch);
-#pragma omp parallel for schedule(static) if (N > 16384)
-  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(N); ++q)
+  parallel_rows(std::ptrdiff_t(N), 8192, N > 16384, [&](std::ptrdiff_t q) {
     for (int c = 0; c < 3; ++c) img.rgb[3 * q + c] = planes[c][q];
+  });
   return Ok{};
 }
 

@@ -9,7 +9,6 @@ if(DCURVES_VECTORIZE_SOURCES)
   if(TARGET dcurves_structure)
     target_link_libraries(dcurves_vectorize PUBLIC dcurves::structure)
   endif()
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
-  target_link_libraries(dcurves_vectorize PRIVATE OpenMP::OpenMP_CXX
+  target_link_libraries(dcurves_vectorize PRIVATE dcurves::core
     opencv_core opencv_imgproc Eigen3::Eigen)
 endif()

@@ -6,14 +6,17 @@
 #include "attributes.h"
 #include "chains.h"
 
+#include <dcurves/core/parallel.h>
 #include <dcurves/format/geometry.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -166,35 +169,36 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
     return b > 0 ? b : sigma_floor;
   };
   auto blur_of = [&](double b) { return blur_from_best_scale(b, o.structure, o.sharp_blur); };
-  std::size_t done = 0;
-#pragma omp parallel for schedule(dynamic, 8)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(kept.size()); ++k) {
-    const Chain& ch = chains[kept[k]];
-    std::vector<Vec2> pts;
-    pts.reserve(ch.pixels.size());
-    for (const Pixel& p : ch.pixels) {
-      const std::size_t i = std::size_t(p.y) * w + p.x;
-      if (o.subpixel && S.edges[i]) pts.emplace_back(S.position[2 * i], S.position[2 * i + 1]);
-      else pts.emplace_back(p.x + 0.5, p.y + 0.5);
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  dcurves::parallel_for(kept.size(), 8, [&](std::size_t k0, std::size_t k1) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const Chain& ch = chains[kept[k]];
+      std::vector<Vec2> pts;
+      pts.reserve(ch.pixels.size());
+      for (const Pixel& p : ch.pixels) {
+        const std::size_t i = std::size_t(p.y) * w + p.x;
+        if (o.subpixel && S.edges[i]) pts.emplace_back(S.position[2 * i], S.position[2 * i + 1]);
+        else pts.emplace_back(p.x + 0.5, p.y + 0.5);
+      }
+      auto fitted = fit_chain(pts, ch.closed, o.fit);
+      if (!fitted || fitted->points.size() < 4) continue;
+      Curve c;
+      c.points = std::move(fitted->points);
+      c.closed = fitted->closed;
+      c.lifetime = life[kept[k]];
+      if (ArcLength(c).total() < 1e-9) continue;
+      AttributeSource src = base;
+      src.self = static_cast<std::int32_t>(kept[k]);
+      sample_attributes(c, src, o.sample, o.blur, blur_of);
+      curves[k] = std::move(c);
+      const std::size_t d = ++done;
+      if (progress && (d % 64) == 0) {
+        std::lock_guard<std::mutex> lk(progress_mutex);
+        progress(share * (0.75 + 0.25 * double(d) / double(kept.size())));
+      }
     }
-    auto fitted = fit_chain(pts, ch.closed, o.fit);
-    if (!fitted || fitted->points.size() < 4) continue;
-    Curve c;
-    c.points = std::move(fitted->points);
-    c.closed = fitted->closed;
-    c.lifetime = life[kept[k]];
-    if (ArcLength(c).total() < 1e-9) continue;
-    AttributeSource src = base;
-    src.self = static_cast<std::int32_t>(kept[k]);
-    sample_attributes(c, src, o.sample, o.blur, blur_of);
-    curves[k] = std::move(c);
-#pragma omp atomic
-    ++done;
-    if (progress && (done % 64) == 0) {
-#pragma omp critical(dcurves_vectorize_progress)
-      progress(share * (0.75 + 0.25 * double(done) / double(kept.size())));
-    }
-  }
+  });
   st.seconds_attributes = seconds_since(t0);
 
   Document doc;
@@ -284,12 +288,13 @@ Result<Document> sample_colors(const Document& in, const Image& photo, const Sam
   };
   Document out = in;
   out.preview.reset();  // the old preview no longer matches the colours
-#pragma omp parallel for schedule(dynamic, 4)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(out.curves.size()); ++k) {
-    AttributeSource src = base;
-    src.self = static_cast<std::int32_t>(k);
-    sample_attributes(out.curves[k], src, o.sample, o.measure_blur, blur_of);
-  }
+  dcurves::parallel_for(out.curves.size(), 4, [&](std::size_t k0, std::size_t k1) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      AttributeSource src = base;
+      src.self = static_cast<std::int32_t>(k);
+      sample_attributes(out.curves[k], src, o.sample, o.measure_blur, blur_of);
+    }
+  });
   if (Status v = validate(out); !v)
     return make_error(ErrorCode::Internal, "sample_colors produced an invalid document: " + v.error().message);
   if (o.color_fit.iterations > 0) {

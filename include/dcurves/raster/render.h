@@ -40,7 +40,7 @@ struct RenderOptions {
   // against the exact solution of the same discrete system) is below this.
   double tolerance = 0.5 / 255;
   double offset = 3;   // colour-source distance d from the curve, output px (§2.2.1)
-  int threads = 0;     // 0: the OpenMP default (OMP_NUM_THREADS, else all cores);
+  int threads = 0;     // 0: all cores, or $DCURVES_THREADS (dcurves/core/parallel.h);
                        // the image does not depend on it
   bool preview = false;  // full-multigrid start + 2 steps, no convergence test
 };
