@@ -98,9 +98,10 @@ void antialias(Grid& g, const RasterScratch& sc);
 //  - jumps g_pq = ±(cl - cr) on each pixel edge the curve crosses (exact
 //    crossings of the flattened curve with the segment between the centres);
 //  - no source at all: pixel (0,0) is fixed to 0 so the system is regular.
-// Curves are processed in parallel (OpenMP); the result does not depend on
-// the thread count: the stencil's outcome is order-independent, and every
-// floating-point sum over several curves is taken serially in curve order.
+// Curves are processed in parallel (the core thread pool); the result does
+// not depend on the thread count: the stencil's outcome is order-independent,
+// and every floating-point sum over several curves is taken serially in
+// curve order.
 // With `blur` non-null (1 channel, same size) the pixels the curves pass
 // through are fixed to sigma(s)·blur_scale (averaged), others free.
 RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
