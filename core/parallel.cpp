@@ -19,6 +19,7 @@
 
 #if defined(__linux__)
 #include <linux/futex.h>
+#include <sched.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 #endif
@@ -217,6 +218,10 @@ int default_threads() {
       const long v = std::strtol(e, &end, 10);
       if (end != e && *end == '\0' && v > 0) return int(std::min<long>(v, 1024));
     }
+#if defined(__linux__)
+    cpu_set_t set;  // the CPUs this process may run on (taskset, cgroups)
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+#endif
     return std::max(1, int(std::thread::hardware_concurrency()));
   }();
   return n;

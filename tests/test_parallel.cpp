@@ -6,9 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <string>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -221,6 +227,33 @@ TEST(Parallel, ThreadCountScopeSetsAndRestores) {
   EXPECT_GE(default_threads(), 1);
   set_max_threads(0);
   EXPECT_EQ(max_threads(), default_threads());
+}
+
+// Run by DefaultThreadsFromTheEnvironment in a child process with
+// DCURVES_THREADS set (without it, it checks nothing).
+TEST(Parallel, EnvChild) {
+  const char* e = std::getenv("DCURVES_THREADS_EXPECT");
+  if (!e) GTEST_SKIP() << "run by Parallel.DefaultThreadsFromTheEnvironment";
+  EXPECT_EQ(default_threads(), std::atoi(e));
+  EXPECT_EQ(max_threads(), std::atoi(e));
+}
+
+TEST(Parallel, DefaultThreadsFromTheEnvironment) {
+  // {DCURVES_THREADS, expected default}: a positive integer wins; anything
+  // else falls back to the CPU count (the parent's default).
+  const std::string cpus = std::to_string(default_threads());
+  for (const auto& [value, expect] : {std::pair<std::string, std::string>{"3", "3"}, {"1", "1"},
+                                      {"0", cpus}, {"abc", cpus}, {"-2", cpus}}) {
+    std::string a0 = "/proc/self/exe", a1 = "--gtest_filter=Parallel.EnvChild";
+    char* argv[] = {a0.data(), a1.data(), nullptr};
+    std::string e1 = "DCURVES_THREADS=" + value, e2 = "DCURVES_THREADS_EXPECT=" + expect;
+    char* envp[] = {e1.data(), e2.data(), nullptr};
+    pid_t pid;
+    ASSERT_EQ(posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, envp), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "DCURVES_THREADS=" << value;
+  }
 }
 
 TEST(Parallel, SettingIsPerThread) {

@@ -30,7 +30,8 @@
 namespace dcurves {
 
 // Threads a call with threads = 0 uses: $DCURVES_THREADS if set to a
-// positive integer, else std::thread::hardware_concurrency() (at least 1).
+// positive integer, else the number of CPUs the process may run on (its
+// affinity mask on Linux, else std::thread::hardware_concurrency(); >= 1).
 // Read once, on the first call.
 DCURVES_API int default_threads();
 
