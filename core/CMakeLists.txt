@@ -1,12 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # dcurves::core — what every module shares: Result/Error, Vec2, Image, atomic
-# files and the plugin loader.
+# files, the plugin loader and the thread pool (parallel.cpp,
+# include/dcurves/core/parallel.h, whose idle threads sleep).
 dcurves_add_module(core
   result.cpp
   file.cpp
   plugin.cpp
+  parallel.cpp
 )
-target_link_libraries(dcurves_core PUBLIC glm::glm PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(dcurves_core PUBLIC glm::glm Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 target_compile_features(dcurves_core PUBLIC cxx_std_20)
 # Plugins (dcurves-NAME.so) live in lib/dcurves/ when installed and in
 # build/plugins/ in the build tree.

@@ -9,7 +9,6 @@ if(DCURVES_VECTORIZE_SOURCES)
   if(TARGET dcurves_structure)
     target_link_libraries(dcurves_vectorize PUBLIC dcurves::structure)
   endif()
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
-  target_link_libraries(dcurves_vectorize PRIVATE $<BUILD_INTERFACE:OpenMP::OpenMP_CXX>
+  target_link_libraries(dcurves_vectorize PRIVATE dcurves::core
     opencv_core opencv_imgproc $<BUILD_INTERFACE:Eigen3::Eigen>)
 endif()
