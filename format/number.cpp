@@ -69,10 +69,32 @@ void skip_comma_space(std::string_view s, std::size_t& pos) {
   }
 }
 
+void append_shortest(std::string& out, double v) {
+  if (v == 0 || !std::isfinite(v)) {  // -0 too; non-finite: not reachable, keep the text valid
+    out.append("0");
+    return;
+  }
+  // The shortest digits that read back as v (std::to_chars without a
+  // precision), positional in [1e-6, 2^53), an exponent outside (above 2^53
+  // positional text would spell out the exact binary integer).
+  char buf[64];
+  const double a = std::abs(v);
+  const auto fmt = a >= 1e-6 && a < 0x1p53 ? std::chars_format::fixed : std::chars_format::scientific;
+  auto r = std::to_chars(buf, buf + sizeof buf, v, fmt);
+  if (r.ec != std::errc()) {
+    out.append("0");
+    return;
+  }
+  out.append(buf, static_cast<std::size_t>(r.ptr - buf));
+}
+
 void append_number(std::string& out, double v, int precision) {
+  if (precision < 0) {
+    append_shortest(out, v);
+    return;
+  }
   // Fixed notation of the largest double has 309 integer digits.
   char buf[309 + 64];
-  if (precision < 0) precision = 0;
   if (precision > 40) precision = 40;
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
   if (r.ec != std::errc()) {  // not reachable for finite v; keep the text valid anyway
@@ -91,6 +113,12 @@ void append_number(std::string& out, double v, int precision) {
 std::string format_number(double v, int precision) {
   std::string s;
   append_number(s, v, precision);
+  return s;
+}
+
+std::string format_shortest(double v) {
+  std::string s;
+  append_shortest(s, v);
   return s;
 }
 

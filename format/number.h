@@ -22,9 +22,19 @@ void skip_space(std::string_view s, std::size_t& pos);
 // Whitespace, at most one comma, whitespace (the SVG "comma-wsp").
 void skip_comma_space(std::string_view s, std::size_t& pos);
 
-// Fixed-point text with at most `precision` digits after the point, trailing
-// zeros and a trailing point removed, "-0" written as "0". Deterministic.
+// Writers' numbers. precision >= 0: fixed-point text with at most
+// `precision` digits after the point, trailing zeros and a trailing point
+// removed, "-0" written as "0". precision < 0 (kExact): the shortest text
+// that parse_number() reads back as exactly v (append_shortest).
+// Deterministic.
+inline constexpr int kExact = -1;
 std::string format_number(double v, int precision);
 void append_number(std::string& out, double v, int precision);
+// The shortest round-trip text of v (std::to_chars): positional for
+// 1e-6 <= |v| < 2^53 ("0.00004", "26.666666666666668", "65536"), else with
+// an exponent ("5e-324", "1e+16"); zero (either sign) is "0". Ordinary
+// decimal input reads and writes back as the same text.
+void append_shortest(std::string& out, double v);
+std::string format_shortest(double v);
 
 }  // namespace dcurves::detail

@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <clocale>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
 
 using namespace dcurves::detail;
 
@@ -106,4 +111,55 @@ TEST(FormatNumber, HugeValuesStayParseable) {
     ASSERT_TRUE(back.has_value()) << t.substr(0, 40);
     EXPECT_EQ(*back, v);
   }
+}
+
+// The exact form reads back as the same double, for every kind of value.
+TEST(FormatShortest, ReadsBackExactly) {
+  const double denorm_min = std::numeric_limits<double>::denorm_min();
+  const double values[] = {0.00004, 1.0000001, 1.0000002, 1.0 / 3, 2.0 / 3 * 100, 1e7 / 3,
+                           0.1 + 0.2, 4e-5, 1e-6, 9.999999999999999e-7, 1e21, 9.999999999999998e20,
+                           1e-300, 1.7976931348623157e308, -1.7976931348623157e308,
+                           std::numeric_limits<double>::min(), denorm_min, 3 * denorm_min,
+                           -denorm_min, 123456789.123456789, -0.5, 65536, 0.1234567890123456789};
+  for (double v : values) {
+    const std::string t = format_shortest(v);
+    auto back = parse_number_full(t);
+    ASSERT_TRUE(back.has_value()) << t;
+    EXPECT_EQ(*back, v) << t;
+    EXPECT_EQ(format_number(v, kExact), t);
+    EXPECT_EQ(format_shortest(*back), t);  // a fixed point
+  }
+  // Random bit patterns: every finite double.
+  std::mt19937_64 rng(7);
+  for (int n = 0; n < 100000; ++n) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    const std::string t = format_shortest(v);
+    auto back = parse_number_full(t);
+    ASSERT_TRUE(back.has_value()) << t;
+    ASSERT_EQ(*back, v) << t;
+  }
+}
+
+// Values read from short decimal text are written as that text: positional
+// in [1e-6, 2^53), an exponent outside; zero of either sign is "0".
+TEST(FormatShortest, OrdinaryValuesKeepTheirText) {
+  for (const char* t : {"0", "20", "26.6667", "0.5", "7.25", "-3.25", "65536", "0.00004", "0.000001",
+                        "10000000", "9007199254740991", "1.2345678901234568e+20", "1e+16", "5e-07", "1e-300", "5e-324",
+                        "0.3333333333333333", "26.666666666666668"})
+    EXPECT_EQ(format_shortest(*parse_number_full(t)), t);
+  EXPECT_EQ(format_shortest(-0.0), "0");
+  // The values of the issue: rounding to 4 or 6 decimals lost them.
+  EXPECT_EQ(format_number(0.00004, 4), "0");
+  EXPECT_EQ(format_number(1.0000001, 6), format_number(1.0000002, 6));
+  EXPECT_NE(format_shortest(1.0000001), format_shortest(1.0000002));
+}
+
+// Underflow below the smallest denormal still reads as 0; denormals are kept.
+TEST(ParseNumber, KeepsDenormals) {
+  EXPECT_EQ(parse_number_full("5e-324"), std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(parse_number_full("1e-310"), 1e-310);
+  EXPECT_EQ(parse_number_full("1e-400"), 0.0);
 }
