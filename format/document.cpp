@@ -3,6 +3,8 @@
 // and blur control points are linearly interpolated along the curve).
 #include <dcurves/format/document.h>
 
+#include "number.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -113,7 +115,7 @@ Status validate(const Document& doc, const Limits& limits) {
         return make_error(ErrorCode::Invalid, name + ": control point is not a finite number");
       else if (std::abs(p.x) > limits.max_coordinate || std::abs(p.y) > limits.max_coordinate)
         return make_error(ErrorCode::Limit, name + ": control point lies beyond the coordinate limit of " +
-                                                std::to_string(limits.max_coordinate) + " px");
+                                                detail::format_shortest(limits.max_coordinate) + " px");
     if (c.closed && c.points.front() != c.points.back())
       return make_error(ErrorCode::Invalid, name + ": closed, but its last point is not its first");
     if (c.left.empty() || c.right.empty())
@@ -129,6 +131,10 @@ Status validate(const Document& doc, const Limits& limits) {
     for (const BlurStop& b : c.blur)
       if (!std::isfinite(b.sigma) || b.sigma < 0)
         return make_error(ErrorCode::Invalid, name + ": blur must be a finite number >= 0");
+      else if (b.sigma > limits.max_blur)
+        return make_error(ErrorCode::Limit, name + ": blur " + detail::format_shortest(b.sigma) +
+                                                " px exceeds the limit of " +
+                                                detail::format_shortest(limits.max_blur) + " px");
     if (c.lifetime && (!std::isfinite(*c.lifetime) || *c.lifetime < 0))
       return make_error(ErrorCode::Invalid, name + ": lifetime must be a finite number >= 0");
   }

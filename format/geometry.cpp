@@ -20,14 +20,27 @@ constexpr double kNode[5] = {0.1488743389816312, 0.4333953941292472, 0.679409568
 constexpr double kWeight[5] = {0.2955242247147529, 0.2692667193099963, 0.2190863625159820,
                                0.1494513491505806, 0.0666713443086881};
 
-// Speed |B'(u)| from the derivative's quadratic control points d0, d1, d2.
+// Speed |B'(u)| from the derivative's quadratic control points d0, d1, d2,
+// held divided by a power of two (exact) so that the squares in the norm
+// cannot overflow: any finite control points give a finite speed unless the
+// speed itself exceeds the largest double.
 struct Speed {
   Vec2 d0, d1, d2;
+  double scale = 1;  // true speed = scale * |d(u)|
   explicit Speed(const Cubic& c)
-      : d0(3.0 * (c[1] - c[0])), d1(3.0 * (c[2] - c[1])), d2(3.0 * (c[3] - c[2])) {}
+      : d0(3.0 * (c[1] - c[0])), d1(3.0 * (c[2] - c[1])), d2(3.0 * (c[3] - c[2])) {
+    double m = 0;
+    for (const Vec2& d : {d0, d1, d2}) m = std::max({m, std::abs(d.x), std::abs(d.y)});
+    if (m > 0x1p500 || (m > 0 && m < 0x1p-500)) {  // rescale only where squares leave range
+      int e = 0;
+      std::frexp(m, &e);
+      scale = std::ldexp(1.0, e);
+      for (Vec2* d : {&d0, &d1, &d2}) *d = *d / scale;
+    }
+  }
   double operator()(double u) const {
     double v = 1 - u;
-    return glm::length(d0 * (v * v) + d1 * (2 * v * u) + d2 * (u * u));
+    return scale * glm::length(d0 * (v * v) + d1 * (2 * v * u) + d2 * (u * u));
   }
   // 10-point Gauss-Legendre estimate of the length on [a, b].
   double gauss(double a, double b) const {
@@ -36,26 +49,38 @@ struct Speed {
       s += kWeight[i] * ((*this)(m - h * kNode[i]) + (*this)(m + h * kNode[i]));
     return s * h;
   }
+  // The control polygon's length (an upper bound of the arc length).
+  double polygon(const Cubic& c) const {
+    if (scale == 1)
+      return glm::length(c[1] - c[0]) + glm::length(c[2] - c[1]) + glm::length(c[3] - c[2]);
+    return (glm::length(d0) + glm::length(d1) + glm::length(d2)) / 3 * scale;
+  }
 };
 
 // Adaptive Gauss-Legendre: accept when the two halves agree with the whole to
-// within tol (halved per level). Recursion depth is bounded; no allocation.
-double adapt(const Speed& sp, double a, double b, double whole, double tol, int depth) {
+// within tol (halved per level). Bounded work whatever the input: depth <= 50
+// and at most kMaxSplits subdivisions per call; a non-finite estimate (a
+// speed beyond the largest double, NaN input) is returned as it is.
+constexpr int kMaxSplits = 1 << 16;
+double adapt(const Speed& sp, double a, double b, double whole, double tol, int depth, int& splits) {
   double m = 0.5 * (a + b);
   double l = sp.gauss(a, m), r = sp.gauss(m, b);
   double diff = std::abs(l + r - whole);
-  if (depth >= 50 || diff <= tol || diff <= 1e-15 * std::abs(whole)) return l + r;
-  return adapt(sp, a, m, l, 0.5 * tol, depth + 1) + adapt(sp, m, b, r, 0.5 * tol, depth + 1);
+  if (depth >= 50 || !(diff > tol) || diff <= 1e-15 * std::abs(whole) || ++splits > kMaxSplits)
+    return l + r;
+  double left = adapt(sp, a, m, l, 0.5 * tol, depth + 1, splits);
+  return left + adapt(sp, m, b, r, 0.5 * tol, depth + 1, splits);
 }
 
 // Length of c on [a, b], 0 <= a <= b <= 1. The tolerance is relative to the
-// control polygon's length (an upper bound of the arc length), so a
-// degenerate cubic (all points equal) returns 0 without any division.
+// control polygon's length, so a degenerate cubic (all points equal) returns
+// 0 without any division.
 double length_between(const Cubic& c, double a, double b) {
-  double poly = glm::length(c[1] - c[0]) + glm::length(c[2] - c[1]) + glm::length(c[3] - c[2]);
-  if (poly == 0 || b <= a) return 0;
   Speed sp(c);
-  return adapt(sp, a, b, sp.gauss(a, b), 1e-12 * poly, 0);
+  double poly = sp.polygon(c);
+  if (poly == 0 || b <= a) return 0;
+  int splits = 0;
+  return adapt(sp, a, b, sp.gauss(a, b), 1e-12 * poly, 0, splits);
 }
 
 }  // namespace

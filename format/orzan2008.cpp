@@ -146,6 +146,11 @@ Result<Curve> read_curve(const SourceMap& map, const pugi::xml_node& c, std::siz
     if (!x) return x.error();
     auto y = number_attr(map, p, "y");
     if (!y) return y.error();
+    // Checked before any arc length is measured (ArcLength below).
+    if (std::abs(*x) > lim.max_coordinate || std::abs(*y) > lim.max_coordinate)
+      return map.error_at(p, ErrorCode::Limit,
+                          "<control_point> lies beyond the coordinate limit of " +
+                              detail::format_shortest(lim.max_coordinate) + " px");
     curve.points.emplace_back(*y, *x);  // x is the row, y the column
   }
   const std::size_t np = curve.points.size();

@@ -484,6 +484,11 @@ class Reader {
       for (const Vec2& q : p.points)
         if (!std::isfinite(q.x) || !std::isfinite(q.y))
           return err(n, ErrorCode::Invalid, "attribute d: a coordinate overflows after the transform");
+        else if (std::abs(q.x) > lim.max_coordinate || std::abs(q.y) > lim.max_coordinate)
+          // Checked here, before the arc lengths of split() are measured.
+          return err(n, ErrorCode::Limit,
+                     "attribute d: a control point lies beyond the coordinate limit of " +
+                         detail::format_shortest(lim.max_coordinate) + " px (after the transform)");
 
     Curve proto;
     auto l = detail::parse_color_stops(left.value(), lim.max_stops_per_curve);

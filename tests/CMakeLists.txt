@@ -8,7 +8,7 @@ target_include_directories(dcurves_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dcurves_testing PUBLIC
   DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DCURVES_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO)
+target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO Threads::Threads)
 
 set(DCURVES_TEST_LIBS dcurves::format)
 foreach(lib raster structure vectorize convert mesh)

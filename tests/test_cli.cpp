@@ -144,3 +144,33 @@ TEST(Cli, InfoValidateAndConvertReadAnimations) {
                             quote((temp_dir() / "x.xml").string()), &out), 1);
   EXPECT_NE(out.find("animation"), std::string::npos) << out;
 }
+
+// Both once hung at 100% CPU (the arc length of a segment longer than
+// ~1.3e154 px): every command that reads them must refuse them at once.
+TEST(Cli, HugeCoordinatesAreALimitErrorInEveryCommand) {
+  const fs::path dir = temp_dir();
+  const fs::path svg = dir / "huge.svg", xml = dir / "huge.xml", ok = simple_file();
+  write_text(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:q=\"urn:dcurves:diffusion-curves\"\n"
+                  "     width=\"100\" height=\"100\">\n"
+                  "  <path d=\"M 0,0 L 1,1 M 1e160,0 L 0,0\" q:left=\"0 #ff0000\" q:right=\"0 #0000ff\"/>\n"
+                  "</svg>\n");
+  write_text(xml, "<curve_set image_width=\"100\" image_height=\"100\">\n <curve>\n  <control_points_set>\n"
+                  "   <control_point x=\"0\" y=\"0\"/>\n   <control_point x=\"5e153\" y=\"0\"/>\n"
+                  "   <control_point x=\"0\" y=\"1\"/>\n   <control_point x=\"1\" y=\"1\"/>\n"
+                  "  </control_points_set>\n"
+                  "  <left_colors_set><left_color R=\"0\" G=\"0\" B=\"0\" globalID=\"0\"/></left_colors_set>\n"
+                  "  <right_colors_set><right_color R=\"9\" G=\"9\" B=\"9\" globalID=\"0\"/></right_colors_set>\n"
+                  " </curve>\n</curve_set>\n");
+  const std::string t = with_timeout(20) + cli();
+  for (const fs::path& in : {svg, xml}) {
+    const std::string f = quote(in.string());
+    const std::string o = quote((dir / "out").string());
+    for (const std::string& cmd :
+         {"validate " + f, "info " + f, "render " + f + " -o " + o + ".png",
+          "convert " + f + " " + o + ".svg", "keyframe " + f + " " + quote(ok.string()) + " -o " + o + ".svg"}) {
+      std::string out;
+      EXPECT_EQ(run_command(t + " " + cmd, &out), 1) << cmd << "\n" << out;
+      EXPECT_NE(out.find("beyond the coordinate limit of 10000000 px"), std::string::npos) << cmd << "\n" << out;
+    }
+  }
+}

@@ -3,6 +3,8 @@
 // closed forms for straight lines, dense polylines otherwise.
 #include <dcurves/format/geometry.h>
 
+#include "testing.h"
+
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
@@ -143,6 +145,56 @@ TEST(BezierLength, DegenerateIsZero) {
   Cubic point{Vec2(5, 5), Vec2(5, 5), Vec2(5, 5), Vec2(5, 5)};
   EXPECT_EQ(bezier_length(point), 0.0);
   EXPECT_EQ(bezier_length(point, 0.5), 0.0);
+}
+
+// Coordinates whose squares overflow (|d| > 1.3e154) once sent the adaptive
+// quadrature into 2^50 subdivisions (NaN estimates never met the tolerance).
+TEST(BezierLength, HugeCoordinatesAreMeasuredQuickly) {
+  testing::within(std::chrono::seconds(10), "bezier_length of huge cubics", [] {
+    const Cubic line{Vec2(0, 0), Vec2(1e160 / 3, 0), Vec2(2e160 / 3, 0), Vec2(1e160, 0)};
+    EXPECT_NEAR(bezier_length(line) / 1e160, 1.0, 1e-12);
+    std::mt19937 rng(11);
+    for (int n = 0; n < 20; ++n) {
+      Cubic c = random_cubic(rng);
+      for (Vec2& p : c) p *= 0x1p600;  // ~4e180
+      const double ref = polyline_length(c, 20000);
+      EXPECT_NEAR(bezier_length(c) / ref, 1.0, 1e-6) << n;
+    }
+  });
+}
+
+// Squares of tiny differences underflowed to 0: such a curve measured 0.
+TEST(BezierLength, TinyCoordinatesAreMeasured) {
+  std::mt19937 rng(12);
+  for (int n = 0; n < 20; ++n) {
+    Cubic c = random_cubic(rng);
+    for (Vec2& p : c) p *= 0x1p-600;  // ~2.4e-179
+    const double ref = polyline_length(c, 20000);
+    ASSERT_GT(ref, 0);
+    EXPECT_NEAR(bezier_length(c) / ref, 1.0, 1e-6) << n;
+  }
+}
+
+TEST(BezierLength, NonFiniteInputReturnsAtOnce) {
+  testing::within(std::chrono::seconds(10), "bezier_length of non-finite cubics", [] {
+    const double nan = std::nan(""), inf = INFINITY;
+    EXPECT_FALSE(std::isfinite(bezier_length({Vec2(0, 0), Vec2(nan, 0), Vec2(1, 1), Vec2(2, 2)})));
+    EXPECT_FALSE(std::isfinite(bezier_length({Vec2(0, 0), Vec2(inf, 0), Vec2(1, 1), Vec2(2, 2)})));
+    // Beyond the largest double: differences overflow.
+    EXPECT_FALSE(std::isfinite(
+        bezier_length({Vec2(-1.7e308, 0), Vec2(1.7e308, 0), Vec2(-1.7e308, 0), Vec2(1.7e308, 0)})));
+  });
+}
+
+// The input: two subpaths, one of them 1e160 long (read_svg's split()
+// measures both before the coordinate limit was checked).
+TEST(ArcLength, HugeSegmentIsMeasuredQuickly) {
+  testing::within(std::chrono::seconds(10), "ArcLength of a 1e160 segment", [] {
+    ArcLength al(curve_of({Vec2(1e160, 0), Vec2(2e160 / 3, 0), Vec2(1e160 / 3, 0), Vec2(0, 0)}));
+    EXPECT_NEAR(al.total() / 1e160, 1.0, 1e-12);
+    EXPECT_NEAR(al.fraction({0, 0.5}), 0.5, 1e-9);
+    EXPECT_NEAR(al.param(0.25).t, 0.25, 1e-9);
+  });
 }
 
 TEST(ArcLength, TotalIsTheSumOfSegments) {

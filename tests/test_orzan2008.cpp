@@ -392,6 +392,33 @@ TEST(Orzan2008Errors, TooManyStops) {
                lim);
 }
 
+// Between 4e153 (its squares still finite) and 5e153 the arc length of the
+// position conversion once hung; now the point is refused before any length.
+TEST(Orzan2008Errors, CoordinateBeyondTheLimitIsRefusedAtOnce) {
+  testing::within(std::chrono::seconds(10), "read_orzan2008 of huge coordinates", [] {
+    for (const char* x : {"5e153", "1e160", "10000000.5", "-1e300"}) {
+      std::string pts = kTwoSegments;
+      pts.replace(pts.find("x=\"10\" y=\"20\""), 13, "x=\"" + std::string(x) + "\" y=\"20\"");
+      expect_error(file_xml(curve_xml(pts)), ErrorCode::Limit,
+                   "<control_point x=\"" + std::string(x) + "\"",
+                   "lies beyond the coordinate limit of 10000000 px");
+    }
+    // At the limit: accepted.
+    std::string pts = kTwoSegments;
+    pts.replace(pts.find("x=\"10\" y=\"20\""), 13, "x=\"10000000\" y=\"20\"");
+    EXPECT_TRUE(read(file_xml(curve_xml(pts))).ok());
+  });
+}
+
+TEST(Orzan2008Errors, BlurBeyondTheLimit) {
+  std::string blur = "   <best_scale value=\"1e24\" globalID=\"0\" />\n";
+  auto r = read(file_xml(curve_xml(kTwoSegments, kLeft, kRight, blur)));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit) << r.error().to_string();
+  EXPECT_NE(r.error().message.find("blur 1e+24 px exceeds the limit of 10000000 px"), std::string::npos)
+      << r.error().message;
+}
+
 TEST(Orzan2008Errors, InputOverByteLimit) {
   Limits lim;
   lim.max_file_bytes = 100;

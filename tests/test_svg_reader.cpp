@@ -485,6 +485,32 @@ TEST(SvgReader, StopAndSegmentLimits) {
                "~attribute d: path data: a subpath has more than 2 segments", opt);
 }
 
+// Two subpaths make split() measure their arc lengths; a 1e160 segment once
+// sent that measurement into 2^50 subdivisions. The limit comes first now.
+TEST(SvgReader, CoordinateBeyondTheLimitIsRefusedAtOnce) {
+  testing::within(std::chrono::seconds(10), "read_svg of huge coordinates", [] {
+    for (const char* d : {"M 0,0 L 1,1 M 1e160,0 L 0,0", "M 0,0 L 1,1 M 5e153,0 L 0,0",
+                          "M 0,0 L 10000000.5,0", "M 0,0 L 0,-2e7"})
+      expect_error(body_doc(curve("", d)), ErrorCode::Limit, 2, 1,
+                   "attribute d: a control point lies beyond the coordinate limit of 10000000 px "
+                   "(after the transform)");
+    // The limit applies after the transform; the default allows 1e7.
+    expect_error(body_doc("<g transform='scale(10)'>" + curve("", "M 0,0 L 2e6,0") + "</g>"),
+                 ErrorCode::Limit, 2, 26, "~beyond the coordinate limit");
+    EXPECT_EQ(read(body_doc(curve("", "M 0,0 L 1,1 M 1e7,0 L 0,0"))).curves.size(), 2u);
+  });
+}
+
+TEST(SvgReader, BlurBeyondTheLimit) {
+  auto r = read_svg(body_doc(curve("dcv:blur='0 0;1 1e24'")));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit);
+  EXPECT_EQ(r.error().message, "curve 0 ('c0'): blur 1e+24 px exceeds the limit of 10000000 px");
+  // The limit is on canvas pixels: a scaled group scales the blur too.
+  EXPECT_FALSE(read_svg(body_doc("<g transform='scale(4)'>" + curve("dcv:blur='0 3e6'") + "</g>")).ok());
+  EXPECT_TRUE(read_svg(body_doc(curve("dcv:blur='0 1e7'"))).ok());
+}
+
 TEST(SvgReader, DeepNestingIsALimit) {
   std::string open, close;
   for (int i = 0; i < 300; ++i) open += "<g>", close += "</g>";

@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <mutex>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -84,5 +88,31 @@ std::string quote(const std::string& s) {
   }
   return r + "'";
 }
+
+void within(std::chrono::seconds limit, const std::string& what, const std::function<void()>& f) {
+  struct State {
+    std::mutex m;
+    std::condition_variable cv;
+    bool done = false;
+  };
+  auto st = std::make_shared<State>();
+  std::thread t([st, &f] {
+    f();
+    std::lock_guard<std::mutex> lock(st->m);
+    st->done = true;
+    st->cv.notify_all();
+  });
+  std::unique_lock<std::mutex> lock(st->m);
+  if (!st->cv.wait_for(lock, limit, [&] { return st->done; })) {
+    std::fprintf(stderr, "watchdog: %s did not finish within %lld s\n", what.c_str(),
+                 static_cast<long long>(limit.count()));
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+  lock.unlock();
+  t.join();
+}
+
+std::string with_timeout(int seconds) { return "timeout " + std::to_string(seconds) + " "; }
 
 }  // namespace dcurves::testing

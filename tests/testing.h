@@ -4,7 +4,9 @@
 
 #include <dcurves/format/document.h>
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace dcurves::testing {
@@ -31,5 +33,13 @@ std::string read_text(const fs::path& p);
 void write_text(const fs::path& p, const std::string& text);
 // Shell-quotes one argument.
 std::string quote(const std::string& s);
+// Watchdog for code that once hung: runs f on its own thread and waits at
+// most `limit`. If f has not returned by then the test process prints what
+// hung and exits with status 1 at once (a hung thread cannot be stopped),
+// so the test fails instead of blocking the suite.
+void within(std::chrono::seconds limit, const std::string& what, const std::function<void()>& f);
+// The shell prefix that runs a CLI command under a watchdog: `timeout S`
+// (exit status 124 when it runs past S seconds).
+std::string with_timeout(int seconds);
 
 }  // namespace dcurves::testing

@@ -105,7 +105,14 @@ struct Limits {
   std::size_t max_segments_per_curve = 1000000;
   std::size_t max_stops_per_curve = 65536; // each of left, right, blur
   std::size_t max_file_bytes = 256u << 20; // 256 MiB
-  double max_coordinate = 1e7;             // |x|, |y| of control points, canvas pixels
+  // |x|, |y| of control points, canvas pixels. It bounds every segment's
+  // length (< 6·sqrt(2)·max_coordinate), so arc lengths stay finite and
+  // cheap; readers check it before measuring any length.
+  double max_coordinate = 1e7;
+  // Blur sigma, canvas pixels. A blur far beyond the largest canvas
+  // (max_canvas_side) already averages the whole image, so nothing
+  // renderable is refused.
+  double max_blur = 1e7;
 };
 
 // Checks every invariant listed at the top of this header and the limits;
