@@ -115,7 +115,7 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
       if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
       const float* s = sigma + std::size_t(i) * W;
       for (int j = 0; j < W; ++j) {
-        const float v = std::min(std::max(s[j] * s[j], 0.f), vtop);
+        const float v = s[j] > 0.f ? std::min(s[j] * s[j], vtop) : 0.f;  // NaN -> 0, inf -> vtop
         wk[j] = tent(v, vm, vk, vp);
         w0[j] = first ? std::clamp(1.f - v / vk, 0.f, 1.f) : 1.f;
       }
@@ -141,7 +141,30 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
   }
 }
 
+// Nominal variances of the pyramid's levels for a W x H image: level 0 (the
+// sharp image) up to the first whose sigma reaches smax, or to the first
+// that is 1 x 1 pixel (every later level would equal it: a one-pixel image
+// is unchanged by a blur with replicated borders and by the decimation).
+std::vector<double> level_variances(int W, int H, double smax) {
+  std::vector<double> var{0.0};
+  int f = 1, w = W, h = H;
+  while (std::sqrt(var.back()) < smax && (w > 1 || h > 1)) {
+    const double s = 0.5 * std::pow(2.0, (int(var.size()) - 1) / 2.0);
+    if (std::sqrt(s * s) >= 4.0 * f) {  // the decimation rule of variable_blur()
+      f *= 2;
+      w = (w + 1) / 2;
+      h = (h + 1) / 2;
+    }
+    var.push_back(s * s);
+  }
+  return var;
+}
+
 }  // namespace
+
+double saturation_sigma(int W, int H) {
+  return std::sqrt(level_variances(W, H, std::numeric_limits<double>::infinity()).back());
+}
 
 void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma) {
   if (sigma <= 0) return;
@@ -153,32 +176,34 @@ void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma) {
 void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
                    BlurScratch& sc) {
   const std::size_t N = std::size_t(W) * H;
-  // Per-row range of the variances (the levels a row needs).
+  // Per-row range of the sigmas (the levels a row needs); NaN counts as 0.
   std::vector<float> rmin(H), rmax(H);
   float smax = 0;
 #pragma omp parallel for schedule(static) reduction(max : smax) if (N > kParallelMin)
   for (int i = 0; i < H; ++i) {
     const float* s = sigma + std::size_t(i) * W;
-    float lo = std::numeric_limits<float>::max(), hi = 0.f;
+    float lo = std::numeric_limits<float>::infinity(), hi = 0.f;
     for (int j = 0; j < W; ++j) {
-      const float v = std::max(s[j], 0.f);
+      const float v = s[j] > 0.f ? s[j] : 0.f;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
-    rmin[i] = lo * lo;
-    rmax[i] = hi * hi;
+    rmin[i] = lo;
+    rmax[i] = hi;
     smax = std::max(smax, hi);
   }
   if (smax < 0.05f) return;
 
-  // Nominal variances of the levels up to the first with sigma >= smax.
-  std::vector<double> var{0.0};
-  while (std::sqrt(var.back()) < smax) {
-    const double s = 0.5 * std::pow(2.0, (int(var.size()) - 1) / 2.0);
-    var.push_back(s * s);
-  }
+  // Levels up to the first with sigma >= smax, or the first of one pixel:
+  // larger sigmas (even infinite ones) take the top level, which is what
+  // any larger sigma would give.
+  const std::vector<double> var = level_variances(W, H, smax);
   const int K = int(var.size()) - 1;
   const float vtop = float(var[K]);
+  for (int i = 0; i < H; ++i) {  // sigma ranges -> variance ranges, clamped to the top
+    rmin[i] = std::min(rmin[i] * rmin[i], vtop);
+    rmax[i] = std::min(rmax[i] * rmax[i], vtop);
+  }
 
   Level prev;
   prev.W = W;

@@ -22,12 +22,18 @@ struct BlurScratch {
   std::vector<float> coarse[2][3];
 };
 
-// planes: 3 float planes W x H, blurred in place; sigma: W x H, output px;
-// work: 6 planes of at least W·H floats, overwritten (the full-size levels).
+// planes: 3 float planes W x H, blurred in place; sigma: W x H, output px
+// (any value: one above saturation_sigma(W, H), infinity included, acts as
+// that sigma; negative and NaN as 0); work: 6 planes of at least W·H floats,
+// overwritten (the full-size levels).
 void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
                    BlurScratch& scratch);
 // Same, allocating its own work planes.
 void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma);
+// The sigma (output px) of the pyramid's first one-pixel level for a W x H
+// image: variable_blur() gives the same result for every sigma above it
+// (about 2-3 times the longer side).
+double saturation_sigma(int W, int H);
 // Exact separable Gaussian of constant sigma (replicated border), for tests.
 void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma);
 

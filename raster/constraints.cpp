@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Constraint rasterization (thesis ch. 3 §2.2.1). See constraints.h.
 #include "constraints.h"
+#include "blur.h"
 
 #include <algorithm>
 #include <array>
@@ -277,14 +278,18 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   auto target = [&](const Sample& p, int side, std::size_t* q) {
     return source_pixel(p, side, d, W, H, ring, q);
   };
-  std::size_t dropped = 0;
-#pragma omp parallel for schedule(dynamic, 4) reduction(+ : dropped) if (par)
+  std::size_t dropped = 0, outside = 0, in_grid = 0;
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : dropped, outside, in_grid) if (par)
   for (std::size_t k = 0; k < nc; ++k) {
     for (const Sample& p : sc.curves[k].samples) {
+      in_grid += inside(ifloor(p.y), ifloor(p.x), W, H);
       if (p.tx == 0 && p.ty == 0) continue;
       for (int side = 0; side < 2; ++side) {
         std::size_t q;
-        if (!target(p, side, &q)) continue;
+        if (!target(p, side, &q)) {
+          ++outside;
+          continue;
+        }
         const std::int32_t id = std::int32_t(2 * k + side);
         if (sc.band[q] != kNone && sc.band[q] != id) ++dropped;
         else dropped += place(sc.src[q], id);
@@ -292,6 +297,8 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
     }
   }
   res.dropped = dropped;
+  res.outside = outside;
+  res.inside = in_grid;
 
   // 3. Accumulate the kept sources: a pixel's sources all come from one
   // claimant, hence one curve, so its sum is taken by one thread in order.
@@ -353,15 +360,17 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   // in curve order; a counts them until resolved.
   if (blur) {
     Grid& bg = *blur;
+    const double cap = kBlurCap * saturation_sigma(W, H);
+    auto value = [&](double sigma) { return float(std::min(sigma * blur_scale, cap)); };
     for (std::size_t k = 0; k < nc; ++k) {
       const Curve& cv = doc.curves[k];
       const bool constant = cv.blur.size() <= 1;
-      const float s0 = float(cv.blur_sigma(0) * blur_scale);
+      const float s0 = value(cv.blur_sigma(0));
       for (const Sample& p : sc.curves[k].samples) {
         const int i = ifloor(p.y), j = ifloor(p.x);
         if (!inside(i, j, W, H) || on_ring(i, j)) continue;
         const std::size_t q = std::size_t(i) * W + j;
-        bg.u[0][q] += constant ? s0 : float(cv.blur_sigma(p.s) * blur_scale);
+        bg.u[0][q] += constant ? s0 : value(cv.blur_sigma(p.s));
         bg.a[q] += 1.f;
       }
     }

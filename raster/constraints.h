@@ -21,9 +21,17 @@ struct Frame {
   int ring = 0;           // 1: the outermost pixel ring is preset Dirichlet
 };
 
+// Blur values are capped at this multiple of saturation_sigma(W, H)
+// (blur.h): where every source is capped the map is saturated, and where
+// capped and small sources mix, saturation still holds for weights of the
+// capped ones down to 1/kBlurCap.
+constexpr double kBlurCap = 4;
+
 struct RasterResult {
   std::size_t sources = 0;  // fixed colour-source pixels
   std::size_t dropped = 0;  // source samples rejected by the stencil test
+  std::size_t outside = 0;  // source samples off the grid (or on its preset ring)
+  std::size_t inside = 0;   // curve samples on the grid
   double max_sigma = 0;     // largest blur value written, grid px
 };
 
@@ -102,7 +110,9 @@ void antialias(Grid& g, const RasterScratch& sc);
 // the thread count: the stencil's outcome is order-independent, and every
 // floating-point sum over several curves is taken serially in curve order.
 // With `blur` non-null (1 channel, same size) the pixels the curves pass
-// through are fixed to sigma(s)·blur_scale (averaged), others free.
+// through are fixed to min(sigma(s)·blur_scale, kBlurCap·saturation_sigma)
+// (averaged), others free: a blur far beyond the image (a huge zoom) is
+// one that averages it all, and the map's solve stays in float's range.
 RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
                        Grid* blur, double blur_scale, RasterScratch& scratch);
 

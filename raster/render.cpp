@@ -10,6 +10,7 @@
 #include "pipeline.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 
@@ -33,6 +34,13 @@ double since(Clock::time_point t) {
 }
 
 constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
+
+// A number for a message: the shortest text that reads back as v.
+std::string shortest(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return r.ec == std::errc() ? std::string(buf, r.ptr) : std::string("?");
+}
 
 struct Rect {
   double x, y, w, h;
@@ -123,6 +131,7 @@ struct Renderer::Impl {
       bg->resize(GW, GH, 1);
     }
     const double k = std::sqrt(fr.sx * fr.sy);  // output px per canvas px
+    const double blur_cap = raster::kBlurCap * raster::saturation_sigma(GW, GH);  // as rasterize()
     if (ring) {
       // Preset the ring: bilinear samples of the coarse solution.
       for (int i = 0; i < GH; ++i) {
@@ -134,7 +143,8 @@ struct Renderer::Impl {
           for (int c = 0; c < 3; ++c) g.u[c][q] = ring->sample(ring->c[c], x, y);
           g.a[q] = 0.f;
           if (bg) {
-            bg->u[0][q] = ring->has_sigma ? float(ring->sample(ring->sigma, x, y) * k) : 0.f;
+            bg->u[0][q] =
+                ring->has_sigma ? float(std::min(ring->sample(ring->sigma, x, y) * k, blur_cap)) : 0.f;
             bg->a[q] = 0.f;
           }
         }
@@ -145,6 +155,18 @@ struct Renderer::Impl {
     stats.sources = rr.sources;
     stats.dropped = rr.dropped;
     stats.seconds_raster += since(t0);
+    // Curves on the grid but not one colour source (an offset below half a
+    // pixel puts every source on a curve pixel, one beyond the image puts
+    // them all outside): the result would be black, so it is refused. A
+    // window solve (ring) gets its colours from the ring instead.
+    if (!ring && rr.sources == 0 && rr.inside > 0)
+      return make_error(ErrorCode::Argument,
+                        "the colour-source offset of " + shortest(o.offset) +
+                            " px leaves no colour source (of " + std::to_string(rr.dropped + rr.outside) +
+                            " source samples, " + std::to_string(rr.dropped) +
+                            " fall on curve or contested pixels and " + std::to_string(rr.outside) +
+                            " outside the " + std::to_string(GW) + "x" + std::to_string(GH) +
+                            " px image); use an offset of at least 1 px, well below the image size");
     *have_blur = bg && rr.max_sigma >= kBlurMin;
 
     t0 = Clock::now();
@@ -243,9 +265,11 @@ struct Renderer::Impl {
         const float inv = float(1.0 / std::sqrt(cf.sx * cf.sy));  // -> canvas px
         for (float& v : coarse.sigma) v *= inv;
       }
-      int margin = 8;
-      if (want_blur) margin += int(std::ceil(3 * max_document_sigma(doc) * k));
-      margin = std::min(margin, 128);
+      // In double: 3·sigma·k overflows an int at a huge zoom (a 1e-9 px
+      // viewport, or a blur of 8e8 px).
+      double wide = 8;
+      if (want_blur) wide += std::ceil(3 * max_document_sigma(doc) * k);
+      const int margin = int(std::min(wide, 128.0));
       off = margin + 1;
       GW = W + 2 * off;
       GH = H + 2 * off;

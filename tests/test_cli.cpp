@@ -174,3 +174,31 @@ TEST(Cli, HugeCoordinatesAreALimitErrorInEveryCommand) {
     }
   }
 }
+
+// A 1e-9 px viewport of a file with blur crashed (SIGSEGV) in the renderer.
+TEST(Cli, RenderHugeZoomViewportWithBlur) {
+  const fs::path out = temp_dir() / "v.png";
+  for (const char* name : {"portrait.svg", "growing-blur.svg", "soft-shape.svg"}) {
+    std::string o;
+    EXPECT_EQ(run_command(with_timeout(120) + cli() + " render " +
+                              quote((source_dir() / "samples" / name).string()) + " -o " +
+                              quote(out.string()) + " --viewport=0,0,1e-9,1e-9", &o), 0)
+        << name << "\n" << o;
+    EXPECT_TRUE(fs::exists(out)) << name;
+    fs::remove(out);
+  }
+}
+
+// --offset 0 and --offset 1000 gave no colour source and a black image with
+// exit 0: now an error, and no output.
+TEST(Cli, RenderOffsetThatLeavesNoSourceFails) {
+  const fs::path out = temp_dir() / "o.png";
+  const std::string in = quote((source_dir() / "samples" / "portrait.svg").string());
+  for (const char* offset : {"0", "1000"}) {
+    std::string o;
+    EXPECT_EQ(run_command(cli() + " render " + in + " -o " + quote(out.string()) + " --offset " + offset, &o), 1)
+        << o;
+    EXPECT_NE(o.find(std::string("offset of ") + offset + " px leaves no colour source"), std::string::npos) << o;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}

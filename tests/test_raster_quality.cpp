@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -56,6 +57,104 @@ TEST(RasterBlur, PyramidMatchesGaussianForConstantSigma) {
     std::printf("blur sigma %.1f: interior max |pyramid - Gaussian| = %.2f/255, RMS %.2f/255\n", sigma,
                 worst * 255, rms * 255);
   }
+}
+
+// Beyond its saturation sigma the pyramid is down to one pixel: every larger
+// sigma, infinity included, gives that result, and the image is constant
+// (the blur averages it all). Before, 1e24 built ~160 levels, their int
+// decimation factor overflowed, and the result was the unblurred image.
+TEST(RasterBlur, HugeSigmaSaturates) {
+  const int W = 96, H = 64;
+  std::vector<float> base(W * H);
+  for (int i = 0; i < H; ++i)
+    for (int j = 0; j < W; ++j) base[i * W + j] = j < W / 3 ? 0.9f : 0.1f + 0.002f * i;
+  double mean = 0;
+  for (float v : base) mean += v;
+  mean /= base.size();
+  const double sat = raster::saturation_sigma(W, H);
+  EXPECT_GT(sat, std::max(W, H));
+  EXPECT_LT(sat, 4.0 * std::max(W, H));
+  std::vector<float> ref;
+  for (float sigma : {float(sat), float(2 * sat), 1e24f, 3e38f, INFINITY}) {
+    std::vector<float> planes[3] = {base, base, base};
+    std::vector<float> sig(W * H, sigma);
+    dt::within(std::chrono::seconds(20), "variable_blur of a huge sigma",
+                    [&] { raster::variable_blur(W, H, planes, sig.data()); });
+    const auto [lo, hi] = std::minmax_element(planes[0].begin(), planes[0].end());
+    EXPECT_LT(*hi - *lo, 1e-4) << "sigma " << sigma << ": not blurred to a constant";
+    EXPECT_NEAR(*lo, mean, 0.05) << "sigma " << sigma;
+    if (ref.empty()) ref = planes[0];
+    else EXPECT_EQ(planes[0], ref) << "sigma " << sigma;
+  }
+  // NaN and negative values count as 0 (no blur).
+  std::vector<float> planes[3] = {base, base, base};
+  std::vector<float> sig(W * H, -1.f);
+  for (int q = 0; q < W * H; q += 2) sig[q] = NAN;
+  sig[W * H / 2 + W / 3] = 4.f;  // one blurred pixel so the pyramid runs
+  raster::variable_blur(W, H, planes, sig.data());
+  for (int q = 0; q < W * H; ++q)
+    if (q != W * H / 2 + W / 3) ASSERT_EQ(planes[0][q], base[q]) << q;
+}
+
+// The renderer with a blur far beyond the image: what the saturated pyramid
+// gives (the same for every such sigma), nearly constant, and not the sharp
+// image (a 1e24 px blur once rendered as no blur).
+TEST(RasterBlur, HugeDocumentBlurRendersFullyBlurred) {
+  auto doc = [](double sigma) {
+    return doc_of(64, 48, {line({20, -5}, {20, 53}, Rgb(0.9, 0.1, 0.1), Rgb(0.1, 0.2, 0.8), sigma)});
+  };
+  RenderOptions o;
+  auto ref = render(doc(1e4), o);
+  ASSERT_TRUE(ref.ok()) << ref.error().to_string();
+  for (double sigma : {1e7, 8e8, 1e24, 1e300}) {
+    auto img = render(doc(sigma), o);
+    ASSERT_TRUE(img.ok()) << img.error().to_string();
+    EXPECT_LE(max_diff(*img, *ref), 1e-4) << "sigma " << sigma;
+    const auto [lo, hi] = std::minmax_element(img->rgb.begin(), img->rgb.end());
+    EXPECT_LT(*hi - *lo, 0.9f) << "sigma " << sigma;
+    // Left of x = 20 the sharp render is blue, right of it red; blurred, both the same.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(img->pixel(24, 5)[c], img->pixel(24, 60)[c], 0.02) << sigma;
+  }
+}
+
+// A huge zoom: a 1e-9 px viewport of files with blur (sigma * zoom ~ 1e9
+// output px) once overflowed the window's int margin and crashed. The
+// window lies in a flat region, so it shows the full render's colour there.
+TEST(RasterQuality, HugeZoomViewportWithBlur) {
+  for (const char* name : {"portrait.svg", "growing-blur.svg", "soft-shape.svg"}) {
+    auto doc = load_document((dt::source_dir() / "samples" / name).string());
+    ASSERT_TRUE(doc.ok()) << doc.error().to_string();
+    RenderOptions o;
+    auto full = render(*doc, o);
+    ASSERT_TRUE(full.ok()) << full.error().to_string();
+    // The window at the centre of pixel (10, 10): far from every curve.
+    {
+      const double side = 1e-9;
+      o.viewport = Viewport{10.5 - side / 2, 10.5 - side / 2, side, side};
+      for (int width : {0, 64}) {
+        o.width = width;
+        auto win = render(*doc, o);
+        ASSERT_TRUE(win.ok()) << name << ": " << win.error().to_string();
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(win->pixel(win->height / 2, win->width / 2)[c], full->pixel(10, 10)[c], 2.0 / 255)
+              << name << " side " << side << " width " << width;
+      }
+    }
+  }
+}
+
+// A blur of 8e8 px seen through a 100 px window: the margin overflowed too.
+TEST(RasterQuality, ViewportWithHugeBlur) {
+  Document d = doc_of(200, 200, {circle({100, 100}, 60, Rgb(0.1, 0.2, 0.8), Rgb(0.9, 0.1, 0.1), 8e8)});
+  RenderOptions o;
+  o.viewport = Viewport{0, 0, 100, 100};
+  auto win = render(d, o);
+  ASSERT_TRUE(win.ok()) << win.error().to_string();
+  EXPECT_EQ(win->width, 100);
+  for (float v : win->rgb) ASSERT_TRUE(std::isfinite(v));
+  const auto [lo, hi] = std::minmax_element(win->rgb.begin(), win->rgb.end());
+  EXPECT_GE(*lo, 0.05f);
+  EXPECT_LE(*hi, 0.95f);
 }
 
 // Render at 2W, box-downsample, compare with the render at W.

@@ -214,6 +214,45 @@ TEST(RasterConstraints, DeterministicAcrossThreadCounts) {
   }
 }
 
+// An offset that leaves no colour source (0: every source lands on a curve
+// pixel; 1000 on a small image: every one lands outside) rendered black with
+// success; it is an Argument error now, naming the offset.
+TEST(RasterOptions, OffsetThatLeavesNoSourceIsAnError) {
+  Document d = doc_of(64, 48, {circle({30, 24}, 15, kBlue, kRed), line({50, -5}, {50, 53}, kRed, kBlue)});
+  for (Solver solver : {Solver::Multigrid, Solver::Direct})
+    for (double offset : {0.0, 1000.0, 200.0}) {
+      RenderOptions o = sharp();
+      o.solver = solver;
+      o.offset = offset;
+      auto img = render(d, o);
+      ASSERT_FALSE(img.ok()) << "offset " << offset;
+      EXPECT_EQ(img.error().code, ErrorCode::Argument);
+      EXPECT_NE(img.error().message.find("offset of " + std::to_string(int(offset)) +
+                                         " px leaves no colour source"),
+                std::string::npos)
+          << img.error().message;
+    }
+  // The whole-canvas solve behind a viewport is checked too.
+  RenderOptions o = sharp();
+  o.offset = 0;
+  o.viewport = Viewport{10, 10, 20, 20};
+  EXPECT_FALSE(render(d, o).ok());
+  // Offsets that keep sources render; a document without curves on the
+  // image is black, as before (no source is expected).
+  for (double offset : {1.0, 3.0, 20.0}) {
+    o = sharp();
+    o.offset = offset;
+    Renderer r;
+    auto img = r.render(d, o);
+    ASSERT_TRUE(img.ok()) << offset << ": " << img.error().to_string();
+    EXPECT_GT(r.stats().sources, 0u);
+  }
+  o = sharp();
+  o.offset = 0;
+  EXPECT_TRUE(render(doc_of(40, 30, {}), o).ok());
+  EXPECT_TRUE(render(doc_of(40, 30, {line({100, 100}, {200, 100}, kRed, kBlue)}), o).ok());
+}
+
 TEST(RasterOptions, RejectsBadValues) {
   Document d = doc_of(10, 10, {});
   RenderOptions o;

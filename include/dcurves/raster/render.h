@@ -34,12 +34,20 @@ struct RenderOptions {
   int height = 0;
   double scale = 0;                 // output px per canvas px
   std::optional<Viewport> viewport; // render only this window (§2.2.4)
-  bool blur = true;                 // apply the blur of §2.2.3
+  // Apply the blur of §2.2.3. A sigma beyond the image (about 2-3 times its
+  // longer side, in output px: a huge blur or a huge zoom) averages the
+  // whole image; every larger one gives that same result.
+  bool blur = true;
   Solver solver = Solver::Multigrid;
   // Multigrid stops when its estimated max error (every channel, every pixel,
   // against the exact solution of the same discrete system) is below this.
   double tolerance = 0.5 / 255;
-  double offset = 3;   // colour-source distance d from the curve, output px (§2.2.1)
+  // Colour-source distance d from the curve, output px (§2.2.1), in
+  // [0, 1000]. One that leaves no colour source although curves cross the
+  // image (below ~0.5 px every source falls on a curve pixel; beyond the
+  // image every one falls outside) is an Argument error: the image would
+  // be black.
+  double offset = 3;
   int threads = 0;     // 0: the OpenMP default (OMP_NUM_THREADS, else all cores);
                        // the image does not depend on it
   bool preview = false;  // full-multigrid start + 2 steps, no convergence test
