@@ -247,7 +247,7 @@ Curve fade(const Curve& c, double f) {
   return out;
 }
 
-std::string time_name(double t) { return detail::format_number(t, 6); }
+std::string time_name(double t) { return detail::format_shortest(t); }
 
 }  // namespace
 

@@ -201,7 +201,8 @@ Result<Curve> read_curve(const SourceMap& map, const pugi::xml_node& c, std::siz
   return curve;
 }
 
-// Appends ` name="v"`.
+// Appends ` name="v"` (precision: detail::append_number; kExact for every
+// non-integer value, so numbers read back as written).
 void attr(std::string& out, const char* name, double v, int precision) {
   out += ' ';
   out += name;
@@ -217,7 +218,7 @@ void write_color(std::string& out, const char* item, const ColorStop& s, const A
   attr(out, "R", byte(s.color.b), 0);  // R holds blue, B holds red
   attr(out, "G", byte(s.color.g), 0);
   attr(out, "B", byte(s.color.r), 0);
-  attr(out, "globalID", 10.0 * al.global_from_fraction(s.pos), 6);
+  attr(out, "globalID", 10.0 * al.global_from_fraction(s.pos), detail::kExact);
   out += " />\n";
 }
 
@@ -278,8 +279,8 @@ Result<Document> read_orzan2008_file(const std::string& path, Orzan2008ReadOptio
 
 std::string write_orzan2008(const Document& doc) {
   std::string out = "<!DOCTYPE CurveSetXML>\n<curve_set";
-  attr(out, "image_width", doc.canvas.width, 6);
-  attr(out, "image_height", doc.canvas.height, 6);
+  attr(out, "image_width", doc.canvas.width, detail::kExact);
+  attr(out, "image_height", doc.canvas.height, detail::kExact);
   attr(out, "nb_curves", static_cast<double>(doc.curves.size()), 0);
   out += " >\n";
   for (const Curve& c : doc.curves) {
@@ -290,12 +291,12 @@ std::string write_orzan2008(const Document& doc) {
     attr(out, "nb_right_colors", static_cast<double>(c.right.size()), 0);
     attr(out, "nb_blur_points", static_cast<double>(c.blur.size()), 0);
     // An absent lifetime is left out (the reader then leaves it absent too).
-    if (c.lifetime) attr(out, "lifetime", *c.lifetime, 6);
+    if (c.lifetime) attr(out, "lifetime", *c.lifetime, detail::kExact);
     out += " >\n  <control_points_set>\n";
     for (const Vec2& p : c.points) {
       out += "   <control_point";
-      attr(out, "x", p.y, 10);  // x is the row
-      attr(out, "y", p.x, 10);
+      attr(out, "x", p.y, detail::kExact);  // x is the row
+      attr(out, "y", p.x, detail::kExact);
       out += " />\n";
     }
     out += "  </control_points_set>\n  <left_colors_set>\n";
@@ -306,8 +307,8 @@ std::string write_orzan2008(const Document& doc) {
     out += "  </right_colors_set>\n  <blur_points_set>\n";
     for (const BlurStop& b : c.blur) {
       out += "   <best_scale";
-      attr(out, "value", b.sigma, 6);
-      attr(out, "globalID", 10.0 * al.global_from_fraction(b.pos), 6);
+      attr(out, "value", b.sigma, detail::kExact);
+      attr(out, "globalID", 10.0 * al.global_from_fraction(b.pos), detail::kExact);
       out += " />\n";
     }
     out += "  </blur_points_set>\n </curve>\n";

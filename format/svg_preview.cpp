@@ -150,7 +150,7 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
     if (!set) img.append_attribute("href") = url.c_str();
   } else {
     // Insert as the first child of the root, over the viewBox (or the
-    // root's user space when there is none).
+    // root's user space when there is none); its numbers written exactly.
     const std::string dcv = bind(root, kNamespaceUri, "dcv");
     const std::string xlink = bind(root, kXlinkNs, "xlink");
     double vb[4] = {0, 0, 0, 0};
@@ -163,12 +163,12 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
     }
     have_vb = have_vb && vb[2] > 0 && vb[3] > 0;
     const double x = have_vb ? vb[0] : 0, y = have_vb ? vb[1] : 0;
-    const std::string W = have_vb ? detail::format_number(vb[2], 6) : root.attribute("width").value();
-    const std::string H = have_vb ? detail::format_number(vb[3], 6) : root.attribute("height").value();
+    const std::string W = have_vb ? detail::format_shortest(vb[2]) : root.attribute("width").value();
+    const std::string H = have_vb ? detail::format_shortest(vb[3]) : root.attribute("height").value();
     pugi::xml_node img = root.prepend_child("image");
     img.append_attribute((dcv + ":role").c_str()) = "preview";
-    img.append_attribute("x") = detail::format_number(x, 6).c_str();
-    img.append_attribute("y") = detail::format_number(y, 6).c_str();
+    img.append_attribute("x") = detail::format_shortest(x).c_str();
+    img.append_attribute("y") = detail::format_shortest(y).c_str();
     img.append_attribute("width") = W.empty() ? "100%" : W.c_str();
     img.append_attribute("height") = H.empty() ? "100%" : H.c_str();
     img.append_attribute("preserveAspectRatio") = "none";

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // dcurves SVG writer: a fixed layout (2-space indent, '\n', fixed attribute
-// order, fixed precision), so equal documents give equal bytes and
-// write(read(write(d))) == write(d).
+// order; numbers exact, or rounded to a fixed precision on request), so
+// equal documents give equal bytes and write(read(write(d))) == write(d).
 #include <dcurves/format/animation.h>
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
@@ -85,9 +85,10 @@ std::string blur_stops(const std::vector<BlurStop>& stops, int precision) {
   return s;
 }
 
-// The XML declaration and the root start tag (spec §12).
-std::string root_start(const Canvas& canvas, DiffusionSpace space, const char* version, int cp) {
-  const std::string w = number(canvas.width, cp), h = number(canvas.height, cp);
+// The XML declaration and the root start tag (spec §12). The size is exact
+// whatever the precision: rounded, a small canvas would read back as 0.
+std::string root_start(const Canvas& canvas, DiffusionSpace space, const char* version) {
+  const std::string w = number(canvas.width, detail::kExact), h = number(canvas.height, detail::kExact);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg";
   attr(out, "xmlns", "http://www.w3.org/2000/svg");
   attr(out, "xmlns:xlink", "http://www.w3.org/1999/xlink");
@@ -130,9 +131,9 @@ void append_curves(std::string& out, const std::vector<Curve>& curves, const Svg
 }  // namespace
 
 std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
-  const int cp = opt.coord_precision;
-  const std::string w = number(doc.canvas.width, cp), h = number(doc.canvas.height, cp);
-  std::string out = root_start(doc.canvas, doc.space, kFormatVersion, cp);
+  const std::string w = number(doc.canvas.width, detail::kExact);
+  const std::string h = number(doc.canvas.height, detail::kExact);
+  std::string out = root_start(doc.canvas, doc.space, kFormatVersion);
   if (doc.preview && opt.embed_preview) {
     out += "  <image";
     attr(out, "dcv:role", "preview");
@@ -156,11 +157,12 @@ std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
 // One <g dcv:keyframe> per keyframe; all but the first display="none", so
 // plain viewers show the first keyframe (spec §17 "Animation").
 std::string write_animation(const Animation& anim, const SvgWriteOptions& opt) {
-  std::string out = root_start(anim.canvas, anim.space, kAnimationFormatVersion, opt.coord_precision);
+  std::string out = root_start(anim.canvas, anim.space, kAnimationFormatVersion);
   for (std::size_t k = 0; k < anim.keyframes.size(); ++k) {
     const Keyframe& kf = anim.keyframes[k];
     out += "  <g";
-    attr(out, "dcv:keyframe", number(kf.time, opt.attr_precision));
+    // Exact whatever the precision: rounded, close times would read back equal.
+    attr(out, "dcv:keyframe", number(kf.time, detail::kExact));
     if (kf.easing.kind != Easing::Linear)
       attr(out, "dcv:easing", format_easing(kf.easing, opt.attr_precision));
     if (k > 0) attr(out, "display", "none");

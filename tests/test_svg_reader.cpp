@@ -396,7 +396,12 @@ TEST(SvgReader, SubpathSplitWorkedExample) {
   Document d = read(doc("width='400' height='100'",
                         "<path dcv:id='X' d='M 0,0 H 100 M 0,50 H 300' "
                         "dcv:left='0 #000000;0.5 #ffffff' dcv:right='0 #808080'/>"));
-  std::string w = write_svg(d);
+  // Shown rounded, as in the spec (the exact writer shows the arc-length
+  // quadrature's last bits: 0.33333333333333326).
+  SvgWriteOptions rounded;
+  rounded.coord_precision = 4;
+  rounded.attr_precision = 6;
+  std::string w = write_svg(d, rounded);
   EXPECT_NE(w.find("dcv:id=\"X\" d=\"M 0,0 C 33.3333,0 66.6667,0 100,0\" "
                    "dcv:left=\"0 #000000;1 color(srgb 0.5 0.5 0.5)\" "
                    "dcv:right=\"0 #808080;1 #808080\""),

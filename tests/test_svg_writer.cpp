@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The dcurves SVG writer: exact layout, options, escaping, the round-trip
 // invariants, atomic file writes, and the golden files in tests/golden/.
+#include <dcurves/format/animation.h>
 #include <dcurves/format/svg.h>
 
 #include "testing.h"
@@ -8,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace dcurves {
 namespace {
@@ -32,9 +35,14 @@ Document sample() {
   return d;
 }
 
+// The layout, with numbers rounded on request (4 decimals for coordinates,
+// 6 for the rest; the canvas size stays exact).
 TEST(SvgWriter, ExactLayout) {
   Document d = sample();
   d.preview = Preview{"image/png", {'a', 'b', 'c'}};
+  SvgWriteOptions rounded;
+  rounded.coord_precision = 4;
+  rounded.attr_precision = 6;
   const std::string want =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
@@ -51,7 +59,75 @@ TEST(SvgWriter, ExactLayout) {
       "stroke=\"#80606a\" stroke-width=\"1\"/>\n"
       "  </g>\n"
       "</svg>\n";
-  EXPECT_EQ(write_svg(d), want);
+  EXPECT_EQ(write_svg(d, rounded), want);
+  // By default every number is exact: only the awkward ones change.
+  std::string exact = want;
+  for (auto [from, to] : {std::pair<std::string, std::string>{"M 0.1235,-1", "M 0.123456,-1"},
+                          {"6,6.0001", "6.00004,6.00006"}, {"0.333333)", "0.3333333333333333)"}}) {
+    ASSERT_NE(exact.find(from), std::string::npos) << from;
+    exact.replace(exact.find(from), from.size(), to);
+  }
+  EXPECT_EQ(write_svg(d), exact);
+}
+
+// The values of the issue: width 0.00004 was written "0" (a file the reader
+// rejects), keyframe times 1.0000001 and 1.0000002 both "1". Exact numbers
+// read back as the same document, bit for bit, for extreme values too.
+TEST(SvgWriter, ExactNumbersReadBackBitForBit) {
+  const double denorm = std::numeric_limits<double>::denorm_min();
+  Document d = sample();
+  d.canvas = {0.00004, 65536};
+  Curve& c = d.curves[1];
+  c.points = {{-0.0, 1e7}, {-1e7, 1e-300}, {denorm, 3 * denorm}, {1e7 / 3, 0.1 + 0.2},
+              {123.456789012345678, -9.87654321e-7}, {2.5e-8, 1e6 + 1e-9}, {0.00004, -0.00004}};
+  c.left = {{0, {0.1 + 0.2, 1.0 / 255, 1 - 1e-16}}, {1.0 / 3, {denorm, 0.5, 1}}, {1 - 1e-16, {0, 0, 0}}};
+  c.right = {{0, {128.0 / 255, 1.0 / 7, 0}}};
+  c.blur = {{0, 1e-300}, {1e-9, 1e7}, {1, 1.0 / 3}};
+  c.lifetime = 1e300;
+  for (const SvgWriteOptions& opt : {SvgWriteOptions{}, [] {
+         SvgWriteOptions o;
+         o.fallback_strokes = false;
+         return o;
+       }()}) {
+    const std::string w = write_svg(d, opt);
+    auto r = read_svg(w);
+    ASSERT_TRUE(r.ok()) << r.error().to_string() << "\n" << w;
+    EXPECT_EQ(*r, d) << w;
+    EXPECT_EQ(write_svg(*r, opt), w);
+  }
+  // Rounded output keeps the canvas exact, so it still reads back.
+  SvgWriteOptions rounded;
+  rounded.coord_precision = 4;
+  rounded.attr_precision = 6;
+  auto r = read_svg(write_svg(d, rounded));
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  EXPECT_EQ(r->canvas, d.canvas);
+}
+
+TEST(SvgWriter, KeyframeTimesReadBackExactly) {
+  Animation a;
+  a.canvas = {0.00004, 10};
+  for (double t : {0.0, 1.0000001, 1.0000002, 1e300}) {
+    Keyframe k;
+    k.time = t;
+    k.curves = sample().curves;
+    k.easing = Easing{Easing::CubicBezier, 1.0 / 3, -1e-7, 0.9999999, 2.0 / 3};
+    a.keyframes.push_back(k);
+  }
+  for (int precision : {-1, 6}) {
+    SvgWriteOptions opt;
+    opt.attr_precision = precision;
+    const std::string w = write_animation(a, opt);
+    auto r = read_animation(w);
+    ASSERT_TRUE(r.ok()) << r.error().to_string() << "\n" << w;
+    ASSERT_EQ(r->keyframes.size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(r->keyframes[k].time, a.keyframes[k].time) << k;
+    EXPECT_EQ(r->canvas, a.canvas);
+    if (precision < 0) {
+      EXPECT_EQ(r->keyframes[1].easing, a.keyframes[1].easing);
+      EXPECT_EQ(r->keyframes[1].curves, a.keyframes[1].curves);
+    }
+  }
 }
 
 TEST(SvgWriter, Options) {

@@ -1,11 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: bytes -> read_orzan2008. When a document parses, its
-// written form must read back with the same number of curves. Documents whose
-// canvas does not survive the writer's 6 decimals (a width that writes as
-// "0") are outside the invariant and skipped.
+// written form (numbers exact) must read back with the same canvas, the same
+// number of curves and the same control points.
 #include <dcurves/format/orzan2008.h>
-
-#include "number.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -20,8 +17,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   opt.limits.max_segments_per_curve = 100000;
   auto doc = read_orzan2008(std::string_view(reinterpret_cast<const char*>(data), size), opt);
   if (!doc) return 0;
-  for (double side : {doc->canvas.width, doc->canvas.height})
-    if (!(detail::parse_number_full(detail::format_number(side, 6)).value_or(0) > 0)) return 0;
   const std::string written = write_orzan2008(*doc);
   auto again = read_orzan2008(written, opt);
   if (!again) {
@@ -34,5 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  again->curves.size());
     std::abort();
   }
+  if (!(again->canvas == doc->canvas)) {
+    std::fprintf(stderr, "canvas changed\n%s\n", written.c_str());
+    std::abort();
+  }
+  for (std::size_t i = 0; i < doc->curves.size(); ++i)
+    if (again->curves[i].points != doc->curves[i].points) {
+      std::fprintf(stderr, "control points of curve %zu changed\n%s\n", i, written.c_str());
+      std::abort();
+    }
   return 0;
 }

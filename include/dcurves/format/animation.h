@@ -39,8 +39,10 @@ DCURVES_API double ease(const Easing& e, double u);
 // Grammar (spec "Animation"): "hold" | "linear" | "cubic-bezier(x1 y1 x2 y2)"
 // (the four numbers separated by comma-wsp). Parse or Invalid errors.
 DCURVES_API Result<Easing> parse_easing(std::string_view text);
-// The text parse_easing() reads back; numbers with `precision` decimals.
-DCURVES_API std::string format_easing(const Easing& e, int precision = 6);
+// The text parse_easing() reads back; numbers exact (the shortest text that
+// reads back as the same double) or, with precision >= 0, rounded to that
+// many decimals.
+DCURVES_API std::string format_easing(const Easing& e, int precision = -1);
 
 struct Keyframe {
   double time = 0;          // seconds

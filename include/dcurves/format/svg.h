@@ -28,11 +28,16 @@ DCURVES_API Result<Document> read_svg(std::string_view text, const SvgReadOption
 DCURVES_API Result<Document> read_svg_file(const std::string& path, SvgReadOptions opt = {});
 
 struct SvgWriteOptions {
-  // Digits after the decimal point for coordinates (canvas pixels).
-  int coord_precision = 4;
-  // Digits after the decimal point for stop positions, colour components
-  // written as color(srgb ...), blur sigmas and lifetimes.
-  int attr_precision = 6;
+  // Numbers are written exactly by default (-1): the shortest text that
+  // reads back as the same double, so read(write(d)) == d. A value >= 0
+  // rounds instead to at most that many digits after the decimal point
+  // (smaller files, not lossless). The canvas size and keyframe times are
+  // always written exactly (rounded, they could read back as 0 or as equal).
+  // Coordinates (canvas pixels).
+  int coord_precision = -1;
+  // Stop positions, colour components written as color(srgb ...), blur
+  // sigmas, lifetimes and easing parameters.
+  int attr_precision = -1;
   // Emit each curve as a visible stroke for viewers without the extension.
   bool fallback_strokes = true;
   double fallback_stroke_width = 1.0;  // canvas pixels
@@ -41,7 +46,8 @@ struct SvgWriteOptions {
 };
 
 // Deterministic: the same Document and options always give the same bytes,
-// and write(read(write(d))) == write(d).
+// and write(read(write(d))) == write(d); with the default (exact) options
+// also read(write(d)) == d.
 DCURVES_API std::string write_svg(const Document& doc, const SvgWriteOptions& opt = {});
 // Writes atomically (temporary file in the same folder, then rename).
 DCURVES_API Status write_svg_file(const Document& doc, const std::string& path,
