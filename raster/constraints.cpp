@@ -2,6 +2,7 @@
 // Constraint rasterization (thesis ch. 3 §2.2.1). See constraints.h.
 #include "constraints.h"
 #include "rows.h"
+#include "blur.h"
 
 #include <algorithm>
 #include <array>
@@ -277,22 +278,32 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   auto target = [&](const Sample& p, int side, std::size_t* q) {
     return source_pixel(p, side, d, W, H, ring, q);
   };
-  const auto sum = [](std::size_t a, std::size_t b) { return a + b; };
-  res.dropped = dcurves::parallel_reduce(nc, 4, std::size_t(0), [&](std::size_t k0, std::size_t k1) {
-    std::size_t dropped = 0;
+  struct Counts {
+    std::size_t dropped = 0, outside = 0, in_grid = 0;
+  };
+  const Counts c = dcurves::parallel_reduce(nc, 4, Counts{}, [&](std::size_t k0, std::size_t k1) {
+    Counts n;
     for (std::size_t k = k0; k < k1; ++k)
       for (const Sample& p : sc.curves[k].samples) {
+        n.in_grid += inside(ifloor(p.y), ifloor(p.x), W, H);
         if (p.tx == 0 && p.ty == 0) continue;
         for (int side = 0; side < 2; ++side) {
           std::size_t q;
-          if (!target(p, side, &q)) continue;
+          if (!target(p, side, &q)) {
+            ++n.outside;
+            continue;
+          }
           const std::int32_t id = std::int32_t(2 * k + side);
-          if (sc.band[q] != kNone && sc.band[q] != id) ++dropped;
-          else dropped += place(sc.src[q], id);
+          if (sc.band[q] != kNone && sc.band[q] != id) ++n.dropped;
+          else n.dropped += place(sc.src[q], id);
         }
       }
-    return dropped;
-  }, sum, par ? 0 : 1);
+    return n;
+  }, [](Counts a, Counts b) { return Counts{a.dropped + b.dropped, a.outside + b.outside, a.in_grid + b.in_grid}; },
+     par ? 0 : 1);
+  res.dropped = c.dropped;
+  res.outside = c.outside;
+  res.inside = c.in_grid;
 
   // 3. Accumulate the kept sources: a pixel's sources all come from one
   // claimant, hence one curve, so its sum is taken by one thread in order.
@@ -329,7 +340,7 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
         }
       }
     return sources;
-  }, sum, par ? 0 : 1);
+  }, [](std::size_t a, std::size_t b) { return a + b; }, par ? 0 : 1);
   if (res.sources == 0 && !ring && N > 0) {
     g.a[0] = 0.f;  // regular system: pixel (0,0) fixed to 0 (black)
     for (int c = 0; c < 3; ++c) g.u[c][0] = 0.f;
@@ -353,15 +364,17 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   // in curve order; a counts them until resolved.
   if (blur) {
     Grid& bg = *blur;
+    const double cap = kBlurCap * saturation_sigma(W, H);
+    auto value = [&](double sigma) { return float(std::min(sigma * blur_scale, cap)); };
     for (std::size_t k = 0; k < nc; ++k) {
       const Curve& cv = doc.curves[k];
       const bool constant = cv.blur.size() <= 1;
-      const float s0 = float(cv.blur_sigma(0) * blur_scale);
+      const float s0 = value(cv.blur_sigma(0));
       for (const Sample& p : sc.curves[k].samples) {
         const int i = ifloor(p.y), j = ifloor(p.x);
         if (!inside(i, j, W, H) || on_ring(i, j)) continue;
         const std::size_t q = std::size_t(i) * W + j;
-        bg.u[0][q] += constant ? s0 : float(cv.blur_sigma(p.s) * blur_scale);
+        bg.u[0][q] += constant ? s0 : value(cv.blur_sigma(p.s));
         bg.a[q] += 1.f;
       }
     }

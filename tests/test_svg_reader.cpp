@@ -396,7 +396,12 @@ TEST(SvgReader, SubpathSplitWorkedExample) {
   Document d = read(doc("width='400' height='100'",
                         "<path dcv:id='X' d='M 0,0 H 100 M 0,50 H 300' "
                         "dcv:left='0 #000000;0.5 #ffffff' dcv:right='0 #808080'/>"));
-  std::string w = write_svg(d);
+  // Shown rounded, as in the spec (the exact writer shows the arc-length
+  // quadrature's last bits: 0.33333333333333326).
+  SvgWriteOptions rounded;
+  rounded.coord_precision = 4;
+  rounded.attr_precision = 6;
+  std::string w = write_svg(d, rounded);
   EXPECT_NE(w.find("dcv:id=\"X\" d=\"M 0,0 C 33.3333,0 66.6667,0 100,0\" "
                    "dcv:left=\"0 #000000;1 color(srgb 0.5 0.5 0.5)\" "
                    "dcv:right=\"0 #808080;1 #808080\""),
@@ -483,6 +488,32 @@ TEST(SvgReader, StopAndSegmentLimits) {
                "attribute dcv:blur: more than 2 stops (the limit)", opt);
   expect_error(body_doc(curve("", "M 0 0 L 1 0 L 2 0 L 3 0")), ErrorCode::Limit, 2, 1,
                "~attribute d: path data: a subpath has more than 2 segments", opt);
+}
+
+// Two subpaths make split() measure their arc lengths; a 1e160 segment once
+// sent that measurement into 2^50 subdivisions. The limit comes first now.
+TEST(SvgReader, CoordinateBeyondTheLimitIsRefusedAtOnce) {
+  testing::within(std::chrono::seconds(10), "read_svg of huge coordinates", [] {
+    for (const char* d : {"M 0,0 L 1,1 M 1e160,0 L 0,0", "M 0,0 L 1,1 M 5e153,0 L 0,0",
+                          "M 0,0 L 10000000.5,0", "M 0,0 L 0,-2e7"})
+      expect_error(body_doc(curve("", d)), ErrorCode::Limit, 2, 1,
+                   "attribute d: a control point lies beyond the coordinate limit of 10000000 px "
+                   "(after the transform)");
+    // The limit applies after the transform; the default allows 1e7.
+    expect_error(body_doc("<g transform='scale(10)'>" + curve("", "M 0,0 L 2e6,0") + "</g>"),
+                 ErrorCode::Limit, 2, 26, "~beyond the coordinate limit");
+    EXPECT_EQ(read(body_doc(curve("", "M 0,0 L 1,1 M 1e7,0 L 0,0"))).curves.size(), 2u);
+  });
+}
+
+TEST(SvgReader, BlurBeyondTheLimit) {
+  auto r = read_svg(body_doc(curve("dcv:blur='0 0;1 1e24'")));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit);
+  EXPECT_EQ(r.error().message, "curve 0 ('c0'): blur 1e+24 px exceeds the limit of 10000000 px");
+  // The limit is on canvas pixels: a scaled group scales the blur too.
+  EXPECT_FALSE(read_svg(body_doc("<g transform='scale(4)'>" + curve("dcv:blur='0 3e6'") + "</g>")).ok());
+  EXPECT_TRUE(read_svg(body_doc(curve("dcv:blur='0 1e7'"))).ok());
 }
 
 TEST(SvgReader, DeepNestingIsALimit) {
