@@ -4,6 +4,17 @@
 // refinement with a size field (fine near curves) and CGAL's angle bound;
 // then side duplication of curve vertices and the FEM solve (solve.cpp).
 // All of CGAL lives in this file.
+//
+// Robustness: CGAL's own checks stay on in this file, Release included (no
+// measurable cost on fish.xml; CGAL throws CGAL::Failure_exception when one
+// fails). The mesh is built with the fast kernel first; where one of its
+// approximate constructions breaks a precondition of the mesher (found on a
+// 2008 file whose curves cross at many tiny angles: the rounded midpoint of
+// a constrained edge lands outside both faces of the edge, and without the
+// check the insertion corrupts the triangulation), it is rebuilt with exact
+// constructions.
+#undef NDEBUG
+#undef CGAL_NDEBUG
 #include "fem.h"
 
 #include <dcurves/format/geometry.h>
@@ -14,6 +25,7 @@
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -26,6 +38,8 @@
 #include <cstdint>
 #include <exception>
 #include <numeric>
+#include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -33,22 +47,25 @@
 namespace dcurves {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
-using Fbi = CGAL::Triangulation_face_base_with_info_2<std::uint32_t, K>;
-using Fbt = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
-using Fbc = CGAL::Constrained_Delaunay_triangulation_face_base_2<K, Fbt>;
-using Fb = CGAL::Delaunay_mesh_face_base_2<K, Fbc>;
-using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-// Exact predicates; crossing constraints are split at an approximately
-// constructed intersection point (snapped to an endpoint within 4 ulp).
-using CDTbase = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
-// The constraint hierarchy tracks every vertex inserted into a curve
-// (intersections, refinement Steiner points), in order along the curve.
-using CDT = CGAL::Constrained_triangulation_plus_2<CDTbase>;
-using Point = K::Point_2;
-using VH = CDT::Vertex_handle;
-using FH = CDT::Face_handle;
+// One triangulation type per kernel: the fast one (exact predicates,
+// double constructions; crossing constraints are split at an approximate
+// intersection point) and the exact one (exact constructions: intersection
+// points, edge midpoints and circumcenters are exact, ~10x slower on the
+// peer files). The constraint hierarchy (Constrained_triangulation_plus_2)
+// tracks every vertex inserted into a curve (intersections, refinement
+// Steiner points), in order along the curve.
+template <class K, class Itag>
+struct Tri {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
+  using Fbi = CGAL::Triangulation_face_base_with_info_2<std::uint32_t, K>;
+  using Fbt = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
+  using Fbc = CGAL::Constrained_Delaunay_triangulation_face_base_2<K, Fbt>;
+  using Fb = CGAL::Delaunay_mesh_face_base_2<K, Fbc>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+  using CDT = CGAL::Constrained_triangulation_plus_2<CGAL::Constrained_Delaunay_triangulation_2<K, Tds, Itag>>;
+};
+using Fast = Tri<CGAL::Exact_predicates_inexact_constructions_kernel, CGAL::Exact_predicates_tag>::CDT;
+using Exact = Tri<CGAL::Exact_predicates_exact_constructions_kernel, CGAL::Exact_intersections_tag>::CDT;
 
 constexpr double kSnap = 1024;           // input points snapped to 1/1024 px
 constexpr std::size_t kMaxPoints = 1u << 26;
@@ -65,6 +82,20 @@ struct Piece {
 };
 
 double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// The nearest doubles of a (possibly exact) CGAL point.
+Vec2 dpoint(const CGAL::Epick::Point_2& p) { return Vec2(p.x(), p.y()); }
+Vec2 dpoint(const CGAL::Epeck::Point_2& p) {
+  const auto& a = CGAL::approx(p);  // intervals: no exact evaluation
+  return Vec2(CGAL::to_double(a.x()), CGAL::to_double(a.y()));
+}
+
+// Circumcenter in doubles (non-finite for collinear points).
+Vec2 circumcenter(Vec2 a, Vec2 b, Vec2 c) {
+  const Vec2 u = b - a, v = c - a;
+  const double d = 2 * cross(u, v), uu = glm::dot(u, u), vv = glm::dot(v, v);
+  return a + Vec2(v.y * uu - u.y * vv, u.x * vv - v.x * uu) / d;
+}
 
 // Adaptive flattening: splits at t = 1/2 until both inner control points are
 // within tol of the chord's line (the cubic lies in its control hull, so it
@@ -289,9 +320,10 @@ struct SizeField {
 
 // CGAL mesh criteria with the local size bound of SizeField (the same
 // Quality ordering as Delaunay_mesh_size_criteria_2: oversized first).
+template <class CDT>
 struct LocalCriteria {
-  using Face_handle = CDT::Face_handle;
-  using Quality = CGAL::Delaunay_mesh_size_criteria_2<CDT>::Quality;
+  using Face_handle = typename CDT::Face_handle;
+  using Quality = typename CGAL::Delaunay_mesh_size_criteria_2<CDT>::Quality;
   double B;
   const SizeField* field;
   struct Is_bad {
@@ -302,29 +334,27 @@ struct LocalCriteria {
       return q.sine() < B ? CGAL::Mesh_2::BAD : CGAL::Mesh_2::NOT_BAD;
     }
     CGAL::Mesh_2::Face_badness operator()(const Face_handle& fh, Quality& q) const {
-      const Point& pa = fh->vertex(0)->point();
-      const Point& pb = fh->vertex(1)->point();
-      const Point& pc = fh->vertex(2)->point();
-      const double a = CGAL::to_double(CGAL::squared_distance(pb, pc));
-      const double b = CGAL::to_double(CGAL::squared_distance(pc, pa));
-      const double c = CGAL::to_double(CGAL::squared_distance(pa, pb));
+      const Vec2 pa = dpoint(fh->vertex(0)->point());
+      const Vec2 pb = dpoint(fh->vertex(1)->point());
+      const Vec2 pc = dpoint(fh->vertex(2)->point());
+      const double a = glm::dot(pb - pc, pb - pc), b = glm::dot(pc - pa, pc - pa), c = glm::dot(pa - pb, pa - pb);
       double l1 = a, l2 = b, l3 = c;  // sorted descending: l1 >= l2 >= l3
       if (l1 < l2) std::swap(l1, l2);
       if (l2 < l3) std::swap(l2, l3);
       if (l1 < l2) std::swap(l1, l2);
       // A face so flat that its circumcenter (the point the mesher would
       // insert) is not finite or far off the canvas is left alone.
-      const Point cc = CGAL::circumcenter(pa, pb, pc);
+      const Vec2 cc = circumcenter(pa, pb, pc);
       const double m = field->extent;
-      if (!(cc.x() > -m && cc.x() < 2 * m && cc.y() > -m && cc.y() < 2 * m)) return CGAL::Mesh_2::NOT_BAD;
-      const double hx = (pa.x() + pb.x() + pc.x()) / 3, hy = (pa.y() + pb.y() + pc.y()) / 3;
+      if (!(cc.x > -m && cc.x < 2 * m && cc.y > -m && cc.y < 2 * m)) return CGAL::Mesh_2::NOT_BAD;
+      const double hx = (pa.x + pb.x + pc.x) / 3, hy = (pa.y + pb.y + pc.y) / 3;
       const double hb = (*field)(hx, hy);
       q.second = l1 / (hb * hb);
       if (q.size() > 1) {
         q.first = 1;
         return CGAL::Mesh_2::IMPERATIVELY_BAD;
       }
-      const double area2 = 2 * CGAL::to_double(CGAL::area(pa, pb, pc));
+      const double area2 = cross(pb - pa, pc - pa);
       q.first = area2 * area2 / (l1 * l2);
       // Shape refinement stops at kMinEdge: near tiny input angles (curves
       // meeting almost tangentially) it would otherwise cascade.
@@ -349,16 +379,16 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 }
 
 
-Result<Mesh> build(const Document& doc, const MeshOptions& o) {
+template <class CDT>
+Result<Mesh> build(const Document& doc, const MeshOptions& o, const std::vector<Piece>& pieces) {
+  using Point = typename CDT::Point;
+  using VH = typename CDT::Vertex_handle;
+  using FH = typename CDT::Face_handle;
   const double W = doc.canvas.width, H = doc.canvas.height;
-  auto pieces_r = make_pieces(doc, o);
-  if (!pieces_r.ok()) return pieces_r.error();
-  std::vector<Piece>& pieces = *pieces_r;
-
   CDT cdt;
   const Point corners[4] = {Point(0, 0), Point(W, 0), Point(W, H), Point(0, H)};
   cdt.insert_constraint(corners, corners + 4, true);
-  std::vector<std::pair<CDT::Constraint_id, std::uint32_t>> cids;
+  std::vector<std::pair<typename CDT::Constraint_id, std::uint32_t>> cids;
   cids.reserve(pieces.size());
   {
     std::vector<Point> pts;
@@ -375,15 +405,18 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
   field.near = std::min(field.near, field.far);
   field.build(pieces, W, H);
   {
-    LocalCriteria crit{o.shape_bound, &field};
-    CGAL::Delaunay_mesher_2<CDT, LocalCriteria> mesher(cdt, crit);
+    LocalCriteria<CDT> crit{o.shape_bound, &field};
+    CGAL::Delaunay_mesher_2<CDT, LocalCriteria<CDT>> mesher(cdt, crit);
     mesher.init();
     // Nearly touching constraints (closer than rounding, not sharing a
     // vertex) make Gabriel edge splitting cascade; a budget relative to the
     // input stops it (the mesh stays valid, the criteria stay unmet there).
+    // Exact constructions resolve features down to any size, where the fast
+    // kernel rounds them away, and cost ~10x per vertex: their budget is 3/16.
+    const double per = std::is_same_v<CDT, Exact> ? 3.0 : 16.0;
     const double budget = std::min<double>(
         double(o.max_vertices),
-        16.0 * double(cdt.number_of_vertices()) + 16.0 * W * H / (field.near * field.near) + 4096);
+        per * double(cdt.number_of_vertices()) + per * W * H / (field.near * field.near) + 4096);
     // A step may insert nothing (a dropped element); steps are bounded too.
     for (double steps = 0; !mesher.is_refinement_done() && double(cdt.number_of_vertices()) < budget &&
                            steps < 8 * budget;
@@ -396,7 +429,8 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
   std::vector<VH> verts;
   verts.reserve(cdt.number_of_vertices());
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
-    if (!std::isfinite(v->point().x()) || !std::isfinite(v->point().y()))
+    const Vec2 p = dpoint(v->point());
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
       return make_error(ErrorCode::Internal, "mesh: refinement produced a non-finite point");
     v->info() = nv++;
     verts.push_back(v);
@@ -426,8 +460,7 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
       known.assign(m, 0);
       std::size_t j = 0;
       for (std::size_t k = 0; k < m; ++k) {
-        const Point& q = seq[k]->point();
-        if (j < pc.p.size() && q.x() == pc.p[j].x && q.y() == pc.p[j].y) {
+        if (j < pc.p.size() && seq[k]->point() == Point(pc.p[j].x, pc.p[j].y)) {
           s[k] = pc.s[j++];
           known[k] = 1;
         }
@@ -441,9 +474,7 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
         if (b > a + 1) {
           std::vector<double> acc(b - a + 1, 0);
           for (std::size_t k = a + 1; k <= b; ++k) {
-            const Point& p0 = seq[k - 1]->point();
-            const Point& p1 = seq[k]->point();
-            acc[k - a] = acc[k - a - 1] + std::hypot(p1.x() - p0.x(), p1.y() - p0.y());
+            acc[k - a] = acc[k - a - 1] + glm::length(dpoint(seq[k]->point()) - dpoint(seq[k - 1]->point()));
           }
           for (std::size_t k = a + 1; k < b; ++k)
             s[k] = s[a] + (s[b] - s[a]) * (acc.back() > 0 ? acc[k - a] / acc.back() : 0.0);
@@ -495,8 +526,8 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o) {
     const std::uint32_t r = uf.find(c);
     if (out_of[r] == UINT32_MAX) {
       out_of[r] = std::uint32_t(mesh.positions.size());
-      const Point& p = faces[c / 3]->vertex(int(c % 3))->point();
-      mesh.positions.push_back(Vec2(std::clamp(p.x(), 0.0, W), std::clamp(p.y(), 0.0, H)));
+      const Vec2 p = dpoint(faces[c / 3]->vertex(int(c % 3))->point());
+      mesh.positions.push_back(Vec2(std::clamp(p.x, 0.0, W), std::clamp(p.y, 0.0, H)));
       acc.push_back({0, 0, 0, 0, 0});
     }
     out_of[c] = out_of[r];
@@ -566,7 +597,20 @@ Result<Mesh> build_mesh(const Document& doc, const MeshOptions& options) {
   if (!(W > 0 && H > 0) || !std::isfinite(W) || !std::isfinite(H))
     return make_error(ErrorCode::Argument, "mesh: canvas must be positive and finite");
   try {
-    return build(doc, o);
+    auto pieces = make_pieces(doc, o);
+    if (!pieces.ok()) return pieces.error();
+    std::size_t points = 0;
+    for (const Piece& pc : *pieces) points += pc.p.size();
+    if (points > o.max_constraint_points)
+      return make_error(ErrorCode::Limit, "mesh: the curves flatten to " + std::to_string(points) +
+                                              " constraint points, more than the limit of " +
+                                              std::to_string(o.max_constraint_points));
+    try {
+      return build<Fast>(doc, o, *pieces);
+    } catch (const CGAL::Failure_exception&) {
+      // an approximate construction broke the mesher: exact constructions
+    }
+    return build<Exact>(doc, o, *pieces);
   } catch (const std::exception& e) {
     return make_error(ErrorCode::Internal, std::string("mesh: CGAL failure: ") + e.what());
   } catch (...) {

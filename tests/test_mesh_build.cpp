@@ -405,6 +405,44 @@ TEST(MeshFuzz, RandomCurveSoups) {
   std::printf("random soups: slowest case %.3f s\n", slowest);
 }
 
+// The size guard: more clipped constraint points than max_constraint_points
+// is a Limit error before any triangulation (a curve of 10^6 segments used
+// to run past 120 s and 7 GB); the bound itself is admitted.
+TEST(MeshLimit, ConstraintPoints) {
+  Curve c;
+  c.points.push_back({1, 1});
+  for (int k = 1; k <= 1000000; ++k) {  // a zig-zag of straight segments
+    const Vec2 p(1 + 510.0 * k / 1000000, k % 2 ? 300.0 : 10.0);
+    const Vec2 q = c.points.back();
+    c.points.insert(c.points.end(), {q + (p - q) / 3.0, q + (p - q) * (2.0 / 3.0), p});
+  }
+  c.left = {{0, kRed}};
+  c.right = {{0, kBlue}};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = build_mesh(doc_of(512, 512, {c}));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit) << r.error().to_string();
+  EXPECT_NE(r.error().message.find("constraint points"), std::string::npos) << r.error().message;
+  EXPECT_LT(seconds_since(t0), 5.0 * kSlowdown);
+  // A closed square of straight segments flattens to its 4 corners and the
+  // closing point: limit 5 builds, 4 refuses.
+  Curve sq = line({8, 8}, {56, 8}, kRed, kBlue);
+  for (Vec2 p : {Vec2(56, 56), Vec2(8, 56), Vec2(8, 8)}) {
+    const Vec2 q = sq.points.back();
+    sq.points.insert(sq.points.end(), {q + (p - q) / 3.0, q + (p - q) * (2.0 / 3.0), p});
+  }
+  sq.closed = true;
+  const Document one = doc_of(64, 64, {sq});
+  MeshOptions o;
+  o.max_constraint_points = 5;
+  auto ok = build_mesh(one, o);
+  EXPECT_TRUE(ok.ok()) << ok.error().to_string();
+  o.max_constraint_points = 4;
+  auto lim = build_mesh(one, o);
+  ASSERT_FALSE(lim.ok());
+  EXPECT_EQ(lim.error().code, ErrorCode::Limit);
+}
+
 TEST(MeshText, RoundTrip) {
   Document d = doc_of(64, 48, {circle({32, 24}, 15, kBlue, kRed, 2), line({0, 5}, {64, 40}, Rgb(0.3), Rgb(0.7))});
   Mesh m = build_ok(d);
@@ -586,4 +624,36 @@ TEST(MeshPeer, SolveMatchesMultigrid) {
                 name, doc->curves.size(), m.positions.size(), m.triangles.size(), sec * 1e3, p[0], p[1],
                 100 * near_share, 100.0 * double(n_near) / double(near.size()), p_away);
   }
+}
+
+// A 2008 file of 2,112 curves crossing at many tiny angles (a subset of a
+// 3,906-curve file) crashed the mesher: the fast kernel's rounded midpoint
+// of a constrained edge fell outside both faces of the edge. Now a valid
+// mesh, rebuilt with exact constructions, that matches the multigrid solve
+// like the other peer files (sharp, 512 px, d = 1; measured 35.2 dB).
+TEST(MeshPeer, CrossingCurvesFile) {
+  const auto file =
+      dcurves::testing::source_dir().parent_path() / "shared/peer-samples/orzan2008-crash/mesh-crash.xml";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
+  auto doc = load_document(file.string());
+  ASSERT_TRUE(doc.ok()) << doc.error().to_string();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = build_mesh(*doc);
+  const double sec = seconds_since(t0);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  ASSERT_TRUE(valid(*r));
+  const Image fe = Sampler(*r).raster(512);
+  RenderOptions o;
+  o.blur = false;
+  o.width = 512;
+  o.offset = 1;
+  auto mg = render(*doc, o);
+  ASSERT_TRUE(mg.ok()) << mg.error().to_string();
+  ASSERT_EQ(fe.height, mg->height);
+  const double p = psnr(fe, *mg);
+  write_diff(fe, *mg, dcurves::testing::temp_dir(), "mesh-crash.xml", 10);
+  std::printf("mesh-crash.xml: %zu curves, %zu vertices, %zu triangles, build+solve %.1f ms; PSNR vs multigrid "
+              "%.2f dB (d = 1)\n",
+              doc->curves.size(), r->positions.size(), r->triangles.size(), sec * 1e3, p);
+  EXPECT_GE(p, 30.0);
 }

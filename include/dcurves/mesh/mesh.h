@@ -57,12 +57,19 @@ struct MeshOptions {
   // The mesh is valid either way; only the size and shape criteria may be
   // unmet.
   std::size_t max_vertices = 2000000;
+  // Size guard, checked after flattening and clipping, before any
+  // triangulation: more constraint points (flattened curve points inside
+  // the canvas, over all curves) than this is a Limit error. Build time and
+  // memory grow with them (refinement may add up to 16 vertices per input
+  // point); the 2008 peer files stay under 30 000. A curve of 10^6
+  // segments used to run past 120 s and 7 GB.
+  std::size_t max_constraint_points = 1u << 18;
 };
 
 // Triangulates and solves. The domain is the canvas rectangle; curve parts
 // outside it are clipped away. Errors: Argument for bad options or canvas,
-// Limit if the flattened curves exceed 2^26 points, Internal if CGAL or the
-// solve fails; degenerate input (zero-length segments, duplicate points,
+// Limit if the flattened curves exceed 2^26 points or the clipped ones
+// max_constraint_points, Internal if CGAL or the solve fails; degenerate input (zero-length segments, duplicate points,
 // crossings, curves on the border, no curves) is handled, never an error.
 // Side rules (spec/mesh.md §Build): each curve vertex gets one copy per
 // sector of its star between curve edges; a copy is fixed to the mean of the
