@@ -412,8 +412,8 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o, const std::vector<
     // vertex) make Gabriel edge splitting cascade; a budget relative to the
     // input stops it (the mesh stays valid, the criteria stay unmet there).
     // Exact constructions resolve features down to any size, where the fast
-    // kernel rounds them away, and cost ~10x per vertex: their budget is 3/16.
-    const double per = std::is_same_v<CDT, Exact> ? 3.0 : 16.0;
+    // kernel rounds them away, and cost ~10x per vertex: their budget is 1/8.
+    const double per = std::is_same_v<CDT, Exact> ? 2.0 : 16.0;
     const double budget = std::min<double>(
         double(o.max_vertices),
         per * double(cdt.number_of_vertices()) + per * W * H / (field.near * field.near) + 4096);
