@@ -5,11 +5,15 @@
 #include <dcurves/format/svg.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fcntl.h>
+#include <mutex>
+#include <sys/stat.h>
 #include <random>
 #include <unistd.h>
 
@@ -20,6 +24,11 @@ namespace fs = std::filesystem;
 Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return make_error(ErrorCode::Io, std::string("cannot open: ") + std::strerror(errno), path);
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    std::fclose(f);
+    return make_error(ErrorCode::Io, "is a directory, not a file", path);
+  }
   std::string data;
   char buf[1 << 16];
   std::size_t n;
@@ -32,47 +41,234 @@ Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
     }
     data.append(buf, n);
   }
-  bool failed = std::ferror(f);
+  const int e = std::ferror(f) ? errno : 0;
+  const bool failed = std::ferror(f);
   std::fclose(f);
-  if (failed) return make_error(ErrorCode::Io, "read error", path);
+  if (failed)
+    return make_error(ErrorCode::Io, std::string("read error: ") + std::strerror(e ? e : EIO), path);
   return data;
 }
 
-Status write_file_atomic(const std::string& path, std::string_view bytes) {
-  fs::path target(path);
-  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+// ---- Temporary paths removed on SIGINT/SIGTERM/SIGHUP -------------------------
+
+namespace {
+
+constexpr int kTempSlots = 64;
+constexpr std::size_t kTempPathMax = 4096;
+// A slot is free (0), being filled (1) or live (2); the handler unlinks live ones.
+std::atomic<int> g_temp_state[kTempSlots];
+char g_temp_path[kTempSlots][kTempPathMax];
+
+extern "C" void temp_cleanup_handler(int sig) {
+  for (int i = 0; i < kTempSlots; ++i)
+    if (g_temp_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_temp_path[i]);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+}  // namespace
+
+int register_temp_path(const std::string& path) {
+  if (path.size() >= kTempPathMax) return -1;
+  for (int i = 0; i < kTempSlots; ++i) {
+    int expected = 0;
+    if (g_temp_state[i].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      std::memcpy(g_temp_path[i], path.c_str(), path.size() + 1);
+      g_temp_state[i].store(2, std::memory_order_release);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregister_temp_path(int slot) {
+  if (slot >= 0 && slot < kTempSlots) g_temp_state[slot].store(0, std::memory_order_release);
+}
+
+void install_temp_cleanup_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup
+      struct sigaction sa {};
+      sa.sa_handler = temp_cleanup_handler;
+      sigemptyset(&sa.sa_mask);
+      sa.sa_flags = 0;
+      ::sigaction(sig, &sa, nullptr);
+    }
+  });
+}
+
+// ---- Output paths and atomic replacement --------------------------------------
+
+std::string resolve_output_path(const std::string& path) {
+  fs::path p(path);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
+  for (int depth = 0; depth < 40; ++depth) {
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) break;
+    fs::path link = fs::read_symlink(p, ec);
+    if (ec) break;
+    p = link.is_absolute() ? link : p.parent_path() / link;
+  }
+  return p.string();
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+namespace {
+
+fs::path folder_of(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : fs::path("."); }
+
+}  // namespace
+
+Status check_output_path(const std::string& path, const FileWriteOptions& o) {
+  if (path.empty()) return make_error(ErrorCode::Argument, "empty output file name");
+  const fs::path target(resolve_output_path(path));
+  const fs::path dir = folder_of(target);
+  struct stat ds {};
+  if (::stat(dir.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
     return make_error(ErrorCode::Io, "output folder does not exist: " + dir.string(), path);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    return make_error(ErrorCode::Io,
+                      "output folder is not writable: " + dir.string() + " (" + std::strerror(errno) + ")",
+                      path);
+  struct stat ts {};
+  if (::stat(target.c_str(), &ts) == 0) {
+    if (S_ISDIR(ts.st_mode)) return make_error(ErrorCode::Io, "output is a directory", path);
+    if (!o.force && ((ts.st_mode & 0222) == 0 || ::access(target.c_str(), W_OK) != 0))
+      return make_error(ErrorCode::Io, "output file is read-only (give --force to replace it)", path);
+  }
+  return Ok{};
+}
+
+Result<AtomicFile> AtomicFile::create(const std::string& path, const FileWriteOptions& o,
+                                      const std::string& suffix) {
+  if (Status s = check_output_path(path, o); !s) return s.error();
+  AtomicFile f;
+  f.path_ = path;
+  f.target_ = resolve_output_path(path);
+  struct stat ts {};
+  if (::stat(f.target_.c_str(), &ts) == 0) {
+    f.had_target_ = true;
+    f.mode_ = ts.st_mode & 07777;
+    f.uid_ = ts.st_uid;
+    f.gid_ = ts.st_gid;
+  }
+  const fs::path target(f.target_);
+  static std::atomic<unsigned> serial{0};
   std::random_device rd;
-  std::string tmp = (dir / ("." + target.filename().string() + ".tmp" + std::to_string(rd()))).string();
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) return make_error(ErrorCode::Io, std::string("cannot create: ") + std::strerror(errno), path);
+  for (int attempt = 0; attempt < 16 && f.fd_ < 0; ++attempt) {
+    f.temp_ = (folder_of(target) / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                                    "-" + std::to_string(rd() & 0xffffff) + "-" +
+                                    std::to_string(serial++) + suffix))
+                  .string();
+    f.slot_ = register_temp_path(f.temp_);
+    f.fd_ = ::open(f.temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (f.fd_ < 0) {
+      const int e = errno;
+      unregister_temp_path(f.slot_);
+      f.slot_ = -1;
+      if (e != EEXIST)
+        return make_error(ErrorCode::Io, std::string("cannot create a temporary file: ") + std::strerror(e),
+                          path);
+    }
+  }
+  if (f.fd_ < 0) return make_error(ErrorCode::Io, "cannot create a temporary file", path);
+  return f;
+}
+
+AtomicFile::AtomicFile(AtomicFile&& o) noexcept
+    : path_(std::move(o.path_)), target_(std::move(o.target_)), temp_(std::move(o.temp_)), fd_(o.fd_),
+      slot_(o.slot_), had_target_(o.had_target_), mode_(o.mode_), uid_(o.uid_), gid_(o.gid_) {
+  o.fd_ = -1;
+  o.slot_ = -1;
+  o.temp_.clear();
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!temp_.empty()) ::unlink(temp_.c_str());
+  temp_.clear();
+  unregister_temp_path(slot_);
+  slot_ = -1;
+}
+
+Status AtomicFile::close_fd() {
+  if (fd_ < 0) return Ok{};
+  const int r = ::close(fd_);
+  fd_ = -1;
+  if (r != 0) {
+    const int e = errno;
+    discard();
+    return make_error(ErrorCode::Io, std::string("write failed: ") + std::strerror(e), path_);
+  }
+  return Ok{};
+}
+
+Status AtomicFile::write(std::string_view bytes) {
+  if (fd_ < 0) return make_error(ErrorCode::Internal, "write to a closed temporary file", path_);
   const char* p = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
-    ssize_t w = ::write(fd, p, left);
+    ssize_t w = ::write(fd_, p, left);
     if (w < 0) {
       if (errno == EINTR) continue;
-      int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return make_error(ErrorCode::Io, std::string("write failed: ") + std::strerror(e), path);
+      const int e = errno;
+      discard();
+      return make_error(ErrorCode::Io, std::string("write failed: ") + std::strerror(e), path_);
     }
     p += w;
     left -= static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    int e = errno;
-    ::unlink(tmp.c_str());
-    return make_error(ErrorCode::Io, std::string("write failed: ") + std::strerror(e), path);
+  return Ok{};
+}
+
+Status AtomicFile::commit() {
+  if (temp_.empty()) return make_error(ErrorCode::Internal, "commit of a discarded temporary file", path_);
+  auto fail = [&](const char* what) -> Status {
+    const int e = errno;
+    discard();
+    return make_error(ErrorCode::Io, std::string(what) + std::strerror(e), path_);
+  };
+  if (fd_ < 0) {
+    fd_ = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) return fail("cannot reopen the temporary file: ");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    int e = errno;
-    ::unlink(tmp.c_str());
-    return make_error(ErrorCode::Io, std::string("cannot rename into place: ") + std::strerror(e), path);
+  if (had_target_) {
+    // Owner and group first (chown may clear set-id bits), then the mode.
+    if (::fchown(fd_, uid_, gid_) != 0) (void)!::fchown(fd_, uid_t(-1), gid_);
+    if (::fchmod(fd_, mode_t(mode_)) != 0) return fail("cannot set the file mode: ");
+  }
+  if (::fsync(fd_) != 0) return fail("write failed: ");
+  const int r = ::close(fd_);
+  fd_ = -1;
+  if (r != 0) return fail("write failed: ");
+  if (std::rename(temp_.c_str(), target_.c_str()) != 0) return fail("cannot rename into place: ");
+  temp_.clear();
+  unregister_temp_path(slot_);
+  slot_ = -1;
+  // The rename is durable once the folder is synced.
+  const int dfd = ::open(folder_of(fs::path(target_)).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    (void)::fsync(dfd);
+    ::close(dfd);
   }
   return Ok{};
+}
+
+Status write_file_atomic(const std::string& path, std::string_view bytes, const FileWriteOptions& o) {
+  auto f = AtomicFile::create(path, o);
+  if (!f) return f.error();
+  if (Status s = f->write(bytes); !s) return s;
+  return f->commit();
 }
 
 FileFormat format_from_extension(const std::string& path) {
@@ -106,10 +302,10 @@ Result<Document> load_document(const std::string& path, const Limits& limits) {
   return read_svg(*text, o);
 }
 
-Status save_document(const Document& doc, const std::string& path) {
+Status save_document(const Document& doc, const std::string& path, const FileWriteOptions& o) {
   switch (format_from_extension(path)) {
-    case FileFormat::Svg: return write_svg_file(doc, path);
-    case FileFormat::Orzan2008: return write_orzan2008_file(doc, path);
+    case FileFormat::Svg: return write_file_atomic(path, write_svg(doc), o);
+    case FileFormat::Orzan2008: return write_file_atomic(path, write_orzan2008(doc), o);
     case FileFormat::Unknown: break;
   }
   return make_error(ErrorCode::Argument,

@@ -5,6 +5,7 @@
 // to a temporary name in the target's folder (same extension, so OpenImageIO
 // picks the same format), then renamed: a failure leaves no partial file.
 #include <dcurves/raster/render.h>
+#include <dcurves/format/io.h>
 
 #include "grid.h"
 
@@ -138,27 +139,16 @@ Status write_image(const Image& img, const std::string& path, const ImageWriteOp
     return make_error(ErrorCode::Argument,
                       "unknown image extension '" + ext + "' (use .png, .tif, .tiff or .exr)");
   }
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    return make_error(ErrorCode::Io, "output folder does not exist: " + dir.string(), path);
-  static std::atomic<unsigned> serial{0};
-  std::random_device rd;
-  const fs::path tmp = dir / ("." + target.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                              "-" + std::to_string(rd() & 0xffffff) + "-" +
-                              std::to_string(serial++) + ext);
-  Status s = write_with_oiio(img, tmp.string(), ext, bits, nullptr);
-  if (!s) {
-    fs::remove(tmp, ec);
-    return make_error(ErrorCode::Io, "cannot write '" + path + "': " + s.error().message, path);
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return make_error(ErrorCode::Io, "cannot rename the temporary file to '" + path + "'", path);
-  }
-  return Ok{};
+  // The temporary file keeps the extension, so OpenImageIO picks the same
+  // format; AtomicFile keeps the replaced file's mode, owner and links.
+  FileWriteOptions fo;
+  fo.force = o.force;
+  auto tmp = AtomicFile::create(path, fo, ext);
+  if (!tmp) return tmp.error();
+  if (Status s = tmp->close_fd(); !s) return s;
+  Status s = write_with_oiio(img, tmp->temp_path(), ext, bits, nullptr);
+  if (!s) return make_error(ErrorCode::Io, "cannot write '" + path + "': " + s.error().message, path);
+  return tmp->commit();
 }
 
 Result<std::vector<std::uint8_t>> encode_png(const Image& img, int bits) {

@@ -16,7 +16,85 @@ namespace dcurves {
 
 DCURVES_API Result<std::string> read_file(const std::string& path,
                                           std::size_t max_bytes = Limits{}.max_file_bytes);
-DCURVES_API Status write_file_atomic(const std::string& path, std::string_view bytes);
+
+// How an output file may be replaced.
+struct FileWriteOptions {
+  // Replace a file that has no write permission bit (mode & 0222 == 0) or
+  // that access(W_OK) refuses; without it such a file is an Io error.
+  bool force = false;
+};
+
+// Checks, before any work, that `path` can be written: its folder exists and
+// is writable, it is not a folder, and (unless options.force) it is not a
+// read-only file. Symbolic links are followed to their target.
+DCURVES_API Status check_output_path(const std::string& path, const FileWriteOptions& options = {});
+
+// The final path a write to `path` replaces: symbolic links (also dangling
+// ones, and chains up to 40 long) followed to their target; `path` itself
+// when it is not a link.
+DCURVES_API std::string resolve_output_path(const std::string& path);
+
+// True when a and b name the same existing file (same device and inode).
+DCURVES_API bool same_file(const std::string& a, const std::string& b);
+
+// Atomic replacement of a file: a hidden temporary file
+// ".NAME.tmp-PID-N[SUFFIX]" in the folder of the resolved target, then, on
+// commit(), the old file's mode (permission bits), owner and group given to
+// the temporary file (where permitted: chown is tried for owner and group,
+// then group alone), fsync, rename over the target, fsync of the folder.
+// A new file gets 0666 & ~umask. A symbolic link stays a link: its target is
+// replaced. The temporary file is registered for removal by the signal
+// handlers of install_temp_cleanup_handlers(), and removed by the
+// destructor unless committed.
+class DCURVES_API AtomicFile {
+ public:
+  // `suffix` ends the temporary name (an extension, for writers that pick
+  // the format by file name). Errors: those of check_output_path(), or Io
+  // when the temporary file cannot be created.
+  static Result<AtomicFile> create(const std::string& path, const FileWriteOptions& options = {},
+                                   const std::string& suffix = {});
+  AtomicFile(AtomicFile&&) noexcept;
+  AtomicFile& operator=(AtomicFile&&) = delete;
+  AtomicFile(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  // Open descriptor of the temporary file (-1 after close_fd()).
+  int fd() const { return fd_; }
+  // Closes the descriptor, for writers that open the temporary file by name.
+  Status close_fd();
+  const std::string& temp_path() const { return temp_; }
+  const std::string& target_path() const { return target_; }
+  // Writes all of `bytes` at the current offset (EINTR retried).
+  Status write(std::string_view bytes);
+  // Attributes, fsync, rename (see above). After a failure the temporary
+  // file is gone and the target untouched.
+  Status commit();
+
+ private:
+  AtomicFile() = default;
+  void discard() noexcept;
+  std::string path_, target_, temp_;
+  int fd_ = -1;
+  int slot_ = -1;
+  bool had_target_ = false;
+  unsigned mode_ = 0;
+  unsigned uid_ = 0, gid_ = 0;
+};
+
+// All of `bytes` into `path` through an AtomicFile.
+DCURVES_API Status write_file_atomic(const std::string& path, std::string_view bytes,
+                                     const FileWriteOptions& options = {});
+
+// Temporary paths to remove when the process is killed by SIGINT, SIGTERM
+// or SIGHUP (at most 64 at a time). register_temp_path() returns a slot
+// (-1 when full or the path is longer than 4095 bytes), release it with
+// unregister_temp_path(). The handler unlinks every registered path with
+// unlink(2) only (async-signal-safe), restores the default action and
+// re-raises the signal. install_temp_cleanup_handlers() installs it for the
+// three signals (idempotent; the command-line tool calls it at start).
+DCURVES_API int register_temp_path(const std::string& path);
+DCURVES_API void unregister_temp_path(int slot);
+DCURVES_API void install_temp_cleanup_handlers();
 
 // Format chosen by file extension: ".svg" (dcurves SVG) or ".xml" (2008).
 enum class FileFormat { Unknown, Svg, Orzan2008 };
@@ -25,6 +103,7 @@ DCURVES_API FileFormat format_from_extension(const std::string& path);
 // Reads a document in either format (by extension; content sniffed when the
 // extension is unknown).
 DCURVES_API Result<Document> load_document(const std::string& path, const Limits& limits = {});
-DCURVES_API Status save_document(const Document& doc, const std::string& path);
+DCURVES_API Status save_document(const Document& doc, const std::string& path,
+                                 const FileWriteOptions& options = {});
 
 }  // namespace dcurves
