@@ -2,9 +2,9 @@
 // In-place preview refresh (spec §10): replaces the data of the one
 // <image dcv:role="preview"> of an SVG file, or inserts one as the first
 // child of the root covering the viewBox, and leaves the rest of the XML
-// as it was parsed (comments, foreign namespaces, editor attributes):
-// unlike a read + write through the Document, which keeps only what the
-// format defines.
+// byte for byte (prolog, comments, foreign namespaces, editor attributes,
+// line ends): unlike a read + write through the Document, which keeps only
+// what the format defines.
 #include <dcurves/format/svg.h>
 
 #include "base64.h"
@@ -14,6 +14,7 @@
 #include <pugixml.hpp>
 
 #include <cctype>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -106,6 +107,58 @@ pugi::xml_node duplicate_attribute(const pugi::xml_node& n) {
   return {};
 }
 
+// The start tag of an element in the source text, from the offset of its
+// name (pugixml's offset_debug()): where its attributes end (the '/' of
+// "/>" or the '>') and each attribute's name and value range.
+struct StartTag {
+  std::size_t end = 0;
+  bool self_closing = false;
+  struct Attr {
+    std::string_view name;
+    std::size_t value_begin, value_end;
+  };
+  std::vector<Attr> attrs;
+};
+
+bool scan_start_tag(std::string_view t, std::ptrdiff_t name_at, StartTag& st) {
+  if (name_at <= 0 || std::size_t(name_at) >= t.size() || t[std::size_t(name_at) - 1] != '<') return false;
+  std::size_t i = std::size_t(name_at);
+  auto space = [&](char c) { return detail::is_xml_space(c); };
+  auto name_end = [&](std::size_t k) {
+    while (k < t.size() && !space(t[k]) && t[k] != '=' && t[k] != '>' && t[k] != '/') ++k;
+    return k;
+  };
+  i = name_end(i);
+  for (;;) {
+    while (i < t.size() && space(t[i])) ++i;
+    if (i >= t.size()) return false;
+    if (t[i] == '>') {
+      st.end = i;
+      return true;
+    }
+    if (t[i] == '/') {
+      if (i + 1 >= t.size() || t[i + 1] != '>') return false;
+      st.end = i;
+      st.self_closing = true;
+      return true;
+    }
+    const std::size_t n0 = i;
+    i = name_end(i);
+    const std::string_view name = t.substr(n0, i - n0);
+    while (i < t.size() && space(t[i])) ++i;
+    if (i >= t.size() || t[i] != '=') return false;
+    ++i;
+    while (i < t.size() && space(t[i])) ++i;
+    if (i >= t.size() || (t[i] != '"' && t[i] != '\'')) return false;
+    const char q = t[i];
+    const std::size_t v0 = ++i;
+    i = t.find(q, i);
+    if (i == std::string_view::npos) return false;
+    st.attrs.push_back({name, v0, i});
+    ++i;
+  }
+}
+
 }  // namespace
 
 Result<std::string> set_svg_preview(std::string_view text, const Preview& preview,
@@ -134,23 +187,43 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
     return map.error_at(found[1], ErrorCode::Invalid, "a second preview image (spec §10)");
   const std::string url = "data:" + preview.mime + ";base64," + detail::base64_encode(preview.data);
 
+  // The bytes outside the edited element stay as they were (XML
+  // declaration, line ends, final newline): the change is spliced into the
+  // source text at the offsets pugixml reports. Should a tag not scan (it
+  // always does for text pugixml parsed), the DOM is written instead.
+  std::string text_out(text);
+  bool spliced = false;
   if (!found.empty()) {
     // Replace the data; keep the element, its geometry and attribute order.
     pugi::xml_node img = found[0];
-    bool set = false;
+    const std::ptrdiff_t img_at = img.offset_debug();  // before any edit
+    std::set<std::string> href_names;
     for (pugi::xml_attribute a : img.attributes()) {
       const std::string_view local = detail::local_name(a.name());
       const bool xlink = std::string_view(a.name()).find(':') != std::string_view::npos &&
                          detail::namespace_of(img, a.name(), true) == kXlinkNs;
       if (local == "href" && (xlink || std::string_view(a.name()) == "href")) {
         a.set_value(url.c_str());
-        set = true;
+        href_names.insert(a.name());
       }
     }
-    if (!set) img.append_attribute("href") = url.c_str();
+    if (href_names.empty()) img.append_attribute("href") = url.c_str();
+    StartTag tag;
+    if (scan_start_tag(text, img_at, tag)) {
+      spliced = true;
+      if (href_names.empty()) {
+        text_out.insert(tag.end, " href=\"" + url + "\"");
+      } else {
+        for (auto it = tag.attrs.rbegin(); it != tag.attrs.rend(); ++it)
+          if (href_names.count(std::string(it->name)))
+            text_out.replace(it->value_begin, it->value_end - it->value_begin, url);
+      }
+    }
   } else {
     // Insert as the first child of the root, over the viewBox (or the
     // root's user space when there is none).
+    const std::ptrdiff_t root_at = root.offset_debug();  // before any edit
+    const std::size_t attrs_before = std::size_t(std::distance(root.attributes_begin(), root.attributes_end()));
     const std::string dcv = bind(root, kNamespaceUri, "dcv");
     const std::string xlink = bind(root, kXlinkNs, "xlink");
     double vb[4] = {0, 0, 0, 0};
@@ -173,7 +246,25 @@ Result<std::string> set_svg_preview(std::string_view text, const Preview& previe
     img.append_attribute("height") = H.empty() ? "100%" : H.c_str();
     img.append_attribute("preserveAspectRatio") = "none";
     img.append_attribute((xlink + ":href").c_str()) = url.c_str();
+    StartTag tag;
+    if (scan_start_tag(text, root_at, tag)) {
+      spliced = true;
+      std::ostringstream element;
+      img.print(element, "", pugi::format_raw, pugi::encoding_utf8);
+      std::string decls;
+      std::size_t k = 0;
+      for (pugi::xml_attribute a : root.attributes())
+        if (k++ >= attrs_before) decls += " " + std::string(a.name()) + "=\"" + a.value() + "\"";
+      if (tag.self_closing) {
+        // <svg .../> becomes <svg ...><image .../></svg>.
+        text_out.replace(tag.end, 2, ">" + element.str() + "</" + std::string(root.name()) + ">");
+      } else {
+        text_out.insert(tag.end + 1, element.str());
+      }
+      text_out.insert(tag.end, decls);
+    }
   }
+  if (spliced) return text_out;
   std::ostringstream out;
   doc.save(out, "", pugi::format_raw | pugi::format_no_declaration, pugi::encoding_utf8);
   // The file's own <?xml ...?> declaration is a node (parse_declaration)

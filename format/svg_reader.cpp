@@ -301,10 +301,9 @@ class Reader {
     if (size[0] > lim.max_canvas_side || size[1] > lim.max_canvas_side ||
         size[0] * size[1] > lim.max_canvas_pixels)
       return err(root, ErrorCode::Limit,
-                 "canvas " + detail::format_number(size[0], 4) + "x" +
-                     detail::format_number(size[1], 4) + " exceeds the limits (" +
-                     detail::format_number(lim.max_canvas_side, 0) + " per side, " +
-                     detail::format_number(lim.max_canvas_pixels, 0) + " pixels)");
+                 "canvas " + message_number(size[0]) + "x" + message_number(size[1]) +
+                     " exceeds the limits (" + message_number(lim.max_canvas_side) + " per side, " +
+                     message_number(lim.max_canvas_pixels) + " pixels)");
     doc_.canvas = {size[0], size[1]};
     if (has_vb) {
       auto par = parse_aspect(plain_attr(root, "preserveAspectRatio").value());
@@ -432,8 +431,8 @@ class Reader {
     f.kf.time = *t;
     if (!frames_.empty() && !(f.kf.time > frames_.back().kf.time))
       return err(g, ErrorCode::Invalid,
-                 "keyframe times must increase: " + detail::format_number(f.kf.time, 6) + " after " +
-                     detail::format_number(frames_.back().kf.time, 6));
+                 "keyframe times must increase: " + message_number(f.kf.time) + " after " +
+                     message_number(frames_.back().kf.time));
     if (easing) {
       auto e = parse_easing(easing.value());
       if (!e) return attr_err(g, easing, e.error());
@@ -653,6 +652,12 @@ class Reader {
     if (!bytes)
       return err(n, ErrorCode::Parse, "attribute " + std::string(href.name()) + ": bad base64 data");
     if (bytes->empty()) return err(n, ErrorCode::Invalid, "the preview image is empty");
+    // The data must be what the URL says: PNG or JPEG signature (spec §10).
+    const bool png = bytes->size() >= 8 && std::memcmp(bytes->data(), "\x89PNG\r\n\x1a\n", 8) == 0;
+    const bool jpeg = bytes->size() >= 3 && std::memcmp(bytes->data(), "\xff\xd8\xff", 3) == 0;
+    if (p.mime == "image/png" ? !png : !jpeg)
+      return err(n, ErrorCode::Invalid,
+                 std::string("the preview data is not a ") + (p.mime == "image/png" ? "PNG" : "JPEG") + " image");
     p.data = std::move(*bytes);
     doc_.preview = std::move(p);
     return Ok{};

@@ -33,6 +33,11 @@ class SourceMap {
 
 // Parses XML (no DTD processing, no entity expansion beyond the XML five).
 // Errors name the file, line and column of the failure.
+// UTF-8 and XML-character checks pugixml does not make (spec §1): invalid
+// UTF-8, characters outside XML's Char set (also as &#...; references) and
+// entity references other than the five predefined ones are Parse errors
+// at their line and column.
+Result<void> check_xml_text(std::string_view text, const SourceMap& map);
 Result<void> parse_xml(std::string_view text, const SourceMap& map, pugi::xml_document& doc);
 
 // Local name of an element or attribute ("dcv:left" -> "left").

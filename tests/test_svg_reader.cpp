@@ -441,8 +441,8 @@ TEST(SvgReader, PreviewErrors) {
                "attribute dcv:role: 'thumbnail' is not 'preview'");
   expect_error(body_doc("<image dcv:role='preview'/>"), ErrorCode::Invalid, 2, 1,
                "the preview image has no href");
-  expect_error(body_doc("<image dcv:role='preview' href='data:image/png;base64,AAAA'/>\n"
-                        "<image dcv:role='preview' href='data:image/png;base64,AAAA'/>"),
+  expect_error(body_doc("<image dcv:role='preview' href='data:image/png;base64,iVBORw0KGgo='/>\n"
+                        "<image dcv:role='preview' href='data:image/png;base64,iVBORw0KGgo='/>"),
                ErrorCode::Invalid, 3, 1, "more than one preview image");
 }
 
