@@ -5,6 +5,7 @@
 #include <dcurves/dcurves.h>
 
 #include <dcurves/format/io.h>
+#include <dcurves/format/memory.h>
 #include <dcurves/format/orzan2008.h>
 #include <dcurves/format/svg.h>
 #include <dcurves/raster/render.h>
@@ -46,15 +47,19 @@ dcv_status ok() {
   return DCV_OK;
 }
 
-// Runs f, turning exceptions into DCV_ERROR_INTERNAL.
+// Runs f, turning exceptions into DCV_ERROR_MEMORY (failed allocation, also
+// OpenCV's) or DCV_ERROR_INTERNAL.
 template <class F>
 dcv_status guard(F&& f) noexcept {
   try {
     return f();
   } catch (const std::bad_alloc&) {
-    return fail(DCV_ERROR_INTERNAL, "out of memory");
+    return fail(DCV_ERROR_MEMORY, out_of_memory_message());
   } catch (const std::exception& e) {
-    return fail(DCV_ERROR_INTERNAL, std::string("internal error: ") + e.what());
+    const char* what = e.what();
+    if (std::strstr(what, "nsufficient memory") || std::strstr(what, "ailed to allocate"))
+      return fail(DCV_ERROR_MEMORY, out_of_memory_message());
+    return fail(DCV_ERROR_INTERNAL, std::string("internal error: ") + what);
   } catch (...) {
     return fail(DCV_ERROR_INTERNAL, "internal error");
   }
@@ -120,7 +125,7 @@ int dcv_version_number(void) { return DCV_VERSION_NUMBER; }
 const char* dcv_last_error(void) { return last_error.c_str(); }
 
 const char* dcv_status_name(dcv_status s) {
-  if (s < DCV_OK || s > DCV_ERROR_INTERNAL) return "unknown";
+  if (s < DCV_OK || s > DCV_ERROR_MEMORY) return "unknown";
   return error_code_name(static_cast<ErrorCode>(s));
 }
 

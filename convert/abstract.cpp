@@ -3,6 +3,7 @@
 // edge chains → step gradient field with contrast correction → Poisson
 // solve → re-blur. Header: include/dcurves/convert/abstract.h.
 #include <dcurves/convert/abstract.h>
+#include <dcurves/format/memory.h>
 
 #include "../vectorize/chains.h"
 #include "convert_util.h"
@@ -102,6 +103,10 @@ Status check_options(const Image& photo, const AbstractOptions& o) {
 Result<Image> abstract_structure(const Image& photo, const Structure& S, const AbstractOptions& o,
                                  AbstractStats* stats) {
   if (Status s = check_options(photo, o); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kAbstractBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "abstract");
+      !m)
+    return m.error();
   const int w = photo.width, h = photo.height;
   const std::size_t npx = std::size_t(w) * h;
   const bool shape = o.mode == AbstractMode::Shape;
@@ -298,6 +303,10 @@ Result<Image> abstract_structure(const Image& photo, const Structure& S, const A
 Result<Image> abstract_image(const Image& photo, const AbstractOptions& o, const ProgressFn& progress,
                              AbstractStats* stats) {
   if (Status s = check_options(photo, o); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kAbstractBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "abstract");
+      !m)
+    return m.error();
   StructureOptions so = o.structure;
   so.keep_gradients = true;
   so.keep_projections = so.keep_projections || o.mode == AbstractMode::Shape;

@@ -4,6 +4,7 @@
 // width grows with lifetime, so that important (long-lived) structures stand
 // out from details.
 #include <dcurves/convert/abstract.h>
+#include <dcurves/format/memory.h>
 
 #include "../vectorize/chains.h"
 #include "convert_util.h"
@@ -121,6 +122,10 @@ Result<std::string> line_drawing_svg(const Structure& S, const LineDrawingOption
 Result<std::string> line_drawing(const Image& photo, const LineDrawingOptions& o,
                                  const ProgressFn& progress) {
   if (Status s = check_mask(o.mask, photo.width, photo.height, "line_drawing"); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kAbstractBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "abstract");
+      !m)
+    return m.error();
   StructureOptions so = o.structure;
   so.threads = o.threads;
   auto S = extract_structure(photo, so, progress);

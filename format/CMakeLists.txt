@@ -5,6 +5,7 @@ dcurves_add_module(format
   document.cpp
   geometry.cpp
   io.cpp
+  memory.cpp
   number.cpp
   xml_util.cpp
   svg_path.cpp

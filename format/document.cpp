@@ -87,8 +87,10 @@ Status validate(const Document& doc, const Limits& limits) {
     return make_error(ErrorCode::Invalid, "canvas width and height must be positive numbers");
   if (cv.width > limits.max_canvas_side || cv.height > limits.max_canvas_side ||
       cv.width * cv.height > limits.max_canvas_pixels)
-    return make_error(ErrorCode::Limit, "canvas " + std::to_string(cv.width) + "x" +
-                                            std::to_string(cv.height) + " exceeds the limits");
+    return make_error(ErrorCode::Limit, "canvas " + message_number(cv.width) + "x" +
+                                            message_number(cv.height) + " exceeds the limits (" +
+                                            message_number(limits.max_canvas_side) + " per side, " +
+                                            message_number(limits.max_canvas_pixels) + " pixels)");
   if (doc.curves.size() > limits.max_curves)
     return make_error(ErrorCode::Limit, std::to_string(doc.curves.size()) +
                                             " curves exceed the limit of " +
@@ -113,7 +115,7 @@ Status validate(const Document& doc, const Limits& limits) {
         return make_error(ErrorCode::Invalid, name + ": control point is not a finite number");
       else if (std::abs(p.x) > limits.max_coordinate || std::abs(p.y) > limits.max_coordinate)
         return make_error(ErrorCode::Limit, name + ": control point lies beyond the coordinate limit of " +
-                                                std::to_string(limits.max_coordinate) + " px");
+                                                message_number(limits.max_coordinate) + " px");
     if (c.closed && c.points.front() != c.points.back())
       return make_error(ErrorCode::Invalid, name + ": closed, but its last point is not its first");
     if (c.left.empty() || c.right.empty())

@@ -243,8 +243,9 @@ Result<Document> read_orzan2008(std::string_view text, const Orzan2008ReadOption
     return map.error_at(root, ErrorCode::Invalid, "image_width and image_height must be positive");
   if (*w > lim.max_canvas_side || *h > lim.max_canvas_side || *w * *h > lim.max_canvas_pixels)
     return map.error_at(root, ErrorCode::Limit,
-                        "canvas " + detail::format_number(*w, 6) + "x" +
-                            detail::format_number(*h, 6) + " exceeds the limits");
+                        "canvas " + message_number(*w) + "x" + message_number(*h) +
+                            " exceeds the limits (" + message_number(lim.max_canvas_side) + " per side, " +
+                            message_number(lim.max_canvas_pixels) + " pixels)");
   doc.canvas = {*w, *h};
 
   for (pugi::xml_node c = root.child("curve"); c; c = c.next_sibling("curve")) {

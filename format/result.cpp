@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <dcurves/format/result.h>
 
+#include <cmath>
+#include <charconv>
+
 namespace dcurves {
 
 const char* error_code_name(ErrorCode c) {
@@ -13,8 +16,18 @@ const char* error_code_name(ErrorCode c) {
     case ErrorCode::Unsupported: return "unsupported";
     case ErrorCode::Argument: return "argument";
     case ErrorCode::Internal: return "internal";
+    case ErrorCode::Memory: return "memory";
   }
   return "unknown";
+}
+
+std::string message_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // Shortest text that reads back to v: "1e+300", "0.1", "268435456".
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::string Error::to_string() const {

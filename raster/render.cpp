@@ -2,6 +2,7 @@
 // The render pipeline (thesis ch. 3 §2.2): constraints -> diffusion -> blur,
 // and the viewport scheme of §2.2.4.
 #include <dcurves/raster/render.h>
+#include <dcurves/format/memory.h>
 
 #include "blur.h"
 #include "constraints.h"
@@ -58,8 +59,11 @@ Result<OutputSize> output_size(const Document& doc, const RenderOptions& o) {
   auto rr = render_rect(doc, o);
   if (!rr) return rr.error();
   const Rect r = *rr;
-  if (o.width < 0 || o.height < 0 || o.scale < 0 || !std::isfinite(o.scale))
-    return make_error(ErrorCode::Argument, "width, height and scale must not be negative");
+  if (o.width < 0 || o.height < 0)
+    return make_error(ErrorCode::Argument, "width and height must not be negative");
+  if (!std::isfinite(o.scale) || o.scale < 0)
+    return make_error(ErrorCode::Argument,
+                      "scale must be a finite number >= 0, not " + message_number(o.scale));
   double W, H;
   if (o.width > 0) {
     W = o.width;
@@ -75,8 +79,7 @@ Result<OutputSize> output_size(const Document& doc, const RenderOptions& o) {
     H = std::max(1.0, std::ceil(r.h - 1e-9));
   }
   if (W > 65536 || H > 65536 || W * H > 268435456.0)
-    return make_error(ErrorCode::Limit, "output of " + std::to_string(std::llround(W)) + "x" +
-                                            std::to_string(std::llround(H)) +
+    return make_error(ErrorCode::Limit, "output of " + message_number(W) + "x" + message_number(H) +
                                             " px exceeds the limit (65536 per side, 2^28 pixels)");
   return OutputSize{int(W), int(H)};
 }
@@ -88,6 +91,7 @@ struct Renderer::Impl {
   RenderStats stats;
   std::vector<float> prev[3];
   int prevW = 0, prevH = 0;
+  int checkedW = 0, checkedH = 0;  // size of the last memory check that passed
 
   // Values on the Dirichlet ring of a window solve (§2.2.4): a coarse
   // solution of the whole canvas, sampled bilinearly.
@@ -205,11 +209,25 @@ struct Renderer::Impl {
     auto rr = render_rect(doc, o);
     const Rect r = *rr;
     const int W = sz->width, H = sz->height;
+    if (o.solver == Solver::Direct && double(W) * H > double(kMaxDirectPixels))
+      return make_error(ErrorCode::Limit,
+                        "the direct solver takes at most " + message_number(double(kMaxDirectPixels)) +
+                            " pixels (" + std::to_string(W) + "x" + std::to_string(H) +
+                            " asked); use the multigrid renderer");
+    const bool want_blur = o.blur && max_document_sigma(doc) > 0;
+    if (W != checkedW || H != checkedH) {
+      // Buffers of an earlier render of the same size are reused: checked once per size.
+      const double bpp = o.solver == Solver::Direct ? kDirectBytesPerPixel
+                         : want_blur               ? kRenderBlurBytesPerPixel
+                                                   : kRenderBytesPerPixel;
+      if (Status m = check_memory(estimate_bytes(bpp, W, H), W, H, "render"); !m) return m.error();
+      checkedW = W;
+      checkedH = H;
+    }
     Frame fr;
     fr.sx = W / r.w;
     fr.sy = H / r.h;
     const double k = std::sqrt(fr.sx * fr.sy);
-    const bool want_blur = o.blur && max_document_sigma(doc) > 0;
 
     int GW = W, GH = H, off = 0;
     Coarse coarse;

@@ -2,6 +2,7 @@
 // Photo → diffusion curves (thesis ch. 3 §3.3) and colour sampling along
 // given curves (ch. 3 §3.2). See include/dcurves/vectorize/vectorize.h.
 #include <dcurves/vectorize/vectorize.h>
+#include <dcurves/format/memory.h>
 
 #include "attributes.h"
 #include "chains.h"
@@ -84,6 +85,10 @@ double blur_from_best_scale(double b, const StructureOptions& so, double sharp) 
 Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const ProgressFn& progress,
                            VectorizeStats* stats_out) {
   if (Status s = check_photo(photo); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kVectorizeBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "vectorize");
+      !m)
+    return m.error();
   if (Status s = check_sample(o.sample); !s) return s.error();
   if (o.color_fit.iterations < 0 || o.color_fit.iterations > 1000 ||
       !(o.color_fit.regularization >= 0) || !(o.color_fit.offset >= 0))
@@ -226,6 +231,10 @@ Result<Document> vectorize(const Image& photo, const VectorizeOptions& o, const 
 Result<Document> sample_colors(const Document& in, const Image& photo, const SampleColorsOptions& o,
                                const ProgressFn& progress) {
   if (Status s = check_photo(photo); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kVectorizeBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "sample-colors");
+      !m)
+    return m.error();
   if (Status s = check_sample(o.sample); !s) return s.error();
   if (Status v = validate(in); !v) return v.error();
   const int w = photo.width, h = photo.height;

@@ -3,7 +3,8 @@
  * language with a C FFI. Opaque handles with create/destroy pairs, integer
  * status codes with a per-thread message getter, caller-owned pixel buffers
  * with an explicit stride. No C++ exception crosses this interface: a
- * failure inside becomes DCV_ERROR_INTERNAL.
+ * failure inside becomes DCV_ERROR_INTERNAL, a failed allocation
+ * DCV_ERROR_MEMORY.
  *
  * Conventions (spec/format.md): canvas pixels, y down; colours are
  * sRGB-encoded; rendered pixel (i, j) has its centre at canvas point
@@ -45,7 +46,9 @@ typedef DCV_ENUM(dcv_status) {
   DCV_ERROR_LIMIT = 4,       /* exceeds a limit (canvas, curves, stops, pixels) */
   DCV_ERROR_UNSUPPORTED = 5, /* valid syntax this version does not implement */
   DCV_ERROR_ARGUMENT = 6,    /* a bad argument (NULL handle, size, option) */
-  DCV_ERROR_INTERNAL = 7     /* an internal failure */
+  DCV_ERROR_INTERNAL = 7,    /* an internal failure */
+  DCV_ERROR_MEMORY = 8       /* not enough memory: refused by the estimate made before
+                                allocating, or an allocation failed */
 } dcv_status;
 
 /* Run-time version: "MAJOR.MINOR.PATCH" and MAJOR·10000 + MINOR·100 + PATCH. */

@@ -23,9 +23,15 @@ enum class ErrorCode : int {
   Unsupported = 5,    // valid syntax this version does not implement
   Argument = 6,       // a bad argument to a library function
   Internal = 7,       // an internal failure reported as a value
+  Memory = 8,         // not enough memory for the work (estimated, or allocation failed)
 };
 
 DCURVES_API const char* error_code_name(ErrorCode c);
+
+// A number for a message: the shortest text that reads back to it
+// (std::to_chars: "1e+300", "0.5", "65536", "1.0000001"), "nan" and
+// "inf"/"-inf" spelled out; never hundreds of digits.
+DCURVES_API std::string message_number(double v);
 
 struct DCURVES_API Error {
   ErrorCode code = ErrorCode::Internal;

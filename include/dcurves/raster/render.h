@@ -25,6 +25,9 @@ struct Viewport {
 };
 
 enum class Solver { Multigrid, Direct };
+// The direct solver's size limit, output pixels (W·H): its sparse LDLᵀ
+// factor grows faster than the pixel count (docs/PERFORMANCE.md, "Memory").
+inline constexpr long long kMaxDirectPixels = 1LL << 20;
 
 struct RenderOptions {
   // Output size. At most one of width, height, scale is used (first non-zero
@@ -110,11 +113,13 @@ DCURVES_API Status apply_blur(Image& img, const std::vector<float>& sigma_px, in
 
 struct ImageWriteOptions {
   int bits = 8;  // PNG/TIFF: 8 or 16; EXR: 16 (half; 8 too) or 32 (float)
+  bool force = false;  // replace a read-only file (FileWriteOptions::force)
 };
 
 // Writes by extension (.png, .tif/.tiff, .exr; libpng, libtiff, OpenEXR),
-// atomically (temporary file in the same folder, then rename; nothing is
-// left on error). PNG/TIFF store the sRGB-encoded values,
+// atomically (AtomicFile of format/io.h: temporary file in the target's
+// folder, then rename; the replaced file's mode, owner and symbolic links
+// kept; nothing is left on error; a read-only file is refused unless force). PNG/TIFF store the sRGB-encoded values,
 // round(clamp(v)·(2^bits−1)), zlib level 2; EXR stores linear values (sRGB
 // EOTF applied), half (bits 8 or 16) or float (32), ZIP.
 DCURVES_API Status write_image(const Image& image, const std::string& path,
