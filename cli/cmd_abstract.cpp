@@ -54,7 +54,8 @@ void add_abstract(CLI::App& app, int& status) {
     std::string in, out, mask, mode = "detail";
     AbstractOptions a;
     LineDrawingOptions l;
-    bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false;
+    bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false,
+         force = false;
     int threads = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -77,7 +78,7 @@ void add_abstract(CLI::App& app, int& status) {
   sub->add_option("--level", o->a.level,
                   "Keep the edges whose lifetime (scales survived, 1..N) is at least L; 0 keeps\n"
                   "them all (default 0)")
-      ->check(CLI::Range(0.0, 1024.0));
+      ->check(range(0.0, 1024.0));
   sub->add_option("--mask", o->mask,
                   "Local control (Fig. 2.12): a grey-level image, white = keep the detail of the\n"
                   "input, black = full abstraction; resized to the photo if needed")
@@ -93,22 +94,23 @@ void add_abstract(CLI::App& app, int& status) {
                   "Tie variations longer than this many pixels to the input blurred at the\n"
                   "coarsest scale (screened Poisson; removes regional colour drift; default 32).\n"
                   "0: the thesis's pure Poisson solve, which fixes only the mean")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(range(0.0, 1e6));
   sub->add_option("--sharp-blur", o->a.sharp_blur,
                   "Re-blur sigma of edges at the finest scale, pixels (default 0.5)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(range(0.0, 100.0));
   sub->add_option("--despeckle", o->a.despeckle, "Drop edge chains shorter than this, pixels (default 2; lines: 5)")
-      ->check(CLI::Range(1, 100000));
+      ->check(range(1, 100000));
   sub->add_option("--max-width", o->l.max_width,
                   "Lines: stroke width of an edge living through all N scales, pixels (default 4)")
-      ->check(CLI::Range(0.01, 1000.0));
+      ->check(range(0.01, 1000.0));
   sub->add_option("--min-width", o->l.min_width, "Lines: smallest stroke width, pixels (default 0.35)")
-      ->check(CLI::Range(0.01, 1000.0));
+      ->check(range(0.01, 1000.0));
   add_structure_options(sub, o->a.structure);
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
-      ->check(CLI::Range(0, 1024));
+      ->check(range(0, 1024));
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_force_flag(sub, o->force);
   sub->callback([o, sub, &status] {
     const auto t0 = std::chrono::steady_clock::now();
     const bool lines = o->mode == "lines";
@@ -120,6 +122,15 @@ void add_abstract(CLI::App& app, int& status) {
                                                          "' (use .png, .tif or .exr)"));
       return;
     }
+    std::vector<std::string> inputs{o->in};
+    if (!o->mask.empty()) inputs.push_back(o->mask);
+    if (Status st = check_output(o->out, o->force, inputs); !st) {
+      status = report("abstract", st.error());
+      return;
+    }
+    const int threads = clamp_threads(o->threads, o->verbose, "abstract");
+    FileWriteOptions fo;
+    fo.force = o->force;
     auto photo = read_image(o->in);
     if (!photo) {
       status = report("abstract", photo.error());
@@ -141,7 +152,7 @@ void add_abstract(CLI::App& app, int& status) {
       l.level = o->a.level;
       l.mask = std::move(mask);
       l.structure = o->a.structure;
-      l.threads = o->threads;
+      l.threads = threads;
       if (sub->count("--despeckle")) l.despeckle = o->a.despeckle;
       auto svg = line_drawing(*photo, l, progress);
       bar.done();
@@ -149,7 +160,7 @@ void add_abstract(CLI::App& app, int& status) {
         status = report("abstract", svg.error());
         return;
       }
-      if (Status st = write_file_atomic(o->out, *svg); !st) {
+      if (Status st = write_file_atomic(o->out, *svg, fo); !st) {
         status = report("abstract", st.error());
         return;
       }
@@ -160,7 +171,7 @@ void add_abstract(CLI::App& app, int& status) {
       a.reblur = !o->no_reblur;
       a.contrast_correction = !o->no_contrast;
       a.match_histogram = o->histogram;
-      a.threads = o->threads;
+      a.threads = threads;
       AbstractStats st;
       auto img = abstract_image(*photo, a, progress, &st);
       bar.done();
@@ -168,7 +179,9 @@ void add_abstract(CLI::App& app, int& status) {
         status = report("abstract", img.error());
         return;
       }
-      if (Status ws = write_image(*img, o->out); !ws) {
+      ImageWriteOptions wo;
+      wo.force = o->force;
+      if (Status ws = write_image(*img, o->out, wo); !ws) {
         status = report("abstract", ws.error());
         return;
       }

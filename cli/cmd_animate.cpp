@@ -70,7 +70,7 @@ void add_keyframe(CLI::App& app, int& status) {
   struct Opts {
     std::vector<std::string> in;
     std::string out, times, easing = "linear";
-    bool fade = false;
+    bool fade = false, force = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -91,8 +91,10 @@ void add_keyframe(CLI::App& app, int& status) {
   sub->add_flag("--fade", o->fade,
                 "Allow curves missing from some keyframes: they fade (their two sides converge\n"
                 "to their mean) instead of being an error");
+  add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     auto fail = [&status](const Error& e) { status = report("keyframe", e); };
+    if (Status st = check_output(o->out, o->force, o->in); !st) return fail(st.error());
     auto easing = parse_easing(o->easing);
     if (!easing) return fail(make_error(ErrorCode::Argument, "--easing: " + easing.error().message));
     std::vector<double> times;
@@ -149,7 +151,9 @@ void add_keyframe(CLI::App& app, int& status) {
                              "curve ids differ between keyframes (use --fade to let such curves "
                              "fade in and out):" + problems));
     if (Status st = validate(anim); !st) return fail(st.error());
-    if (Status st = write_animation_file(anim, o->out); !st) return fail(st.error());
+    FileWriteOptions fo;
+    fo.force = o->force;
+    if (Status st = write_file_atomic(o->out, write_animation(anim), fo); !st) return fail(st.error());
     status = 0;
   });
 }
@@ -229,7 +233,7 @@ void add_animate(CLI::App& app, int& status) {
     std::string in, out;
     double fps = 24;
     int width = 0, threads = 0;
-    bool cold = false, verbose = false, quiet = false;
+    bool cold = false, verbose = false, quiet = false, force = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -244,15 +248,16 @@ void add_animate(CLI::App& app, int& status) {
                   "frames/%04d.png (one image per frame, each written atomically) or OUT.mp4 /\n"
                   "OUT.avi (written to a temporary file, renamed when complete)")
       ->required();
-  sub->add_option("--fps", o->fps, "Frames per second (default 24)")->check(CLI::Range(1e-3, 1000.0));
+  sub->add_option("--fps", o->fps, "Frames per second (default 24)")->check(range(1e-3, 1000.0));
   sub->add_option("--width", o->width, "Output width in pixels; the height keeps the aspect ratio")
-      ->check(CLI::Range(1, 16384));
+      ->check(range(1, 16384));
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores, default)")
-      ->check(CLI::Range(0, 1024));
+      ->check(range(0, 1024));
   sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
   sub->add_flag("-v,--verbose", o->verbose,
                 "Print the frame count, total V-cycles and times to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     auto fail = [&status](const Error& e) { status = report("animate", e); };
     const auto start = std::chrono::steady_clock::now();
@@ -275,6 +280,8 @@ void add_animate(CLI::App& app, int& status) {
     const fs::path folder = fs::path(pattern ? pat.name(0) : o->out).parent_path();
     if (!folder.empty() && !fs::is_directory(folder))
       return fail(make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist"));
+    if (Status st = check_output(pattern ? pat.name(0) : o->out, o->force, {o->in}); !st)
+      return fail(st.error());
     auto anim = read_animation_file(o->in);
     if (!anim) return fail(anim.error());
     const double t0 = anim->keyframes.front().time, t1 = anim->keyframes.back().time;
@@ -286,7 +293,7 @@ void add_animate(CLI::App& app, int& status) {
     const int frames = int(std::floor(span + 1e-9)) + 1;
     RenderOptions ro;
     ro.width = o->width;
-    ro.threads = o->threads;
+    ro.threads = clamp_threads(o->threads, o->verbose, "animate");
     auto size = output_size(frame_at(*anim, t0), ro);
     if (!size) return fail(size.error());
 
@@ -310,6 +317,11 @@ void add_animate(CLI::App& app, int& status) {
       }
       written.push_back(video_tmp.string());
     }
+    // A kill removes the partial video too.
+    struct Registered {
+      int slot;
+      ~Registered() { unregister_temp_path(slot); }
+    } registered{pattern ? -1 : register_temp_path(video_tmp.string())};
     auto cleanup = [&written] {
       std::error_code ec;
       for (const std::string& p : written) fs::remove(p, ec);
@@ -333,7 +345,9 @@ void add_animate(CLI::App& app, int& status) {
       solve_s += r.stats().seconds_solve;
       if (pattern) {
         const std::string name = pat.name(k);
-        if (Status st = write_image(*img, name); !st) {
+        ImageWriteOptions wo;
+        wo.force = o->force;
+        if (Status st = write_image(*img, name, wo); !st) {
           cleanup();
           return fail(st.error());
         }

@@ -236,7 +236,7 @@ void add_validate(CLI::App& app, int& status) {
 void add_convert(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out, export_blur = "fit";
-    bool preview = false, no_preview = false;
+    bool preview = false, no_preview = false, force = false;
     int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
@@ -274,10 +274,18 @@ void add_convert(CLI::App& app, int& status) {
   sub->add_option("--preview-size", o->preview_size,
                   "Longest side of the embedded preview in pixels (default 1024; never larger\n"
                   "than the canvas)")
-      ->check(CLI::Range(16, 8192));
+      ->check(range(16, 8192));
 #endif
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
+  add_force_flag(sub, o->force);
   sub->callback([o, &status] {
+    // convert works in place too (convert f.svg f.svg): the input is not refused as output.
+    if (Status st = check_output(o->out, o->force, {}); !st) {
+      status = report("convert", st.error());
+      return;
+    }
+    FileWriteOptions fo;
+    fo.force = o->force;
 #ifdef DCURVES_HAVE_mesh
     // Mesh exports, by extension (".mesh.svg" before ".svg").
     std::string lower = o->out;
@@ -318,7 +326,7 @@ void add_convert(CLI::App& app, int& status) {
         status = report("convert", bytes.error());
         return;
       }
-      if (Status st = write_file_atomic(o->out, *bytes); !st) {
+      if (Status st = write_file_atomic(o->out, *bytes, fo); !st) {
         status = report("convert", st.error());
         return;
       }
@@ -350,7 +358,7 @@ void add_convert(CLI::App& app, int& status) {
         status = report("convert", anim.error());
         return;
       }
-      if (Status st = write_animation_file(*anim, o->out); !st) {
+      if (Status st = write_file_atomic(o->out, write_animation(*anim), fo); !st) {
         status = report("convert", st.error());
         return;
       }
@@ -372,7 +380,7 @@ void add_convert(CLI::App& app, int& status) {
       doc->preview = std::move(*preview);
     }
 #endif
-    if (Status st = save_document(*doc, o->out); !st) {
+    if (Status st = save_document(*doc, o->out, fo); !st) {
       status = report("convert", st.error());
       return;
     }

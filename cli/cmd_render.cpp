@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -26,7 +27,7 @@ namespace {
 // --no-blur) at most `size` px on its longest side, never upscaled beyond
 // the canvas; the file is rewritten through set_svg_preview() (the rest of
 // its XML kept) and write_file_atomic() (temporary file, then rename).
-Status update_preview(const std::string& path, RenderOptions ro, int size) {
+Status update_preview(const std::string& path, RenderOptions ro, int size, bool force) {
   if (format_from_extension(path) != FileFormat::Svg)
     return make_error(ErrorCode::Argument, "--update-preview needs an .svg input (the 2008 format has no preview)",
                       path);
@@ -40,7 +41,9 @@ Status update_preview(const std::string& path, RenderOptions ro, int size) {
   if (!preview) return preview.error();
   auto updated = set_svg_preview(*text, *preview, path);
   if (!updated) return updated.error();
-  return write_file_atomic(path, *updated);
+  FileWriteOptions fo;
+  fo.force = force;
+  return write_file_atomic(path, *updated, fo);
 }
 
 }  // namespace
@@ -62,7 +65,7 @@ void add_render(CLI::App& app, int& status) {
     std::string in, out, viewport, renderer = "multigrid";
     int width = 0, height = 0, threads = 0, bits = 0;
     double scale = 0, tolerance = 0.5, offset = 3;
-    bool no_blur = false, preview = false, verbose = false, update_preview = false;
+    bool no_blur = false, preview = false, verbose = false, update_preview = false, force = false;
     int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
@@ -83,22 +86,23 @@ void add_render(CLI::App& app, int& status) {
   sub->add_option("--preview-size", o->preview_size,
                   "With --update-preview: longest side of the preview in pixels (default 1024;\n"
                   "never larger than the canvas)")
-      ->check(CLI::Range(16, 16384));
+      ->check(range(16, 16384));
   auto* w = sub->add_option("--width", o->width,
                             "Output width in pixels; the height keeps the aspect ratio")
-                ->check(CLI::Range(1, 65536));
+                ->check(range(1, 65536));
   auto* h = sub->add_option("--height", o->height,
                             "Output height in pixels; the width keeps the aspect ratio")
-                ->check(CLI::Range(1, 65536));
+                ->check(range(1, 65536));
   auto* s = sub->add_option("--scale", o->scale,
                             "Output pixels per canvas pixel (e.g. 2 doubles the canvas size)")
-                ->check(CLI::Range(1e-6, 65536.0));
+                ->check(range(1e-6, 65536.0));
   w->excludes(h)->excludes(s);
   h->excludes(s);
   sub->add_option("--viewport", o->viewport,
                   "X,Y,W,H: render only this rectangle of the canvas (canvas pixels, y down),\n"
                   "at the requested size; boundary values come from a coarse solve of the\n"
                   "whole canvas (thesis §2.2.4)");
+  add_force_flag(sub, o->force);
   sub->add_flag("--no-blur", o->no_blur, "Skip the blur of the curves (sharp transitions)");
   sub->add_option("--renderer", o->renderer,
                   "multigrid (default): iterative, to the tolerance; direct: exact sparse\n"
@@ -117,13 +121,13 @@ void add_render(CLI::App& app, int& status) {
   sub->add_option("--tolerance", o->tolerance,
                   "Multigrid stops when every pixel is estimated within T/255 of the exact\n"
                   "solution (default 0.5)")
-      ->check(CLI::Range(1e-4, 255.0));
+      ->check(range(1e-4, 255.0));
   sub->add_option("--offset", o->offset,
                   "Distance d of the colour sources from the curve, output pixels (default 3)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
   sub->add_option("--threads", o->threads, "Worker threads (0 = the OpenMP default: all cores, or OMP_NUM_THREADS;\n"
                   "the default); the image does not depend on it")
-      ->check(CLI::Range(0, 1024));
+      ->check(range(0, 1024));
   sub->add_option("--bits", o->bits,
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));
@@ -140,7 +144,7 @@ void add_render(CLI::App& app, int& status) {
     ro.solver = o->renderer == "direct" ? Solver::Direct : Solver::Multigrid;
     ro.tolerance = o->tolerance / 255.0;
     ro.offset = o->offset;
-    ro.threads = o->threads;
+    ro.threads = clamp_threads(o->threads, o->verbose, "render");
     ro.preview = o->preview;
     if (!o->viewport.empty()) {
       std::vector<double> v;
@@ -151,7 +155,7 @@ void add_render(CLI::App& app, int& status) {
         try {
           std::size_t used = 0;
           v.push_back(std::stod(item, &used));
-          if (used != item.size()) bad = true;
+          if (used != item.size() || !std::isfinite(v.back())) bad = true;
         } catch (...) {
           bad = true;
         }
@@ -168,8 +172,21 @@ void add_render(CLI::App& app, int& status) {
       status = report("render", make_error(ErrorCode::Argument, "give -o OUTPUT or --update-preview"));
       return;
     }
+    // Outputs are checked before any work (folder, read-only, not the input).
     if (o->update_preview) {
-      if (Status st = update_preview(o->in, ro, o->preview_size); !st) {
+      if (Status st = check_output(o->in, o->force, {}); !st) {
+        status = report("render", st.error());
+        return;
+      }
+    }
+    if (!o->out.empty()) {
+      if (Status st = check_output(o->out, o->force, {o->in}); !st) {
+        status = report("render", st.error());
+        return;
+      }
+    }
+    if (o->update_preview) {
+      if (Status st = update_preview(o->in, ro, o->preview_size, o->force); !st) {
         status = report("render", st.error());
         return;
       }
@@ -189,6 +206,7 @@ void add_render(CLI::App& app, int& status) {
     const bool exr = ext == ".exr";
     ImageWriteOptions wo;
     wo.bits = o->bits ? o->bits : (exr ? 16 : 8);
+    wo.force = o->force;
     if (!exr && wo.bits == 32) {
       status = report("render", make_error(ErrorCode::Argument, "--bits 32 is for .exr output only"));
       return;

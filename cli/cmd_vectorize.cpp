@@ -38,29 +38,29 @@ void add_sample_options(CLI::App* sub, SampleOptions& s) {
   sub->add_option("--offset-factor", s.offset_factor,
                   "Colours are sampled at F·σ from the curve, σ the edge's blur measured from\n"
                   "its best scale (default 3: 99% of a Gaussian edge's contrast)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(range(0.0, 100.0));
   sub->add_option("--min-offset", s.min_offset,
                   "Never sample colours nearer than this to the curve, pixels (default 2)")
-      ->check(CLI::Range(0.01, 1000.0));
+      ->check(range(0.01, 1000.0));
   sub->add_option("--spacing", s.spacing, "Arc length between colour samples, pixels (default 1)")
-      ->check(CLI::Range(0.05, 1000.0));
+      ->check(range(0.05, 1000.0));
   sub->add_option("--outlier-window", s.outlier_window,
                   "Samples in the neighbourhood used to reject colour outliers (default 9)")
-      ->check(CLI::Range(1, 1001));
+      ->check(range(1, 1001));
   sub->add_option("--outlier-sigmas", s.outlier_sigmas,
                   "A sample is an outlier when it is this many standard deviations from its\n"
                   "neighbourhood's mean in L*, a* or b* (default 2)")
-      ->check(CLI::Range(0.01, 100.0));
+      ->check(range(0.01, 100.0));
   sub->add_option("--outlier-floor", s.outlier_floor,
                   "...and more than this many CIE L*a*b* units (default 4)")
-      ->check(CLI::Range(0.0, 400.0));
+      ->check(range(0.0, 400.0));
   sub->add_option("--color-tolerance", s.color_tolerance,
                   "Douglas-Peucker tolerance of the colour stops, CIE L*a*b* units (default 1;\n"
                   "the thesis used 30)")
-      ->check(CLI::Range(0.0, 400.0));
+      ->check(range(0.0, 400.0));
   sub->add_option("--blur-tolerance", s.blur_tolerance,
                   "Douglas-Peucker tolerance of the blur stops, pixels of sigma (default 0.8)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
 }
 
 void add_color_fit_options(CLI::App* sub, ColorFitOptions& f) {
@@ -68,45 +68,45 @@ void add_color_fit_options(CLI::App* sub, ColorFitOptions& f) {
                   "Steps of the least-squares colour fit: the stops' colours are moved so that\n"
                   "the render matches the photo (2 renders per step; default 16, 0 = keep the\n"
                   "sampled colours)")
-      ->check(CLI::Range(0, 1000));
+      ->check(range(0, 1000));
   sub->add_option("--color-fit-mu", f.regularization,
                   "Cost of moving a stop by 1, in pixels' worth of squared error (default 0.5)")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(range(0.0, 1e9));
   sub->add_option("--color-fit-offset", f.offset,
                   "Colour-source offset of the render the colours are fitted for, pixels\n"
                   "(default 3, the renderer's)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
 }
 
 }  // namespace
 
 void add_structure_options(CLI::App* sub, StructureOptions& s) {
   sub->add_option("--scales", s.scales, "Number N of scales of the Gaussian scale space (default 30)")
-      ->check(CLI::Range(1, 200));
-  sub->add_option("--sigma0", s.sigma0, "Finest scale, pixels (default 1)")->check(CLI::Range(0.3, 50.0));
+      ->check(range(1, 200));
+  sub->add_option("--sigma0", s.sigma0, "Finest scale, pixels (default 1)")->check(range(0.3, 50.0));
   sub->add_option("--delta-sigma", s.delta_sigma, "Step between scales, pixels (default 0.4)")
-      ->check(CLI::Range(0.05, 10.0));
+      ->check(range(0.05, 10.0));
   sub->add_option("--canny-high", s.canny_high,
                   "Canny hysteresis high threshold on the edge strength, in units of a grey\n"
                   "step's contrast in [0,1] (scale-normalized; default 0.06: a sharp step of\n"
                   "about 17/255 starts an edge)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(range(0.0, 10.0));
   sub->add_option("--canny-gamma", s.canny_gamma,
                   "Scale normalization of the edge strength, sigma^gamma (default 1: a step's\n"
                   "strength does not fall with scale; 0: the raw gradient)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(range(0.0, 1.0));
   sub->add_option("--birth-distance", s.birth_distance,
                   "An edge farther than this (pixels) from every finer edge is born at its\n"
                   "scale and dragged down to the finest (thesis Fig. 2.6c; default 2)")
-      ->check(CLI::Range(0, 1000));
+      ->check(range(0, 1000));
   sub->add_option("--link-step", s.link_step,
                   "Lifetime: the projection onto the nearest edge may move at most this far\n"
                   "(pixels) from one scale to the next (default 2; 0: the thesis's rule alone)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
   sub->add_option("--canny-low", s.canny_low,
                   "Canny hysteresis low threshold, same unit (default 0.025: about 7/255\n"
                   "continues an edge)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(range(0.0, 10.0));
 }
 
 void add_vectorize(CLI::App& app, int& status) {
@@ -114,7 +114,7 @@ void add_vectorize(CLI::App& app, int& status) {
     std::string in, out;
     VectorizeOptions v;
     bool no_opticurve = false, no_subpixel = false, no_blur = false, preview = false, verbose = false,
-         quiet = false;
+         quiet = false, force = false;
     int preview_size = 1024, threads = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -131,42 +131,47 @@ void add_vectorize(CLI::App& app, int& status) {
       ->required();
   add_structure_options(sub, o->v.structure);
   sub->add_option("--despeckle", o->v.despeckle, "Drop pixel chains shorter than this, pixels (default 5)")
-      ->check(CLI::Range(1, 100000));
+      ->check(range(1, 100000));
   sub->add_option("--alphamax", o->v.fit.alphamax,
                   "Corner threshold of the curve fit: smaller keeps more corners, 0 makes a\n"
                   "polygon, 4/3 no corners (default 1, as potrace)")
-      ->check(CLI::Range(0.0, 1.3334));
+      ->check(range(0.0, 1.3334));
   sub->add_option("--opttolerance", o->v.fit.opttolerance,
                   "Tolerance of joining Bezier segments, pixels (default 0.2, as potrace)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(range(0.0, 100.0));
   sub->add_flag("--no-opticurve", o->no_opticurve, "Do not join Bezier segments (more control points)");
   sub->add_option("--fit-tolerance", o->v.fit.tolerance,
                   "How closely curves follow the sub-pixel edge points: half-side of the box\n"
                   "around each point that a straight piece must meet, pixels (default 0.1;\n"
                   "potrace uses 0.5 for pixel-lattice input)")
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(range(0.01, 10.0));
   sub->add_flag("--no-subpixel", o->no_subpixel, "Fit pixel centres instead of sub-pixel edge points");
   sub->add_option("--sharp-blur", o->v.sharp_blur,
                   "Blur sigma given to edges sharper than the finest scale, pixels (default 0.5)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(range(0.0, 100.0));
   add_sample_options(sub, o->v.sample);
   add_color_fit_options(sub, o->v.color_fit);
   sub->add_option("--min-lifetime", o->v.min_lifetime,
                   "Drop curves whose lifetime (scales an edge survives, 1..N) is below L\n"
                   "(default 0: keep all)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
   sub->add_flag("--no-blur", o->no_blur, "Write no blur stops (every curve sharp)");
   sub->add_flag("--preview", o->preview,
                 "SVG output: render the result and embed it as a PNG preview, so that plain\n"
                 "SVG viewers show the image");
   sub->add_option("--preview-size", o->preview_size, "Longest side of the preview (default 1024)")
-      ->check(CLI::Range(16, 16384));
+      ->check(range(16, 16384));
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
-      ->check(CLI::Range(0, 1024));
+      ->check(range(0, 1024));
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     if (Status s = check_document_output(o->out); !s) {
+      status = report("vectorize", s.error());
+      return;
+    }
+    if (Status s = check_output(o->out, o->force, {o->in}); !s) {
       status = report("vectorize", s.error());
       return;
     }
@@ -180,8 +185,9 @@ void add_vectorize(CLI::App& app, int& status) {
     v.fit.opticurve = !o->no_opticurve;
     v.subpixel = !o->no_subpixel;
     v.blur = !o->no_blur;
-    v.structure.threads = o->threads;
-    v.color_fit.threads = o->threads;
+    const int threads = clamp_threads(o->threads, o->verbose, "vectorize");
+    v.structure.threads = threads;
+    v.color_fit.threads = threads;
     VectorizeStats st;
     Result<Document> doc = Document{};
     {
@@ -198,7 +204,9 @@ void add_vectorize(CLI::App& app, int& status) {
         return;
       }
     }
-    if (Status s = save_document(*doc, o->out); !s) {
+    FileWriteOptions fo;
+    fo.force = o->force;
+    if (Status s = save_document(*doc, o->out, fo); !s) {
       status = report("vectorize", s.error());
       return;
     }
@@ -224,7 +232,7 @@ void add_sample_colors(CLI::App& app, int& status) {
   struct Opts {
     std::string curves, photo, out;
     SampleColorsOptions s;
-    bool keep_blur = false, preview = false, quiet = false;
+    bool keep_blur = false, preview = false, quiet = false, force = false;
     double sigma = 1.0;
   };
   auto o = std::make_shared<Opts>();
@@ -246,11 +254,16 @@ void add_sample_colors(CLI::App& app, int& status) {
   sub->add_option("--sigma", o->sigma,
                   "With --keep-blur, or where no edge lies within 3 px of a curve: the sigma\n"
                   "used for the sampling distance, pixels (default 1)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(range(0.0, 1000.0));
   sub->add_flag("--preview", o->preview, "SVG output: embed a rendered PNG preview");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     if (Status s = check_document_output(o->out); !s) {
+      status = report("sample-colors", s.error());
+      return;
+    }
+    if (Status s = check_output(o->out, o->force, {o->curves, o->photo}); !s) {
       status = report("sample-colors", s.error());
       return;
     }
@@ -282,7 +295,9 @@ void add_sample_colors(CLI::App& app, int& status) {
         return;
       }
     }
-    if (Status s = save_document(*out, o->out); !s) {
+    FileWriteOptions fo;
+    fo.force = o->force;
+    if (Status s = save_document(*out, o->out, fo); !s) {
       status = report("sample-colors", s.error());
       return;
     }

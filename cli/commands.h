@@ -10,8 +10,26 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace dcurves::cli {
+
+// A range check like CLI::Range that also refuses NaN (and "inf" beyond the
+// bounds) and prints the bounds briefly (message_number()): "Value X not in range A to B".
+CLI::Validator range(double min, double max);
+
+// --force on every command that writes: replace a read-only output file.
+void add_force_flag(CLI::App* sub, bool& force);
+
+// Checks made before any input is read: the output's folder exists and is
+// writable, the output is not a read-only file (unless force) and is not
+// the same file (device and inode) as one of `inputs`.
+Status check_output(const std::string& output, bool force, const std::vector<std::string>& inputs);
+
+// --threads: values above the usable cores (sched_getaffinity) are clamped
+// to the core count (their extra threads only add overhead); a note goes to
+// stderr under -v. 0 (all cores) is kept.
+int clamp_threads(int requested, bool verbose, const char* command);
 
 void add_info(CLI::App& app, int& status);
 void add_validate(CLI::App& app, int& status);

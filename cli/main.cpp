@@ -2,7 +2,15 @@
 // dcurves: the command-line front end. One subcommand per job; each has --help.
 #include "commands.h"
 
+#include <dcurves/format/io.h>
+#include <dcurves/format/memory.h>
+
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <new>
+#include <sched.h>
 #include <unistd.h>
 
 #ifndef DCURVES_VERSION
@@ -14,6 +22,46 @@ namespace dcurves::cli {
 int report(const char* command, const Error& e) {
   std::fprintf(stderr, "dcurves %s: %s\n", command, e.to_string().c_str());
   return 1;
+}
+
+CLI::Validator range(double min, double max) {
+  const std::string desc = "[" + message_number(min) + " - " + message_number(max) + "]";
+  return CLI::Validator(
+      [min, max](std::string& input) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not a number";
+        if (std::isnan(v) || v < min || v > max)
+          return "Value " + input + " not in range " + message_number(min) + " to " + message_number(max);
+        return std::string();
+      },
+      desc);
+}
+
+void add_force_flag(CLI::App* sub, bool& force) {
+  sub->add_flag("--force", force, "Replace an output file that is read-only (its mode is kept)");
+}
+
+Status check_output(const std::string& output, bool force, const std::vector<std::string>& inputs) {
+  FileWriteOptions fo;
+  fo.force = force;
+  if (Status s = check_output_path(output, fo); !s) return s;
+  for (const std::string& in : inputs)
+    if (same_file(in, output))
+      return make_error(ErrorCode::Argument,
+                        "the output is the input file " + in + " (give another output name)", output);
+  return Ok{};
+}
+
+int clamp_threads(int requested, bool verbose, const char* command) {
+  cpu_set_t set;
+  int cores = 0;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) cores = CPU_COUNT(&set);
+  if (cores <= 0) cores = int(::sysconf(_SC_NPROCESSORS_ONLN));
+  if (cores <= 0 || requested <= cores) return requested;
+  if (verbose)
+    std::fprintf(stderr, "dcurves %s: --threads %d is more than the %d usable cores; using %d\n", command,
+                 requested, cores, cores);
+  return cores;
 }
 
 Progress::Progress(std::string label, bool enabled)
@@ -69,11 +117,29 @@ int main(int argc, char** argv) {
 #ifdef DCURVES_HAVE_convert
   dcurves::cli::add_abstract(app, status);
 #endif
+  // A kill by SIGINT, SIGTERM or SIGHUP removes the temporary files of
+  // unfinished writes (format/io.h).
+  dcurves::install_temp_cleanup_handlers();
+  // No exception ends the process with an abort: out of memory (the
+  // estimate before a job is a model) and library exceptions are reported
+  // with exit status 1; the outputs are untouched (written by rename only).
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "dcurves: error: %s\n", dcurves::out_of_memory_message().c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    // OpenCV reports a failed allocation as cv::Exception "Insufficient memory" / "Failed to allocate".
+    const char* what = e.what();
+    if (std::strstr(what, "nsufficient memory") || std::strstr(what, "ailed to allocate") ||
+        std::strstr(what, "bad_alloc") || std::strstr(what, "out of memory"))
+      std::fprintf(stderr, "dcurves: error: %s\n", dcurves::out_of_memory_message().c_str());
+    else
+      std::fprintf(stderr, "dcurves: internal error: %s\n", what);
+    return 1;
   }
   return status;
 }
