@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 static int failures = 0;
 #define CHECK(cond)                                                        \
@@ -222,6 +224,35 @@ static void test_vectorize(void) {
   free(px);
 }
 
+/* Out of memory is a status, not an abort: under an address-space limit of
+ * the current size + 1 GiB, a 16384×8192 render (~16 GB) is refused before
+ * anything is allocated. Run last: the limit stays. */
+static void test_out_of_memory(void) {
+  dcv_document* doc = NULL;
+  CHECK(dcv_document_load_memory(kSvg, strlen(kSvg), DCV_FORMAT_AUTO, &doc) == DCV_OK);
+  dcv_render_options o;
+  dcv_render_options_init(&o);
+  o.width = 16384;
+  int w = 0, h = 0;
+  CHECK(dcv_render_size(doc, &o, &w, &h) == DCV_OK && w == 16384 && h == 8192);
+  const size_t stride = 4 * (size_t)w;
+  unsigned char* px = malloc(stride * (size_t)h); /* not touched: no pages used */
+  CHECK(px != NULL);
+  FILE* f = fopen("/proc/self/statm", "r");
+  unsigned long pages = 0;
+  CHECK(f && fscanf(f, "%lu", &pages) == 1);
+  if (f) fclose(f);
+  struct rlimit rl;
+  rl.rlim_cur = rl.rlim_max = (rlim_t)pages * (rlim_t)sysconf(_SC_PAGESIZE) + ((rlim_t)1 << 30);
+  if (px && setrlimit(RLIMIT_AS, &rl) == 0) {
+    CHECK(dcv_render_rgba8(doc, &o, px, stride) == DCV_ERROR_MEMORY);
+    CHECK(strstr(dcv_last_error(), "not enough memory for 16384x8192 render (needs ~") != NULL);
+    CHECK(strcmp(dcv_status_name(DCV_ERROR_MEMORY), "memory") == 0);
+  }
+  free(px);
+  dcv_document_destroy(doc);
+}
+
 int main(int argc, char** argv) {
   const char* dir = argc > 1 ? argv[1] : ".";
   test_version();
@@ -230,6 +261,7 @@ int main(int argc, char** argv) {
   test_save(dir);
   test_render();
   test_vectorize();
+  test_out_of_memory();
   if (failures) {
     fprintf(stderr, "test_capi.c: %d checks failed\n", failures);
     return 1;
