@@ -136,7 +136,8 @@ TEST(SvgWriter, RoundTripAwkwardValues) {
   Document d = sample();
   d.space = DiffusionSpace::Oklab;
   d.canvas = {1234.56789, 0.98765};
-  d.preview = Preview{"image/png", {0, 255, 7, 8, 9}};
+  // A PNG signature (readers check it, spec §10), then awkward bytes.
+  d.preview = Preview{"image/png", {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 255, 7, 8, 9}};
   Curve& c = d.curves[1];
   c.points[0] = {-0.00004, 1e7 / 3};
   c.left = {{1.0 / 3, {0.2000001, 1.0 / 255, 0.99999999}}, {1.0 / 3 + 1e-9, {0.5, 0.5, 0.5}}};

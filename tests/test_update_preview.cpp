@@ -101,7 +101,8 @@ TEST(SetSvgPreview, PrefixTakenByAnotherUri) {
       png_of(0, 1, 0));
   ASSERT_TRUE(undeclared);
   EXPECT_NE(undeclared->find("<image dcv1:role=\"preview\""), std::string::npos) << *undeclared;
-  EXPECT_NE(undeclared->find("<path dcv:left=\"x\"/>"), std::string::npos) << *undeclared;
+  // The rest of the text is kept byte for byte (single quotes too).
+  EXPECT_NE(undeclared->find("<path dcv:left='x'/></svg>"), std::string::npos) << *undeclared;
   // Reserved (xml...) and malformed prefixes bound to our URI are not used.
   for (const char* decl : {"xmlns:xml='urn:dcurves:diffusion-curves'", "xmlns:8dcv='urn:dcurves:diffusion-curves'"}) {
     auto r = set_svg_preview(std::string("<svg xmlns='http://www.w3.org/2000/svg' ") + decl + "/>", png_of(0, 1, 0));
