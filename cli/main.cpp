@@ -30,31 +30,33 @@ int run_vision(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1)
-    for (const auto& c : dcurves::cli::kVisionCommands)
-      if (std::strcmp(argv[1], c.name) == 0) return run_vision(argc, argv);
-  CLI::App app{
-      "dcurves " DCURVES_VERSION " - diffusion curves: vector images whose curves carry a colour\n"
-      "on each side and a blur, rendered by solving a Poisson equation between the curves.\n"
-      "Files: our SVG extension (.svg, spec/format.md) and the 2008 prototype XML (.xml).",
-      "dcurves"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", DCURVES_VERSION);
-  app.footer("Run 'dcurves <command> --help' for the options of a command.");
-  int status = 0;
-  dcurves::cli::add_info(app, status);
-  dcurves::cli::add_validate(app, status);
-  dcurves::cli::add_convert(app, status);
-  dcurves::cli::add_keyframe(app, status);
-  dcurves::cli::add_render(app, status);
-  dcurves::cli::add_animate(app, status);
-  // Listed here, run by the plugin (main() hands them over before parsing).
-  for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  return status;
+  return dcurves::cli::run_guarded([&]() -> int {
+    if (argc > 1)
+      for (const auto& c : dcurves::cli::kVisionCommands)
+        if (std::strcmp(argv[1], c.name) == 0) return run_vision(argc, argv);
+    CLI::App app{
+        "dcurves " DCURVES_VERSION " - diffusion curves: vector images whose curves carry a colour\n"
+        "on each side and a blur, rendered by solving a Poisson equation between the curves.\n"
+        "Files: our SVG extension (.svg, spec/format.md) and the 2008 prototype XML (.xml).",
+        "dcurves"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", DCURVES_VERSION);
+    app.footer("Run 'dcurves <command> --help' for the options of a command.");
+    int status = 0;
+    dcurves::cli::add_info(app, status);
+    dcurves::cli::add_validate(app, status);
+    dcurves::cli::add_convert(app, status);
+    dcurves::cli::add_keyframe(app, status);
+    dcurves::cli::add_render(app, status);
+    dcurves::cli::add_animate(app, status);
+    // Listed here, run by the plugin (main() hands them over before parsing).
+    for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      const int rc = app.exit(e);
+      return rc == 0 ? 0 : 2;
+    }
+    return status;
+  });
 }

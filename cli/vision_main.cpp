@@ -10,20 +10,24 @@
 
 DCURVES_DEFINE_PLUGIN_ABI()
 
+// The plugin holds its own copy of the static libraries: run_guarded()
+// installs the signal handlers of this copy's temporary-file register.
 extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int argc, char** argv) {
-  CLI::App app{"dcurves", "dcurves"};
-  app.require_subcommand(1);
-  int status = 0;
-  dcurves::cli::add_vectorize(app, status);
-  dcurves::cli::add_sample_colors(app, status);
-  dcurves::cli::add_abstract(app, status);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  return status;
+  return dcurves::cli::run_guarded([&]() -> int {
+    CLI::App app{"dcurves", "dcurves"};
+    app.require_subcommand(1);
+    int status = 0;
+    dcurves::cli::add_vectorize(app, status);
+    dcurves::cli::add_sample_colors(app, status);
+    dcurves::cli::add_abstract(app, status);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      const int rc = app.exit(e);
+      return rc == 0 ? 0 : 2;
+    }
+    return status;
+  });
 }
 
 extern "C" __attribute__((visibility("default"))) void dcurves_vision_vectorize(

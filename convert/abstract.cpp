@@ -4,6 +4,7 @@
 // solve → re-blur. Header: include/dcurves/convert/abstract.h.
 #include <dcurves/convert/abstract.h>
 #include <dcurves/raster/render.h>
+#include <dcurves/format/memory.h>
 
 #include <dcurves/vectorize/chains.h>
 #include "convert_util.h"
@@ -103,6 +104,10 @@ Status check_options(const Image& photo, const AbstractOptions& o) {
 Result<Image> abstract_structure(const Image& photo, const Structure& S, const AbstractOptions& o,
                                  AbstractStats* stats) {
   if (Status s = check_options(photo, o); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kAbstractBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "abstract");
+      !m)
+    return m.error();
   const int w = photo.width, h = photo.height;
   const std::size_t npx = std::size_t(w) * h;
   const bool shape = o.mode == AbstractMode::Shape;
@@ -299,6 +304,10 @@ Result<Image> abstract_structure(const Image& photo, const Structure& S, const A
 Result<Image> abstract_image(const Image& photo, const AbstractOptions& o, const ProgressFn& progress,
                              AbstractStats* stats) {
   if (Status s = check_options(photo, o); !s) return s.error();
+  if (Status m = check_memory(estimate_bytes(kAbstractBytesPerPixel, photo.width, photo.height), photo.width,
+                              photo.height, "abstract");
+      !m)
+    return m.error();
   StructureOptions so = o.structure;
   so.keep_gradients = true;
   so.keep_projections = so.keep_projections || o.mode == AbstractMode::Shape;

@@ -5,11 +5,15 @@
 #include <dcurves/format/svg.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fcntl.h>
+#include <mutex>
+#include <sys/stat.h>
 #include <random>
 #include <unistd.h>
 
@@ -48,10 +52,10 @@ Result<Document> load_document(const std::string& path, const Limits& limits) {
   return read_svg(*text, o);
 }
 
-Status save_document(const Document& doc, const std::string& path) {
+Status save_document(const Document& doc, const std::string& path, const FileWriteOptions& o) {
   switch (format_from_extension(path)) {
-    case FileFormat::Svg: return write_svg_file(doc, path);
-    case FileFormat::Orzan2008: return write_orzan2008_file(doc, path);
+    case FileFormat::Svg: return write_file_atomic(path, write_svg(doc), o);
+    case FileFormat::Orzan2008: return write_file_atomic(path, write_orzan2008(doc), o);
     case FileFormat::Unknown: break;
   }
   return make_error(ErrorCode::Argument,

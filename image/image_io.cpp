@@ -123,7 +123,9 @@ Status write_image(const Image& img, const std::string& path, const ImageWriteOp
     }
     plugin = *p;
   }
-  auto file = AtomicFile::create(path);
+  FileWriteOptions fo;
+  fo.force = o.force;
+  auto file = AtomicFile::create(path, fo, lower_ext(path));
   if (!file) return file.error();
   auto fail = [&](const Error& e) -> Status {
     file->discard();
@@ -138,8 +140,9 @@ Status write_image(const Image& img, const std::string& path, const ImageWriteOp
     if (!bytes) return fail(bytes.error());
     if (Status s = file->write(bytes->data(), bytes->size()); !s) return fail(s.error());
   } else {
-    // OpenImageIO writes the temporary file by name; commit() then fsyncs
-    // the same inode and renames it.
+    // OpenImageIO writes the temporary file by name; commit() then reopens,
+    // fsyncs and renames it.
+    if (Status s = file->close_fd(); !s) return fail(s.error());
     if (Status s = plugin->write(img, file->temp_path(), lower_ext(path), o); !s)
       return fail(s.error());
   }

@@ -41,7 +41,8 @@ VideoWriter::VideoWriter(VideoWriter&&) noexcept = default;
 VideoWriter& VideoWriter::operator=(VideoWriter&&) noexcept = default;
 VideoWriter::~VideoWriter() = default;
 
-Result<VideoWriter> VideoWriter::open(const std::string& path, double fps, int width, int height) {
+Result<VideoWriter> VideoWriter::open(const std::string& path, double fps, int width, int height,
+                                      const FileWriteOptions& options) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext != ".mp4" && ext != ".avi")
@@ -60,9 +61,10 @@ Result<VideoWriter> VideoWriter::open(const std::string& path, double fps, int w
   m.path = path;
   m.width = width;
   m.height = height;
-  auto file = AtomicFile::create(path);
+  auto file = AtomicFile::create(path, options, ext);
   if (!file) return file.error();
   m.file.emplace(std::move(*file));
+  if (Status s = m.file->close_fd(); !s) return s.error();
   m.writer = m.plugin->open(m.file->temp_path().c_str(), ext == ".mp4", fps, width, height);
   if (!m.writer)
     return make_error(ErrorCode::Unsupported,

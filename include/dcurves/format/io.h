@@ -15,7 +15,8 @@
 
 namespace dcurves {
 
-// read_file() and write_file_atomic() are in <dcurves/core/file.h>.
+// read_file(), write_file_atomic(), AtomicFile, FileWriteOptions, check_output_path()
+// and the temporary-file register are in <dcurves/core/file.h>.
 
 // Format chosen by file extension: ".svg" (dcurves SVG) or ".xml" (2008).
 enum class FileFormat { Unknown, Svg, Orzan2008 };
@@ -24,6 +25,7 @@ DCURVES_API FileFormat format_from_extension(const std::string& path);
 // Reads a document in either format (by extension; content sniffed when the
 // extension is unknown).
 DCURVES_API Result<Document> load_document(const std::string& path, const Limits& limits = {});
-DCURVES_API Status save_document(const Document& doc, const std::string& path);
+DCURVES_API Status save_document(const Document& doc, const std::string& path,
+                                 const FileWriteOptions& options = {});
 
 }  // namespace dcurves

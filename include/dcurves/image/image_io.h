@@ -28,6 +28,7 @@ struct ImageWriteOptions {
   int bits = 8;
   int quality = 90;        // JPEG and WebP, 1–100
   int png_level = 1;       // zlib level of PNG, 0–9 (1: fast, ~15% larger than 6)
+  bool force = false;      // replace a read-only file (FileWriteOptions::force)
 };
 
 // Reading bitmaps (the vectorizer's and filters' input), which may be
@@ -55,9 +56,11 @@ DCURVES_API const std::vector<ImageOutputFormat>& image_output_formats();
 // (Argument error naming the accepted choices otherwise). Loads nothing.
 DCURVES_API Status check_image_output(const std::string& path, const ImageWriteOptions& options = {});
 
-// Writes by extension, atomically (temporary file in the same folder, every
-// write checked, fsync, rename; nothing is left and the old file is kept on
-// any error, a full disk included).
+// Writes by extension, atomically (AtomicFile of core/file.h: temporary file
+// in the target's folder, every write checked, fsync, rename; the replaced
+// file's mode, owner and symbolic links kept; nothing is left and the old
+// file is kept on any error, a full disk included; a read-only file is
+// refused unless force).
 DCURVES_API Status write_image(const Image& image, const std::string& path,
                                const ImageWriteOptions& options = {});
 

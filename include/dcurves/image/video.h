@@ -7,6 +7,7 @@
 // its frames (a full disk is an Io error, never a short video).
 #pragma once
 
+#include <dcurves/core/file.h>
 #include <dcurves/core/image.h>
 #include <dcurves/core/result.h>
 #include <dcurves/export.h>
@@ -21,7 +22,8 @@ class DCURVES_API VideoWriter {
  public:
   // Errors: Argument (extension, fps, size), Io (folder), Unsupported (the
   // plugin or the encoder is missing).
-  static Result<VideoWriter> open(const std::string& path, double fps, int width, int height);
+  static Result<VideoWriter> open(const std::string& path, double fps, int width, int height,
+                                  const FileWriteOptions& options = {});
   VideoWriter(VideoWriter&&) noexcept;
   VideoWriter& operator=(VideoWriter&&) noexcept;
   ~VideoWriter();  // an unclosed writer removes its temporary file

@@ -26,6 +26,9 @@ struct Viewport {
 };
 
 enum class Solver { Multigrid, Direct };
+// The direct solver's size limit, output pixels (W·H): its sparse LDLᵀ
+// factor grows faster than the pixel count (docs/PERFORMANCE.md, "Memory").
+inline constexpr long long kMaxDirectPixels = 1LL << 20;
 
 struct RenderOptions {
   // Output size. At most one of width, height, scale is used (first non-zero
