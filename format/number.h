@@ -3,6 +3,8 @@
 // writer (private header).
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -13,18 +15,18 @@ namespace dcurves::detail {
 // SVG / CSS number at s[pos]: [+-]? (digits ('.' digits?)? | '.' digits)
 // ([eE] [+-]? digits)?. On success stores it, advances pos and returns true;
 // on failure pos is unchanged. Rejects results that overflow to infinity.
-bool parse_number(std::string_view s, std::size_t& pos, double& out);
+DCURVES_TEST_API bool parse_number(std::string_view s, std::size_t& pos, double& out);
 // The whole of s (XML whitespace around it allowed) as one number.
-std::optional<double> parse_number_full(std::string_view s);
+DCURVES_TEST_API std::optional<double> parse_number_full(std::string_view s);
 
 inline bool is_xml_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-void skip_space(std::string_view s, std::size_t& pos);
+DCURVES_TEST_API void skip_space(std::string_view s, std::size_t& pos);
 // Whitespace, at most one comma, whitespace (the SVG "comma-wsp").
-void skip_comma_space(std::string_view s, std::size_t& pos);
+DCURVES_TEST_API void skip_comma_space(std::string_view s, std::size_t& pos);
 
 // Fixed-point text with at most `precision` digits after the point, trailing
 // zeros and a trailing point removed, "-0" written as "0". Deterministic.
-std::string format_number(double v, int precision);
-void append_number(std::string& out, double v, int precision);
+DCURVES_TEST_API std::string format_number(double v, int precision);
+DCURVES_TEST_API void append_number(std::string& out, double v, int precision);
 
 }  // namespace dcurves::detail

@@ -13,6 +13,8 @@
 // order are Invalid; more than max_stops stops is Limit.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <dcurves/format/document.h>
 #include <dcurves/core/result.h>
 
@@ -24,17 +26,17 @@
 namespace dcurves::detail {
 
 // One colour at s[pos]; advances pos past it on success.
-Result<Rgb> parse_color(std::string_view s, std::size_t& pos);
+DCURVES_TEST_API Result<Rgb> parse_color(std::string_view s, std::size_t& pos);
 
-Result<std::vector<ColorStop>> parse_color_stops(std::string_view s, std::size_t max_stops);
+DCURVES_TEST_API Result<std::vector<ColorStop>> parse_color_stops(std::string_view s, std::size_t max_stops);
 // Blur stops: position and sigma >= 0 (user units; the reader scales them).
-Result<std::vector<BlurStop>> parse_blur_stops(std::string_view s, std::size_t max_stops);
+DCURVES_TEST_API Result<std::vector<BlurStop>> parse_blur_stops(std::string_view s, std::size_t max_stops);
 
 // "#rrggbb" when every component written with `precision` digits reads the
 // same as some k/255 written that way (so the choice is stable under
 // write/read), else "color(srgb r g b)" with `precision` digits.
-void append_color(std::string& out, const Rgb& c, int precision);
+DCURVES_TEST_API void append_color(std::string& out, const Rgb& c, int precision);
 // "#rrggbb", each component rounded to the nearest k/255 (clamped to [0,1]).
-std::string hex_color(const Rgb& c);
+DCURVES_TEST_API std::string hex_color(const Rgb& c);
 
 }  // namespace dcurves::detail

@@ -3,6 +3,8 @@
 // Béziers (private header).
 #pragma once
 
+#include <dcurves/export.h>
+
 #include "svg_transform.h"
 
 #include <dcurves/format/document.h>
@@ -33,7 +35,7 @@ struct PathPiece {
 // Subpaths with no segment are dropped. Errors: Parse "path data: <what> at
 // character N" (N the 0-based offset in d; nothing of a bad d is returned);
 // Limit when a subpath has more than max_segments segments.
-Result<std::vector<PathPiece>> parse_path_data(std::string_view d, const Affine& to_target,
+DCURVES_TEST_API Result<std::vector<PathPiece>> parse_path_data(std::string_view d, const Affine& to_target,
                                                std::size_t max_segments);
 
 }  // namespace dcurves::detail

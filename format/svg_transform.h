@@ -2,6 +2,8 @@
 // 2D affine maps and the SVG transform-list grammar (private header).
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <dcurves/format/document.h>
 #include <dcurves/core/result.h>
 
@@ -24,13 +26,13 @@ struct Affine {
 };
 
 // l * r maps p to l(r(p)): r is applied first.
-Affine operator*(const Affine& l, const Affine& r);
+DCURVES_TEST_API Affine operator*(const Affine& l, const Affine& r);
 
 // The value of a `transform` attribute (SVG 1.1 / SVG 2 grammar):
 // matrix(a b c d e f), translate(x [y]), scale(x [y]), rotate(a [cx cy]),
 // skewX(a), skewY(a), separated by comma-wsp; "A B" is A * B. Empty or
 // whitespace-only is the identity. Errors: Parse, "transform: ... at
 // character N" with N the 0-based offset in s.
-Result<Affine> parse_transform(std::string_view s);
+DCURVES_TEST_API Result<Affine> parse_transform(std::string_view s);
 
 }  // namespace dcurves::detail

@@ -13,6 +13,8 @@
 // Borders replicate the edge pixel.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <vector>
 
 namespace dcurves::raster {
@@ -24,11 +26,11 @@ struct BlurScratch {
 
 // planes: 3 float planes W x H, blurred in place; sigma: W x H, output px;
 // work: 6 planes of at least W·H floats, overwritten (the full-size levels).
-void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
+DCURVES_TEST_API void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
                    BlurScratch& scratch);
 // Same, allocating its own work planes.
-void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma);
+DCURVES_TEST_API void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma);
 // Exact separable Gaussian of constant sigma (replicated border), for tests.
-void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma);
+DCURVES_TEST_API void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma);
 
 }  // namespace dcurves::raster

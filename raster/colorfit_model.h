@@ -4,6 +4,8 @@
 // tests/test_colorfit.cpp checks R against render() and ⟨R x, y⟩ = ⟨x, Rᵀ y⟩.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include "blur.h"
 #include "constraints.h"
 #include "multigrid.h"
@@ -20,7 +22,7 @@ namespace dcurves::raster {
 
 // The stops interpolate() (format/document.cpp) blends at s: indices and
 // weights, 1 or 2 of them.
-int stop_weights(const std::vector<ColorStop>& st, double s, std::size_t idx[2], double w[2]);
+DCURVES_TEST_API int stop_weights(const std::vector<ColorStop>& st, double s, std::size_t idx[2], double w[2]);
 
 using Planes = std::vector<float>[3];
 
@@ -28,7 +30,7 @@ using Planes = std::vector<float>[3];
 // its colour stops x (3 values per stop: curve by curve, left stops then
 // right stops). Geometry, blur stops and the blur map are fixed at
 // construction.
-class ColorModel {
+class DCURVES_TEST_API ColorModel {
  public:
   ColorModel(const Document& doc, int W, int H, const ColorFitOptions& o);
 

@@ -3,6 +3,8 @@
 // (thesis ch. 3 §2.2.1), into the system of grid.h.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include "grid.h"
 
 #include <dcurves/format/document.h>
@@ -84,7 +86,7 @@ inline bool source_pixel(const Sample& p, int side, double d, int W, int H, int 
 // takes the other side's colour in proportion to the part of its width
 // beyond the curve (a box filter across the edge, along the axis the curve
 // crosses most): u_p += max(0, 1/2 - t)·g, u_q -= max(0, t - 1/2)·g.
-void antialias(Grid& g, const RasterScratch& sc);
+DCURVES_TEST_API void antialias(Grid& g, const RasterScratch& sc);
 
 // Fills `color` (sized by the caller, 3 channels; with ring = 1 its border
 // ring must already hold Dirichlet values with a = 0):
@@ -103,7 +105,7 @@ void antialias(Grid& g, const RasterScratch& sc);
 // floating-point sum over several curves is taken serially in curve order.
 // With `blur` non-null (1 channel, same size) the pixels the curves pass
 // through are fixed to sigma(s)·blur_scale (averaged), others free.
-RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
+DCURVES_TEST_API RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
                        Grid* blur, double blur_scale, RasterScratch& scratch);
 
 }  // namespace dcurves::raster

@@ -4,6 +4,8 @@
 //   n_p u_p - Σ_{free q} u_q = -b_p + Σ_{fixed q} C_q.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include "grid.h"
 
 #include <dcurves/core/result.h>
@@ -13,6 +15,6 @@ namespace dcurves::raster {
 // Solves in place (u at free pixels); fixed pixels keep their values. No
 // fixed pixel at all: the zero-mean solution of the consistent part of b
 // (as Multigrid::solve).
-Status solve_direct(Grid& g);
+DCURVES_TEST_API Status solve_direct(Grid& g);
 
 }  // namespace dcurves::raster

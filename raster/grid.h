@@ -13,6 +13,8 @@
 // sits on the pixel edge the curve crosses, one pixel wide and symmetric.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -28,11 +30,11 @@ namespace dcurves::raster {
 // per 2 MiB instead of 512. Only whole 2 MiB pages inside the block are
 // huge, so the resident size does not grow. Smaller blocks and other
 // systems: operator new.
-void* big_alloc(std::size_t bytes);
-void big_free(void* p, std::size_t bytes) noexcept;
+DCURVES_TEST_API void* big_alloc(std::size_t bytes);
+DCURVES_TEST_API void big_free(void* p, std::size_t bytes) noexcept;
 // The same request for the whole 2 MiB pages inside [p, p + bytes) of a
 // buffer from elsewhere (before its first touch).
-void advise_huge(const void* p, std::size_t bytes) noexcept;
+DCURVES_TEST_API void advise_huge(const void* p, std::size_t bytes) noexcept;
 
 // Allocator over big_alloc(). Elements are default-initialized: resize(n)
 // does not zero new floats (resize(n, v) and assign(n, v) do fill).

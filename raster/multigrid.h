@@ -49,6 +49,8 @@
 
 #include "grid.h"
 
+#include <dcurves/export.h>
+
 #include <cstddef>
 #include <vector>
 
@@ -61,7 +63,7 @@ struct SolveReport {
   bool converged = false;
 };
 
-class Multigrid {
+class DCURVES_TEST_API Multigrid {
  public:
   // The finest level; the caller fills it, then calls build(). The
   // reference stays valid for the lifetime of the object.

@@ -4,6 +4,8 @@
 // and the tests.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <dcurves/core/image.h>
 
 #include <vector>
@@ -22,12 +24,12 @@ struct DiZenzo {
   float magnitude = 0;  // √λ₊
   float nx = 1, ny = 0;
 };
-DiZenzo di_zenzo(const float gx[3], const float gy[3]);
+DCURVES_TEST_API DiZenzo di_zenzo(const float gx[3], const float gy[3]);
 
 // The per-channel derivatives of img at scale sigma, as extract_structure
 // measures them (one blur of σ, then the 5-tap derivative): dx, dy get
 // 3 floats per pixel (R, G, B), row-major.
-void gradient_at_scale(const Image& img, double sigma, std::vector<float>* dx,
+DCURVES_TEST_API void gradient_at_scale(const Image& img, double sigma, std::vector<float>* dx,
                        std::vector<float>* dy);
 
 }  // namespace dcurves::structure_detail

@@ -5,6 +5,8 @@
 // samples, and the remaining samples reduced to stops by Douglas–Peucker.
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <dcurves/format/document.h>
 #include <dcurves/raster/render.h>
 #include <dcurves/vectorize/vectorize.h>
@@ -31,13 +33,13 @@ struct AttributeSource {
 
 // Rewrites c.left, c.right and (when with_blur) c.blur from the bitmap.
 // blur_of maps a best scale to the curve's blur σ. c must have geometry.
-void sample_attributes(Curve& c, const AttributeSource& src, const SampleOptions& o,
+DCURVES_TEST_API void sample_attributes(Curve& c, const AttributeSource& src, const SampleOptions& o,
                        bool with_blur, const std::function<double(double)>& blur_of);
 
 // Douglas–Peucker on samples (x_k, v_k) with a distance d(k, i, j): the
 // deviation of sample k from the segment between kept samples i and j.
 // Returns the kept indices (first and last always kept), in order.
-std::vector<std::size_t> douglas_peucker(
+DCURVES_TEST_API std::vector<std::size_t> douglas_peucker(
     std::size_t n, double tolerance,
     const std::function<double(std::size_t k, std::size_t i, std::size_t j)>& deviation);
 

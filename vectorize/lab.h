@@ -3,11 +3,13 @@
 // colour samples are compared (thesis ch. 3 §3.2).
 #pragma once
 
+#include <dcurves/export.h>
+
 #include <glm/vec3.hpp>
 
 namespace dcurves::vectorize_detail {
 
-glm::dvec3 srgb_to_lab(const glm::dvec3& rgb);
-glm::dvec3 lab_to_srgb(const glm::dvec3& lab);
+DCURVES_TEST_API glm::dvec3 srgb_to_lab(const glm::dvec3& rgb);
+DCURVES_TEST_API glm::dvec3 lab_to_srgb(const glm::dvec3& lab);
 
 }  // namespace dcurves::vectorize_detail

@@ -73,7 +73,7 @@ struct DCURVES_API Curve {
   bool operator==(const Curve&) const = default;
 };
 
-struct Canvas {
+struct DCURVES_API Canvas {
   double width = 0;   // canvas pixels (> 0)
   double height = 0;  // canvas pixels (> 0)
   // Default raster size: ceil of the canvas size.
