@@ -64,6 +64,12 @@ if(NOT TARGET glm::glm AND TARGET glm)
 endif()
 
 include(GNUInstallDirs)
+# Shared build: an installed tree is relocatable. The executable finds the
+# libraries in ../LIBDIR, a library its neighbours in its own folder and a
+# plugin (LIBDIR/dcurves/) the libraries one level up (cmake/DcurvesModule.cmake).
+if(BUILD_SHARED_LIBS)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 include(cmake/DcurvesModule.cmake)
 add_subdirectory(core)
 add_subdirectory(image)

@@ -17,6 +17,9 @@ function(dcurves_add_module name)
   endif()
   # Installed as dcurves::NAME (cmake/dcurvesConfig.cmake.in).
   set_target_properties(dcurves_${name} PROPERTIES EXPORT_NAME ${name})
+  if(BUILD_SHARED_LIBS)
+    set_target_properties(dcurves_${name} PROPERTIES INSTALL_RPATH "$ORIGIN")
+  endif()
   install(TARGETS dcurves_${name} EXPORT dcurvesTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -37,6 +40,10 @@ function(dcurves_add_plugin name)
   set_target_properties(dcurves_plugin_${name} PROPERTIES
     PREFIX "" OUTPUT_NAME dcurves-${name}
     LIBRARY_OUTPUT_DIRECTORY ${DCURVES_PLUGIN_DIR})
+  if(BUILD_SHARED_LIBS)
+    # Installed in LIBDIR/dcurves/; the shared libraries are one level up.
+    set_target_properties(dcurves_plugin_${name} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+  endif()
   target_link_libraries(dcurves_plugin_${name} PRIVATE dcurves::core)
   target_link_options(dcurves_plugin_${name} PRIVATE -Wl,--no-undefined)
   install(TARGETS dcurves_plugin_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dcurves)

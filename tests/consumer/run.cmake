@@ -41,12 +41,16 @@ endif()
 
 # 2. pkg-config, compiled and linked by the C compiler.
 # The default build installs static libraries: --static adds their private
-# dependencies.
+# dependencies (PC_STATIC; empty in a shared build).
 run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/lib/pkgconfig
     pkg-config --cflags --libs ${PC_STATIC} dcurves)
 string(STRIP "${out}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CC} -std=c11 -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
+# Shared libraries: the program finds them through its RPATH.
+if(NOT PC_STATIC)
+  list(APPEND flags -Wl,-rpath,${WORK_DIR}/prefix/lib)
+endif()
 run(${CC} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
 run(${WORK_DIR}/example-pc ${sample})
 message(STATUS "pkg-config: ${out}")
