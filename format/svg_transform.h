@@ -12,7 +12,7 @@
 namespace dcurves::detail {
 
 // The SVG matrix [a c e; b d f; 0 0 1]: p -> (a x + c y + e, b x + d y + f).
-struct Affine {
+struct DCURVES_TEST_API Affine {
   double a = 1, b = 0, c = 0, d = 1, e = 0, f = 0;
 
   Vec2 apply(const Vec2& p) const { return {a * p.x + c * p.y + e, b * p.x + d * p.y + f}; }

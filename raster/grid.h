@@ -73,7 +73,7 @@ struct Plane : BigVector<float> {
   operator std::vector<float>() const { return std::vector<float>(begin(), end()); }
 };
 
-struct Grid {
+struct DCURVES_TEST_API Grid {
   int W = 0, H = 0;
   int channels = 0;
   Plane u[3];  // unknowns; Dirichlet values at fixed pixels
