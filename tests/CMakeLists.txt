@@ -49,6 +49,13 @@ foreach(src ${DCURVES_TEST_SOURCES})
 endforeach()
 
 
+# Tests that call OpenCV themselves link it (in a shared build it does not
+# come through the dcurves libraries).
+foreach(t test_vectorize test_structure test_abstract test_vectorize_parts)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE opencv_core opencv_imgproc)
+  endif()
+endforeach()
 # The animate CLI test reads its videos back with OpenCV.
 if(TARGET test_animate_cli)
   target_link_libraries(test_animate_cli PRIVATE opencv_core opencv_videoio)

@@ -15,7 +15,7 @@
 namespace dcurves {
 
 // The parts of the estimate; each is UINT64_MAX when there is no such limit.
-struct MemoryAvailable {
+struct DCURVES_API MemoryAvailable {
   std::uint64_t meminfo = UINT64_MAX;       // /proc/meminfo MemAvailable
   std::uint64_t address_space = UINT64_MAX; // RLIMIT_AS minus the current VmSize
   std::uint64_t data = UINT64_MAX;          // RLIMIT_DATA minus the current data size
