@@ -48,7 +48,8 @@ inline Status check_image(const Image& img) {
 
 // 8/16-bit quantization: round(clamp(v, 0, 1)·(2^bits − 1)).
 inline std::uint8_t to_u8(float v) {
-  return std::uint8_t(std::clamp(double(v), 0.0, 1.0) * 255 + 0.5);
+  const double d = v > 0.f ? (v < 1.f ? double(v) : 1.0) : 0.0;  // NaN: 0
+  return std::uint8_t(d * 255 + 0.5);
 }
 inline std::uint16_t to_u16(float v) {
   return std::uint16_t(std::clamp(double(v), 0.0, 1.0) * 65535 + 0.5);

@@ -43,9 +43,10 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   spng_set_ihdr(ctx.get(), &ihdr);
   spng_set_srgb(ctx.get(), 0);  // perceptual
   spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, std::clamp(level, 0, 9));
-  // Smooth images: the Up and Sub predictors do most of the work; one filter
-  // choice per row over these two keeps the encoder fast.
-  spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_SUB | SPNG_FILTER_CHOICE_UP);
+  // Smooth images: the Up predictor alone is the fastest choice and within
+  // 5% of the per-row heuristics' size (bench/bench_image.cpp; figures in
+  // docs/PERFORMANCE.md, "Start-up and image files").
+  spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_UP);
   const std::size_t n = img.rgb.size();
   int r;
   if (bits == 16) {
