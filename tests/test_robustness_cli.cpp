@@ -27,6 +27,23 @@ namespace {
 
 std::string cli() { return quote(cli_path().string()); }
 
+// AddressSanitizer reserves terabytes of address space for its shadow
+// memory, so an instrumented binary cannot start under `ulimit -v`: the
+// address-space tests run in the Release pass only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+#define SKIP_UNDER_ASAN() \
+  if (kAsan) GTEST_SKIP() << "ulimit -v cannot be combined with AddressSanitizer (Release pass only)"
+
 const char* kSimple = R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:q="urn:dcurves:diffusion-curves"
      width="200" height="100">
   <path d="M 10 50 C 60 0 140 100 190 50" q:id="wave" q:left="0 #ff0000;1 #ffff00"
@@ -441,6 +458,7 @@ TEST(Memory, AvailableIsAtMostMemAvailableAndTheAddressSpaceLimit) {
 }
 
 TEST(Memory, RenderRefusedUnderAddressSpaceLimit) {
+  SKIP_UNDER_ASAN();
   const fs::path dir = temp_dir();
   std::string out;
   // 16384x16384 with blur needs ~31 GB: refused at once under 2 GB (ulimit -v in KiB).
@@ -457,6 +475,7 @@ TEST(Memory, RenderRefusedUnderAddressSpaceLimit) {
 }
 
 TEST(Memory, VectorizeAndAbstractRefusedUnderAddressSpaceLimit) {
+  SKIP_UNDER_ASAN();
   const fs::path dir = temp_dir();
   // A 2048x2048 photo: vectorize needs ~1.7 GB and abstract ~0.8 GB
   // (docs/PERFORMANCE.md, "Memory estimate per job"); 700 MB are given.
@@ -474,4 +493,32 @@ TEST(Memory, VectorizeAndAbstractRefusedUnderAddressSpaceLimit) {
     EXPECT_NE(out.find("not enough memory for 2048x2048"), std::string::npos) << cmd << "\n" << out;
   }
   EXPECT_EQ(others(dir, {dir / "p.png"}), 0);
+}
+
+// A document of 10⁶ curves (70 MB) under an address-space limit it does not
+// fit: a clear "memory" error and exit status 1, never an abort; with room
+// enough the same file reads.
+TEST(Memory, MillionCurveInfoUnderALimit) {
+  SKIP_UNDER_ASAN();
+  const fs::path dir = temp_dir(), p = dir / "million.svg";
+  {
+    std::ofstream f(p);
+    f << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:q=\"urn:dcurves:diffusion-curves\" "
+         "width=\"1000\" height=\"1000\">\n";
+    for (int k = 0; k < 1000000; ++k)
+      f << "<path d=\"M " << k % 1000 << ' ' << k / 1000 << " l 1 0\" q:left=\"0 #ff0000\" "
+        << "q:right=\"0 #0000ff\"/>\n";
+    f << "</svg>\n";
+  }
+  std::string out;
+  const int rc = run_command("bash -c " + quote("ulimit -v 400000; " + cli() + " info " + quote(p.string())),
+                             &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("memory"), std::string::npos) << out;
+  EXPECT_EQ(out.find("Abort"), std::string::npos) << out;
+  EXPECT_EQ(run_command("bash -c " + quote("ulimit -v 1500000; " + cli() + " info " + quote(p.string())),
+                        &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("curves:    1000000"), std::string::npos) << out;
 }
