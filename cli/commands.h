@@ -63,6 +63,9 @@ void add_abstract(CLI::App& app, int& status);
 // turns an escaped exception (out of memory included) into a message and
 // exit status 1.
 int run_guarded(const std::function<int()>& body);
+// Parses argv with `app` (whose callbacks run the command and set `status`):
+// the command's status, or 0/2 for --help and usage errors.
+int parse_and_run(CLI::App& app, int argc, char** argv, const int& status);
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);

@@ -66,6 +66,16 @@ int clamp_threads(int requested, bool verbose, const char* command) {
   return cores;
 }
 
+int parse_and_run(CLI::App& app, int argc, char** argv, const int& status) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return status;
+}
+
 int run_guarded(const std::function<int()>& body) {
   // A kill by SIGINT, SIGTERM or SIGHUP removes the temporary files of
   // unfinished writes (core/file.h).

@@ -51,12 +51,6 @@ int main(int argc, char** argv) {
     dcurves::cli::add_animate(app, status);
     // Listed here, run by the plugin (main() hands them over before parsing).
     for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      const int rc = app.exit(e);
-      return rc == 0 ? 0 : 2;
-    }
-    return status;
+    return dcurves::cli::parse_and_run(app, argc, argv, status);
   });
 }

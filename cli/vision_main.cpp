@@ -20,13 +20,7 @@ extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int ar
     dcurves::cli::add_vectorize(app, status);
     dcurves::cli::add_sample_colors(app, status);
     dcurves::cli::add_abstract(app, status);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      const int rc = app.exit(e);
-      return rc == 0 ? 0 : 2;
-    }
-    return status;
+    return dcurves::cli::parse_and_run(app, argc, argv, status);
   });
 }
 

@@ -11,6 +11,18 @@ function(run)
   set(out "${out}" PARENT_SCOPE)
 endfunction()
 
+# A program that loads and renders links no heavy library: OpenImageIO,
+# OpenCV and what they pull in (ffmpeg, GDAL) are behind plugins.
+function(check_light exe)
+  run(ldd ${exe})
+  string(REGEX MATCHALL "\n" lines "\n${out}")
+  list(LENGTH lines nlibs)
+  message(STATUS "ldd ${exe}: ${nlibs} libraries")
+  if(nlibs GREATER 20 OR out MATCHES "OpenImageIO|opencv|avcodec|gdal")
+    message(FATAL_ERROR "${exe} links ${nlibs} libraries (at most 20, none heavy):\n${out}")
+  endif()
+endfunction()
+
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/src)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
@@ -29,15 +41,7 @@ if(NOT out MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+: [0-9]+ curves, 256x[0-9]+, centre
   message(FATAL_ERROR "unexpected output: ${out}")
 endif()
 set(first "${out}")
-# A program that loads and renders links no heavy library: OpenImageIO,
-# OpenCV and what they pull in (ffmpeg, GDAL) are behind plugins.
-run(ldd ${WORK_DIR}/build/example)
-string(REGEX MATCHALL "\n" lines "\n${out}")
-list(LENGTH lines nlibs)
-message(STATUS "ldd example: ${nlibs} libraries")
-if(nlibs GREATER 20 OR out MATCHES "OpenImageIO|opencv|avcodec|gdal")
-  message(FATAL_ERROR "the consumer links ${nlibs} libraries (at most 20, none heavy):\n${out}")
-endif()
+check_light(${WORK_DIR}/build/example)
 
 # 2. pkg-config, compiled and linked by the C compiler.
 # The default build installs static libraries: --static adds their private
@@ -70,13 +74,7 @@ string(REGEX REPLACE "^[0-9.]+: " "" first_tail "${first}")
 if(NOT out STREQUAL first_tail OR NOT EXISTS ${WORK_DIR}/cpp.png)
   message(FATAL_ERROR "the C++ program differs: '${first_tail}' vs '${out}'")
 endif()
-run(ldd ${WORK_DIR}/build-cpp/example_cpp)
-string(REGEX MATCHALL "\n" lines "\n${out}")
-list(LENGTH lines nlibs)
-message(STATUS "ldd example_cpp: ${nlibs} libraries")
-if(nlibs GREATER 20 OR out MATCHES "OpenImageIO|opencv|avcodec|gdal")
-  message(FATAL_ERROR "the C++ consumer links ${nlibs} libraries (at most 20, none heavy):\n${out}")
-endif()
+check_light(${WORK_DIR}/build-cpp/example_cpp)
 
 # 4. The README shows this very program.
 file(READ ${SOURCE_DIR}/README.md readme)
