@@ -65,7 +65,7 @@ void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool
   struct Rows {
     std::vector<float> ext, r0, r1;
   };
-  std::vector<Rows> tmp(std::size_t(dcurves::max_threads()));  // per thread, made on first use
+  std::vector<Rows> tmp(static_cast<std::size_t>(dcurves::max_threads()));  // per thread, made on first use
   dcurves::parallel_for_slot(std::size_t(dst.H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
     Rows& rw = tmp[std::size_t(t)];
     if (rw.ext.empty()) {
@@ -121,7 +121,7 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
   struct Rows {
     std::vector<float> wk, w0, row, tmp;
   };
-  std::vector<Rows> rows(std::size_t(dcurves::max_threads()));  // per thread, made on first use
+  std::vector<Rows> rows(static_cast<std::size_t>(dcurves::max_threads()));  // per thread, made on first use
   dcurves::parallel_for_slot(std::size_t(H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
     Rows& rw = rows[std::size_t(t)];
     if (rw.wk.empty()) {
