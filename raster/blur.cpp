@@ -8,6 +8,8 @@
 #include "rows.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -15,6 +17,15 @@
 namespace dcurves::raster {
 
 namespace {
+
+// sigma, or 0 for NaN and negative values. A bit test, not a comparison:
+// this file is compiled with -ffinite-math-only, under which the compiler
+// may assume no NaN reaches a comparison.
+inline float usable_sigma(float v) {
+  const std::uint32_t b = std::bit_cast<std::uint32_t>(v);
+  const bool nan = (b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0;
+  return (nan || (b >> 31) != 0) ? 0.f : v;
+}
 
 constexpr std::size_t kParallelMin = 16384;
 
@@ -135,7 +146,7 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
       if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
       const float* s = sigma + std::size_t(i) * W;
       for (int j = 0; j < W; ++j) {
-        const float v = s[j] > 0.f ? std::min(s[j] * s[j], vtop) : 0.f;  // NaN -> 0, inf -> vtop
+        const float v = usable_sigma(s[j]) > 0.f ? std::min(s[j] * s[j], vtop) : 0.f;  // NaN -> 0, inf -> vtop
         wk[j] = tent(v, vm, vk, vp);
         w0[j] = first ? std::clamp(1.f - v / vk, 0.f, 1.f) : 1.f;
       }
@@ -204,7 +215,7 @@ void variable_blur(int W, int H, float* const planes[3], const float* sigma, flo
       const float* s = sigma + i * W;
       float lo = std::numeric_limits<float>::infinity(), hi = 0.f;
       for (int j = 0; j < W; ++j) {
-        const float v = s[j] > 0.f ? s[j] : 0.f;  // NaN and negative: no blur
+        const float v = usable_sigma(s[j]);  // NaN and negative: no blur
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
