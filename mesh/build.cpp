@@ -392,10 +392,17 @@ Result<Mesh> build(const Document& doc, const MeshOptions& o, const std::vector<
   cids.reserve(pieces.size());
   {
     std::vector<Point> pts;
+    // Crossings add vertices: n curves may cross O(n^2) times, so the guard
+    // on constraint points (build_mesh) is checked again with them.
+    const std::size_t limit = o.max_constraint_points + 4;
     for (std::uint32_t k = 0; k < pieces.size(); ++k) {
       pts.clear();
       for (const Vec2& q : pieces[k].p) pts.emplace_back(q.x, q.y);
       cids.emplace_back(cdt.insert_constraint(pts.begin(), pts.end()), k);
+      if (cdt.number_of_vertices() > limit)
+        return make_error(ErrorCode::Limit, "mesh: the curves cross each other so often that they make more than " +
+                                                std::to_string(o.max_constraint_points) +
+                                                " constraint points (the limit) with their crossings");
     }
   }
 

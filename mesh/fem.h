@@ -32,7 +32,8 @@ struct UnionFind {
 // vertices with value[v] = (r, g, b, sigma). Fills mesh.colors and
 // mesh.sigma: fixed vertices keep their value, free ones solve the
 // cotangent-Laplace equation sum_j w_ij (u_j - u_i) = 0 (zero Neumann at the
-// border, natural in FEM). A connected free component with no fixed
+// border, natural in FEM), with negative edge weights w_ij set to 0 so that
+// every free value lies within the range of the fixed ones. A connected free component with no fixed
 // neighbour is set to 0 (the raster renderer's empty-document black).
 // Errors: Internal if the factorization fails.
 Status solve(Mesh& mesh, const std::vector<char>& fixed, const std::vector<std::array<double, 4>>& value);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Linear finite elements on the side-duplicated mesh: cotangent stiffness
-// matrix, Dirichlet values at curve vertex copies, natural (zero) Neumann
+// matrix (negative edge weights dropped: the maximum principle), Dirichlet values at curve vertex copies, natural (zero) Neumann
 // condition at the canvas border. One LDLT factorization serves the four
 // right-hand sides r, g, b and sigma (same fixed set, same matrix).
 #include "fem.h"
@@ -8,6 +8,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -49,32 +50,56 @@ Status solve(Mesh& mesh, const std::vector<char>& fixed, const std::vector<std::
   if (nf == 0) return Ok{};
 
   // Stiffness of a linear element: K_ij = -(cot theta_k)/2 for the edge ij
-  // opposite corner k; the rows of free vertices form A x = b with the fixed
-  // values moved to b.
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(mesh.triangles.size() * 9);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, 4);
+  // opposite corner k, summed over the (one or two) triangles of the edge.
+  // An edge whose summed weight is negative (opposite angles adding up to
+  // more than pi: a non-Delaunay edge, or an obtuse angle opposite a curve
+  // or border edge, where refinement stopped at its budget or at a tiny
+  // input angle) gets weight 0. On a Delaunay mesh whose curve and border
+  // edges are Gabriel nothing changes; elsewhere this keeps the discrete
+  // maximum principle (every free value a convex combination of its
+  // neighbours), so colours stay within the range of the curves' colours.
+  struct EdgeWeight {
+    std::uint32_t a, b;
+    double w;
+  };
+  std::vector<EdgeWeight> ew;
+  ew.reserve(mesh.triangles.size() * 3);
   for (const auto& t : mesh.triangles) {
     const Vec2 p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
     for (int k = 0; k < 3; ++k) {
       const int i = (k + 1) % 3, j = (k + 2) % 3;
+      if (index[t[i]] < 0 && index[t[j]] < 0) continue;
       const Vec2 a = p[i] - p[k], b = p[j] - p[k];
       const double cr = a.x * b.y - a.y * b.x;
       if (!(std::fabs(cr) > 0)) continue;
-      const double w = 0.5 * (a.x * b.x + a.y * b.y) / std::fabs(cr);
-      const int fi = index[t[i]], fj = index[t[j]];
-      if (fi >= 0) trip.emplace_back(fi, fi, w);
-      if (fj >= 0) trip.emplace_back(fj, fj, w);
-      if (fi >= 0 && fj >= 0) {
-        trip.emplace_back(fi, fj, -w);
-        trip.emplace_back(fj, fi, -w);
-      } else if (fi >= 0 && fixed[t[j]]) {
-        for (int c = 0; c < 4; ++c) rhs(fi, c) += w * value[t[j]][c];
-      } else if (fj >= 0 && fixed[t[i]]) {
-        for (int c = 0; c < 4; ++c) rhs(fj, c) += w * value[t[i]][c];
-      }
+      ew.push_back({std::min(t[i], t[j]), std::max(t[i], t[j]), 0.5 * (a.x * b.x + a.y * b.y) / std::fabs(cr)});
     }
   }
+  std::sort(ew.begin(), ew.end(), [](const EdgeWeight& x, const EdgeWeight& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(ew.size() * 3);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, 4);
+  for (std::size_t e = 0; e < ew.size();) {
+    const std::uint32_t vi = ew[e].a, vj = ew[e].b;
+    double w = 0;
+    for (; e < ew.size() && ew[e].a == vi && ew[e].b == vj; ++e) w += ew[e].w;
+    if (!(w > 0)) continue;
+    const int fi = index[vi], fj = index[vj];
+    if (fi >= 0) trip.emplace_back(fi, fi, w);
+    if (fj >= 0) trip.emplace_back(fj, fj, w);
+    if (fi >= 0 && fj >= 0) {
+      trip.emplace_back(fi, fj, -w);
+      trip.emplace_back(fj, fi, -w);
+    } else if (fi >= 0 && fixed[vj]) {
+      for (int c = 0; c < 4; ++c) rhs(fi, c) += w * value[vj][c];
+    } else if (fj >= 0 && fixed[vi]) {
+      for (int c = 0; c < 4; ++c) rhs(fj, c) += w * value[vi][c];
+    }
+  }
+  ew.clear();
+  ew.shrink_to_fit();
   Eigen::SparseMatrix<double> A(nf, nf);
   A.setFromTriplets(trip.begin(), trip.end());
   trip.clear();

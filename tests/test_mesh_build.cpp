@@ -4,6 +4,7 @@
 // text format, and FEM against the multigrid renderer. Pixels come from a
 // small barycentric sampler local to this test (the real rasterizer is
 // mesh/raster_mesh.cpp).
+#include "mesh_soup.h"
 #include "test_raster_util.h"
 #include "testing.h"
 
@@ -404,6 +405,74 @@ TEST(MeshFuzz, RandomCurveSoups) {
       }
   }
   std::printf("random soups: slowest case %.3f s\n", slowest);
+}
+
+// Stress (issue: robustness): soups of thousands of curves with coincident,
+// reversed, near-parallel (shifted or turned by 1e-10..0.1), tangent and
+// collinear-overlapping pieces, fans crossing at tiny angles and curves
+// ending on or just off other curves (tests/mesh_soup.h). The fast kernel
+// breaks a mesher precondition on every such soup, so this runs the exact
+// rebuild; CI runs it under ASan too. Each must give a valid mesh with
+// colours inside the range of the curves' colours.
+void expect_soup_meshes(const Document& d, const char* what) {
+  auto r = build_mesh(d);
+  ASSERT_TRUE(r.ok()) << what << ": " << r.error().to_string();
+  EXPECT_TRUE(valid(*r)) << what;
+  for (const Rgb& c : r->colors)
+    for (int ch = 0; ch < 3; ++ch) {
+      ASSERT_GE(c[ch], -1e-6) << what;
+      ASSERT_LE(c[ch], 1 + 1e-6) << what;
+    }
+  EXPECT_GT(r->triangles.size(), d.curves.size()) << what;
+}
+
+TEST(MeshStress, ThousandsOfLocalCurves) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(0, 1);
+  // Extents up to 4% of the diagonal: ~40 000 vertices after the crossings,
+  // the density of the largest 2008 files.
+  const Document d = soup::make_soup(1024, 768, 2500, [&] { return u(rng); }, 0.04);
+  expect_soup_meshes(d, "2500 local curves");
+}
+
+TEST(MeshStress, CurvesSpanningTheCanvas) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Document d = soup::make_soup(512, 512, 150, [&] { return u(rng); });
+  expect_soup_meshes(d, "150 spanning curves");
+}
+
+TEST(MeshStress, SmallSoupsOfEveryKind) {
+  // The fuzz target's sizes (tests/fuzz/fuzz_mesh_soup.cpp), 30 seeds.
+  for (unsigned seed = 0; seed < 30; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double W = 8 + 200 * u(rng), H = 8 + 190 * u(rng);
+    const Document d = soup::make_soup(W, H, 1 + std::size_t(24 * u(rng)), [&] { return u(rng); });
+    expect_soup_meshes(d, ("seed " + std::to_string(seed)).c_str());
+  }
+}
+
+// Crossings count against max_constraint_points: 150 lines spanning the
+// canvas cross ~3 700 times, over a limit of 2 000 that their 300 end
+// points alone are well under.
+TEST(MeshLimit, CrossingsCountAsConstraintPoints) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Curve> lines;
+  for (int k = 0; k < 150; ++k)
+    lines.push_back(line({0, 512 * u(rng)}, {512, 512 * u(rng)}, kRed, kBlue));
+  const Document d = doc_of(512, 512, lines);
+  MeshOptions o;
+  o.max_constraint_points = 2000;
+  auto r = build_mesh(d, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit) << r.error().to_string();
+  EXPECT_NE(r.error().message.find("cross"), std::string::npos) << r.error().message;
+  // The same lines are meshed under the default limit.
+  auto ok = build_mesh(d);
+  ASSERT_TRUE(ok.ok()) << ok.error().to_string();
+  EXPECT_TRUE(valid(*ok));
 }
 
 // The size guard: more clipped constraint points than max_constraint_points

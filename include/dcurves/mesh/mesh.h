@@ -58,11 +58,13 @@ struct MeshOptions {
   // unmet.
   std::size_t max_vertices = 2000000;
   // Size guard, checked after flattening and clipping, before any
-  // triangulation: more constraint points (flattened curve points inside
-  // the canvas, over all curves) than this is a Limit error. Build time and
-  // memory grow with them (refinement may add up to 16 vertices per input
-  // point); the 2008 peer files stay under 30 000. A curve of 10^6
-  // segments used to run past 120 s and 7 GB.
+  // triangulation, and again as the curves are inserted: more constraint
+  // points (flattened curve points inside the canvas, over all curves; then
+  // with the crossings of curves added) than this is a Limit error. Build
+  // time and memory grow with them (refinement may add up to 16 vertices
+  // per input point); the 2008 peer files stay under 30 000. A curve of
+  // 10^6 segments used to run past 120 s and 7 GB; 1 000 curves spanning
+  // the canvas cross ~200 000 times.
   std::size_t max_constraint_points = 1u << 18;
 };
 
