@@ -10,7 +10,7 @@ if(TARGET dcurves_image AND TARGET dcurves_raster)
   add_executable(bench_image bench_image.cpp)
   target_compile_definitions(bench_image PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_image PRIVATE dcurves::image dcurves::raster dcurves::format
-    benchmark::benchmark)
+    benchmark::benchmark PkgConfig::SPNG)
 endif()
 if(TARGET dcurves_mesh AND TARGET dcurves_raster)
   add_executable(bench_mesh bench_mesh.cpp)

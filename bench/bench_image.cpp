@@ -2,12 +2,18 @@
 // Image codec benchmarks (docs/PERFORMANCE.md, "Start-up and image files"):
 // PNG encode of a 1024-px render of fish.xml (../shared/peer-samples, or
 // $DCURVES_PEER_SAMPLES) at each zlib level, PNG decode, JPEG encode and
-// decode. Counters: encoded size (bytes).
+// decode. Counters: encoded size (bytes). png_encode_spng is the peer of
+// png_encode: libspng's own single-threaded encoder (our reader's library)
+// with the same filter (Up) and zlib level, in the same run.
 #include <dcurves/format/io.h>
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
 #include <benchmark/benchmark.h>
+#include <spng.h>
+
+#include <algorithm>
+#include <vector>
 
 #include <cstdlib>
 #include <filesystem>
@@ -45,6 +51,39 @@ void png_encode(benchmark::State& st) {
   st.counters["bytes"] = double(bytes);
 }
 
+void png_encode_spng(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  std::size_t bytes = 0;
+  std::vector<std::uint8_t> px(img->rgb.size());
+  for (auto _ : st) {
+    for (std::size_t k = 0; k < px.size(); ++k)
+      px[k] = std::uint8_t(std::clamp(double(img->rgb[k]), 0.0, 1.0) * 255 + 0.5);
+    spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
+    spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
+    spng_ihdr ihdr{};
+    ihdr.width = std::uint32_t(img->width);
+    ihdr.height = std::uint32_t(img->height);
+    ihdr.bit_depth = 8;
+    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
+    spng_set_ihdr(ctx, &ihdr);
+    spng_set_srgb(ctx, 0);
+    spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, int(st.range(0)));
+    spng_set_option(ctx, SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_UP);
+    if (spng_encode_image(ctx, px.data(), px.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) != 0) {
+      spng_ctx_free(ctx);
+      return st.SkipWithError("spng_encode_image failed");
+    }
+    std::size_t n = 0;
+    int err = 0;
+    void* out = spng_get_png_buffer(ctx, &n, &err);
+    bytes = n;
+    std::free(out);
+    spng_ctx_free(ctx);
+  }
+  st.counters["bytes"] = double(bytes);
+}
+
 void png_decode(benchmark::State& st) {
   const Image* img = fish();
   if (!img) return st.SkipWithError("peer file fish.xml absent");
@@ -78,6 +117,7 @@ BENCHMARK(png_encode)
     ->Args({1, 16})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(png_encode_spng)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(png_decode)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(jpeg_encode)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(jpeg_decode)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -59,6 +59,14 @@ namespace dcurves::cli {
 void add_structure_options(CLI::App* sub, StructureOptions& s);
 void add_abstract(CLI::App& app, int& status);
 
+// Puts the process heap in transparent huge pages (glibc only; a no-op where
+// GLIBC_TUNABLES is set, so a user's own malloc tuning wins). The CLI owns
+// its process, so it may: the libraries never touch malloc's settings.
+// Why: a fresh process pays one page fault per 4 KiB it touches, ~2-4 us
+// each on this VM, and reading fish.xml touches ~8 MB (docs/PERFORMANCE.md,
+// "Start-up").
+void use_huge_page_heap();
+
 // Runs a command's body: installs the temporary-file signal handlers and
 // turns an escaped exception (out of memory included) into a message and
 // exit status 1.

@@ -16,8 +16,14 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <cstdint>
+#include <cstdlib>
 #include <sched.h>
+#include <sys/mman.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace dcurves::cli {
 
@@ -74,6 +80,29 @@ int parse_and_run(CLI::App& app, int argc, char** argv, const int& status) {
     return rc == 0 ? 0 : 2;
   }
   return status;
+}
+
+void use_huge_page_heap() {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  if (std::getenv("GLIBC_TUNABLES")) return;
+  // The main heap grows in 64 MiB steps of address space (not memory), and
+  // blocks up to 32 MiB come from it instead of their own mmap; the first
+  // step is advised as huge pages, so its first touches fault 2 MiB at a
+  // time. Render buffers of 2 MiB and more have their own huge-page mmap
+  // (BigAlloc, raster/grid.h).
+  constexpr std::size_t kPad = std::size_t(64) << 20, kHuge = std::size_t(2) << 20;
+  if (!mallopt(M_MMAP_THRESHOLD, 32 << 20) || !mallopt(M_TOP_PAD, int(kPad)) ||
+      !mallopt(M_TRIM_THRESHOLD, int(2 * kPad)))
+    return;
+  // Larger than the heap's free top (static constructors made the heap
+  // before main), so that it extends the heap by the pad now.
+  void* first = std::malloc(std::size_t(1) << 20);
+  if (!first) return;
+  const auto lo = (reinterpret_cast<std::uintptr_t>(first) + kHuge - 1) & ~(kHuge - 1);
+  const auto hi = reinterpret_cast<std::uintptr_t>(::sbrk(0)) & ~(kHuge - 1);
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  std::free(first);
+#endif
 }
 
 int run_guarded(const std::function<int()>& body) {

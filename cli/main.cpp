@@ -30,6 +30,7 @@ int run_vision(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dcurves::cli::use_huge_page_heap();
   return dcurves::cli::run_guarded([&]() -> int {
     if (argc > 1)
       for (const auto& c : dcurves::cli::kVisionCommands)

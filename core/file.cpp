@@ -3,7 +3,9 @@
 // (include/dcurves/core/file.h).
 #include <dcurves/core/file.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -27,18 +29,30 @@ Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
     std::fclose(f);
     return make_error(ErrorCode::Io, "is a directory, not a file", path);
   }
+  // Read straight into the string, sized from fstat (a regular file's size
+  // is a hint: it may change while read; pipes report 0), growing by
+  // doubling past it. One byte beyond max_bytes is asked for, to detect a
+  // file over the limit without reading all of it.
   std::string data;
-  char buf[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
-    if (data.size() + n > max_bytes) {
-      std::fclose(f);
-      return make_error(ErrorCode::Limit,
-                        "file is larger than the limit of " + std::to_string(max_bytes) + " bytes",
-                        path);
+  std::size_t used = 0;
+  const std::size_t cap = max_bytes < SIZE_MAX / 2 ? max_bytes + 1 : SIZE_MAX / 2;
+  const std::size_t hint = S_ISREG(st.st_mode) && st.st_size > 0 ? std::size_t(st.st_size) : 0;
+  data.resize(std::min(cap, hint + 1));
+  for (;;) {
+    if (used == data.size()) {
+      if (used >= cap) break;
+      data.resize(std::min(cap, std::max<std::size_t>(2 * used, 1 << 16)));
     }
-    data.append(buf, n);
+    const std::size_t n = std::fread(&data[used], 1, data.size() - used, f);
+    used += n;
+    if (n == 0) break;
   }
+  if (used > max_bytes) {
+    std::fclose(f);
+    return make_error(ErrorCode::Limit,
+                      "file is larger than the limit of " + std::to_string(max_bytes) + " bytes", path);
+  }
+  data.resize(used);
   const int e = std::ferror(f) ? errno : 0;
   const bool failed = std::ferror(f);
   std::fclose(f);

@@ -49,6 +49,45 @@ struct Speed {
       s += kWeight[i] * ((*this)(m - h * kNode[i]) + (*this)(m + h * kNode[i]));
     return s * h;
   }
+  // Interior local minima of the speed on (0, 1), at most 2: the sign
+  // changes from - to + of (|B'|^2)'/2 = v.v' (a cubic in u), bracketed on a
+  // grid of 1/16 and bisected. Near a (near-)cusp the speed dips to ~0 and
+  // is not smooth enough for Gauss-Legendre there; with the minimum as an
+  // end point of the intervals, adaptive refinement needs a few levels
+  // instead of ~40. Two sign changes within one grid cell are missed (the
+  // quadrature stays correct, only slower).
+  int minima(double out[2]) const {
+    const Vec2 A = d0 - 2.0 * d1 + d2, B = 2.0 * (d1 - d0), C = d0;  // v(u) = A u^2 + B u + C
+    auto g = [&](double u) {
+      const Vec2 v = (A * u + B) * u + C, dv = 2.0 * A * u + B;
+      return glm::dot(v, dv);
+    };
+    auto dg = [&](double u) {  // g' = |v'|^2 + v.v''
+      const Vec2 v = (A * u + B) * u + C, dv = 2.0 * A * u + B;
+      return glm::dot(dv, dv) + 2.0 * glm::dot(v, A);
+    };
+    int n = 0;
+    double u0 = 0, g0 = g(0);
+    for (int k = 1; k <= 16 && n < 2; ++k) {
+      const double u1 = k / 16.0, g1 = g(u1);
+      if (g0 < 0 && g1 >= 0) {
+        // Newton inside the bracket, bisection where a step leaves it.
+        double lo = u0, hi = u1, u = 0.5 * (lo + hi);
+        for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {
+          const double gu = g(u);
+          if (gu == 0) break;
+          (gu < 0 ? lo : hi) = u;
+          const double d = dg(u), next = d > 0 ? u - gu / d : lo - 1;
+          const double step = std::abs(next - u);
+          u = next > lo && next < hi ? next : 0.5 * (lo + hi);
+          if (step <= 1e-16) break;
+        }
+        if (u > 0 && u < 1) out[n++] = u;
+      }
+      u0 = u1, g0 = g1;
+    }
+    return n;
+  }
   // The control polygon's length (an upper bound of the arc length).
   double polygon(const Cubic& c) const {
     if (scale == 1)
@@ -72,6 +111,42 @@ double adapt(const Speed& sp, double a, double b, double whole, double tol, int 
   return left + adapt(sp, m, b, r, 0.5 * tol, depth + 1, splits);
 }
 
+// adapt() that also records its accepted intervals: appends (start, length
+// of [a0, start)) of each leaf to `leaves`, in order; returns the length.
+double adapt_leaves(const Speed& sp, double a, double b, double whole, double tol, int depth, int& splits,
+                    double before, std::vector<std::pair<double, double>>& leaves) {
+  double m = 0.5 * (a + b);
+  double l = sp.gauss(a, m), r = sp.gauss(m, b);
+  double diff = std::abs(l + r - whole);
+  if (depth >= 50 || !(diff > tol) || diff <= 1e-15 * std::abs(whole) || ++splits > kMaxSplits) {
+    leaves.push_back({a, before});
+    return l + r;
+  }
+  double left = adapt_leaves(sp, a, m, l, 0.5 * tol, depth + 1, splits, before, leaves);
+  return left + adapt_leaves(sp, m, b, r, 0.5 * tol, depth + 1, splits, before + left, leaves);
+}
+
+// Length on [a, b] with tolerance tol per unit of parameter, the interval
+// cut at the speed's interior minima; with `leaves`, the accepted intervals
+// are recorded (adapt_leaves).
+double integrate(const Speed& sp, double a, double b, double tol,
+                 std::vector<std::pair<double, double>>* leaves = nullptr) {
+  double cut[4], mins[2];
+  int n = 0;
+  cut[n++] = a;
+  for (int k = 0, m = sp.minima(mins); k < m; ++k)
+    if (mins[k] > a && mins[k] < b) cut[n++] = mins[k];
+  cut[n++] = b;
+  double len = 0;
+  for (int k = 0; k + 1 < n; ++k) {
+    const double p = cut[k], q = cut[k + 1], t = tol * (q - p);
+    int splits = 0;
+    len += leaves ? adapt_leaves(sp, p, q, sp.gauss(p, q), t, 0, splits, len, *leaves)
+                  : adapt(sp, p, q, sp.gauss(p, q), t, 0, splits);
+  }
+  return len;
+}
+
 // Length of c on [a, b], 0 <= a <= b <= 1. The tolerance is relative to the
 // control polygon's length, so a degenerate cubic (all points equal) returns
 // 0 without any division.
@@ -79,8 +154,7 @@ double length_between(const Cubic& c, double a, double b) {
   Speed sp(c);
   double poly = sp.polygon(c);
   if (poly == 0 || b <= a) return 0;
-  int splits = 0;
-  return adapt(sp, a, b, sp.gauss(a, b), 1e-12 * poly, 0, splits);
+  return integrate(sp, a, b, 1e-12 * poly);
 }
 
 }  // namespace
@@ -108,22 +182,59 @@ double bezier_length(const Cubic& c, double t) {
   return length_between(c, 0.0, std::clamp(t, 0.0, 1.0));
 }
 
+// Each segment's length is integrated once (the same adaptive rule as
+// bezier_length) and its accepted intervals are kept: fraction() then
+// integrates only from the start of the interval holding t, which on an
+// accepted interval is one level of Gauss-Legendre. Same tolerance, a
+// fraction of the work where a curve has many stops (the 2008 reader).
+constexpr std::size_t kMaxLeaves = 8;
+
 ArcLength::ArcLength(const Curve& c) {
   const std::size_t n = c.segment_count();
   segs_.reserve(n);
   cum_.reserve(n + 1);
+  leaf_begin_.reserve(n + 1);
   cum_.push_back(0);
   for (std::size_t i = 0; i < n; ++i) {
     segs_.push_back(c.segment(i));
-    cum_.push_back(cum_.back() + bezier_length(segs_.back()));
+    leaf_begin_.push_back(static_cast<std::uint32_t>(leaves_.size()));
+    const Cubic& s = segs_.back();
+    Speed sp(s);
+    const double poly = sp.polygon(s);
+    double len = 0;
+    if (poly != 0) {
+      const std::size_t at = leaves_.size();
+      len = integrate(sp, 0, 1, 1e-12 * poly, &leaves_);
+      // Memory stays within ~2x segs_: a segment needing more intervals
+      // (near a cusp) keeps one, and fraction() integrates it from 0.
+      if (leaves_.size() - at > kMaxLeaves) leaves_.resize(at + 1);
+    }
+    cum_.push_back(cum_.back() + len);
   }
+  leaf_begin_.push_back(static_cast<std::uint32_t>(leaves_.size()));
   total_ = cum_.back();
 }
 
 double ArcLength::fraction(CurveParam p) const {
   if (!(total_ > 0)) return 0;
   if (p.segment >= segs_.size()) return 1;
-  double s = (cum_[p.segment] + bezier_length(segs_[p.segment], p.t)) / total_;
+  const std::size_t i = p.segment;
+  const double t = std::clamp(p.t, 0.0, 1.0);
+  double len = 0;
+  if (t >= 1) {
+    len = cum_[i + 1] - cum_[i];
+  } else if (t > 0 && leaf_begin_[i] < leaf_begin_[i + 1]) {
+    // The last interval starting at or before t; its end (or the segment's).
+    const auto first = leaves_.begin() + leaf_begin_[i], last = leaves_.begin() + leaf_begin_[i + 1];
+    auto it = std::upper_bound(first, last, t, [](double v, const std::pair<double, double>& l) {
+      return v < l.first;
+    });
+    --it;  // first->first == 0 <= t
+    const double end_len = it + 1 < last ? (it + 1)->second : cum_[i + 1] - cum_[i];
+    // Clamped to the interval's own length: monotone across its end.
+    len = std::min(it->second + length_between(segs_[i], it->first, t), end_len);
+  }
+  double s = (cum_[i] + len) / total_;
   return std::min(s, 1.0);
 }
 

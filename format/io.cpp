@@ -4,6 +4,8 @@
 #include <dcurves/format/orzan2008.h>
 #include <dcurves/format/svg.h>
 
+#include "readers.h"
+
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -16,6 +18,7 @@
 #include <sys/stat.h>
 #include <random>
 #include <unistd.h>
+#include <utility>
 
 namespace dcurves {
 
@@ -44,7 +47,7 @@ Result<Document> load_document(const std::string& path, const Limits& limits) {
     Orzan2008ReadOptions o;
     o.limits = limits;
     o.source_name = path;
-    return read_orzan2008(*text, o);
+    return detail::read_orzan2008_owned(std::move(*text), o);
   }
   SvgReadOptions o;
   o.limits = limits;

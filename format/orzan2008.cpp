@@ -26,6 +26,7 @@
 #include <dcurves/format/orzan2008.h>
 
 #include "number.h"
+#include "readers.h"
 #include "xml_util.h"
 
 #include <algorithm>
@@ -222,9 +223,8 @@ void write_color(std::string& out, const char* item, const ColorStop& s, const A
   out += " />\n";
 }
 
-}  // namespace
-
-Result<Document> read_orzan2008(std::string_view text, const Orzan2008ReadOptions& opt) {
+// `owned`, where given, holds `text` and is parsed in place.
+Result<Document> read_impl(std::string_view text, std::string* owned, const Orzan2008ReadOptions& opt) {
   const Limits& lim = opt.limits;
   if (text.size() > lim.max_file_bytes)
     return make_error(ErrorCode::Limit,
@@ -233,7 +233,8 @@ Result<Document> read_orzan2008(std::string_view text, const Orzan2008ReadOption
                       opt.source_name);
   SourceMap map(text, opt.source_name);
   pugi::xml_document xml;
-  if (auto st = detail::parse_xml(text, map, xml); !st) return st.error();
+  if (auto st = owned ? detail::parse_xml_inplace(*owned, map, xml) : detail::parse_xml(text, map, xml); !st)
+    return st.error();
   pugi::xml_node root = xml.document_element();
   if (!root) return make_error(ErrorCode::Parse, "no root element", opt.source_name, 1, 1);
   if (std::strcmp(root.name(), "curve_set") != 0)
@@ -271,11 +272,23 @@ Result<Document> read_orzan2008(std::string_view text, const Orzan2008ReadOption
   return doc;
 }
 
+}  // namespace
+
+Result<Document> read_orzan2008(std::string_view text, const Orzan2008ReadOptions& opt) {
+  return read_impl(text, nullptr, opt);
+}
+
+namespace detail {
+Result<Document> read_orzan2008_owned(std::string text, const Orzan2008ReadOptions& opt) {
+  return read_impl(text, &text, opt);
+}
+}  // namespace detail
+
 Result<Document> read_orzan2008_file(const std::string& path, Orzan2008ReadOptions opt) {
   auto text = read_file(path, opt.limits.max_file_bytes);
   if (!text) return text.error();
   opt.source_name = path;
-  return read_orzan2008(*text, opt);
+  return detail::read_orzan2008_owned(std::move(*text), opt);
 }
 
 std::string write_orzan2008(const Document& doc) {

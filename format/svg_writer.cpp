@@ -134,6 +134,13 @@ std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
   const std::string w = number(doc.canvas.width, detail::kExact);
   const std::string h = number(doc.canvas.height, detail::kExact);
   std::string out = root_start(doc.canvas, doc.space, kFormatVersion);
+  {  // ~20 bytes per number: one allocation instead of ~20 doublings
+    std::size_t guess = out.size() + 256;
+    for (const Curve& c : doc.curves)
+      guess += 128 + 40 * c.points.size() + 64 * (c.left.size() + c.right.size()) + 40 * c.blur.size();
+    if (doc.preview && opt.embed_preview) guess += doc.preview->data.size() * 4 / 3 + 256;
+    out.reserve(guess);
+  }
   if (doc.preview && opt.embed_preview) {
     out += "  <image";
     attr(out, "dcv:role", "preview");

@@ -11,8 +11,10 @@ namespace dcurves::detail {
 
 SourceMap::SourceMap(std::string_view text, std::string file) : file_(std::move(file)) {
   line_starts_.push_back(0);
-  for (std::size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '\n') line_starts_.push_back(i + 1);
+  line_starts_.reserve(text.size() / 32 + 1);
+  for (const char* p = text.data(), *end = p + text.size();
+       !text.empty() && (p = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)))) != nullptr;)
+    line_starts_.push_back(std::size_t(++p - text.data()));
 }
 
 std::pair<int, int> SourceMap::locate(std::ptrdiff_t offset) const {
@@ -74,6 +76,16 @@ Result<void> check_xml_text(std::string_view text, const SourceMap& map) {
   std::size_t i = starts_with(text, 0, "\xEF\xBB\xBF") ? 3 : 0;
   const std::size_t start = i;
   for (std::uint32_t cp = 0; i < text.size();) {
+    // Fast path: 8 bytes of printable ASCII (0x20..0x7F) at a time.
+    if (i + 8 <= text.size()) {
+      std::uint64_t w;
+      std::memcpy(&w, text.data() + i, 8);
+      constexpr std::uint64_t k01 = 0x0101010101010101u, k80 = 0x8080808080808080u;
+      if (((w | ((w - 0x20 * k01) & ~w)) & k80) == 0) {  // no byte >= 0x80, none < 0x20
+        i += 8;
+        continue;
+      }
+    }
     const std::size_t len = utf8_decode(text, i, cp);
     if (len == 0) return map.error_at(std::ptrdiff_t(i), ErrorCode::Parse, "invalid UTF-8 byte sequence");
     if (!is_xml_char(cp)) {
@@ -89,6 +101,7 @@ Result<void> check_xml_text(std::string_view text, const SourceMap& map) {
   for (i = start; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '<') {
+      if (i + 1 < text.size() && text[i + 1] != '!' && text[i + 1] != '?') continue;  // a tag
       std::size_t end = std::string_view::npos;
       if (starts_with(text, i, "<!--")) end = text.find("-->", i + 4);
       else if (starts_with(text, i, "<![CDATA[")) end = text.find("]]>", i + 9);
@@ -143,6 +156,14 @@ Result<void> parse_xml(std::string_view text, const SourceMap& map, pugi::xml_do
   // parse_default minus DOCTYPE content; entities beyond the five are errors.
   unsigned flags = pugi::parse_default & ~pugi::parse_doctype;
   pugi::xml_parse_result r = doc.load_buffer(text.data(), text.size(), flags, pugi::encoding_utf8);
+  if (!r) return map.error_at(r.offset, ErrorCode::Parse, std::string("XML: ") + r.description());
+  return Ok{};
+}
+
+Result<void> parse_xml_inplace(std::string& text, const SourceMap& map, pugi::xml_document& doc) {
+  if (auto st = check_xml_text(text, map); !st) return st;
+  unsigned flags = pugi::parse_default & ~pugi::parse_doctype;
+  pugi::xml_parse_result r = doc.load_buffer_inplace(text.data(), text.size(), flags, pugi::encoding_utf8);
   if (!r) return map.error_at(r.offset, ErrorCode::Parse, std::string("XML: ") + r.description());
   return Ok{};
 }

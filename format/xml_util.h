@@ -39,6 +39,10 @@ class SourceMap {
 // at their line and column.
 Result<void> check_xml_text(std::string_view text, const SourceMap& map);
 Result<void> parse_xml(std::string_view text, const SourceMap& map, pugi::xml_document& doc);
+// The same on a string the caller hands over: pugixml parses it in place
+// (no copy; the text is overwritten and must outlive doc). `map` must have
+// been built from the text before.
+Result<void> parse_xml_inplace(std::string& text, const SourceMap& map, pugi::xml_document& doc);
 
 // Local name of an element or attribute ("dcv:left" -> "left").
 std::string_view local_name(const char* qualified);

@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# dcurves::image — image files: PNG (libspng) and JPEG (libjpeg-turbo) built
+# dcurves::image — image files: PNG (read: libspng; write: zlib) and JPEG (libjpeg-turbo) built
 # in; every other format through OpenImageIO in the "oiio" plugin
 # (dcurves-oiio.so), loaded on first use.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET GLOBAL spng)
 find_package(JPEG REQUIRED)
+find_package(ZLIB REQUIRED)
 dcurves_add_module(image
   image_io.cpp
   png.cpp
@@ -13,7 +14,7 @@ dcurves_add_module(image
 )
 target_link_libraries(dcurves_image
   PUBLIC dcurves::core
-  PRIVATE PkgConfig::SPNG JPEG::JPEG)
+  PRIVATE PkgConfig::SPNG JPEG::JPEG ZLIB::ZLIB)
 
 # The plugin: OpenImageIO is looked for only here; without it (or with
 # DCURVES_WITH_OIIO=OFF) the other formats report what to install.

@@ -1,12 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// PNG on libspng: every colour type and bit depth on read (grey, grey+alpha,
-// RGB, RGBA, palette with tRNS, 1–16 bits, interlaced), RGB 8/16-bit on write
-// with an sRGB chunk. Truncated data and CRC errors are decoder errors.
+// PNG: read on libspng, every colour type and bit depth (grey, grey+alpha,
+// RGB, RGBA, palette with tRNS, 1–16 bits, interlaced); written here on
+// zlib, RGB 8/16-bit with an sRGB chunk, deflated in parallel bands. Truncated data and CRC errors are decoder errors.
 #include "codecs.h"
 
-#include <spng.h>
+#include <dcurves/core/parallel.h>
 
+#include <spng.h>
+#include <zlib.h>
+
+#include <cstring>
 #include <memory>
+#include <new>
+#include <string>
+#include <vector>
 
 namespace dcurves::image_detail {
 
@@ -17,50 +24,174 @@ struct CtxFree {
 };
 using Ctx = std::unique_ptr<spng_ctx, CtxFree>;
 
-struct SinkState {
-  const Sink* sink;
-  Status status;
+}  // namespace
+
+// The writer: PNG chunks framed here, the zlib stream made of row bands
+// deflated in parallel (pigz's scheme). Each band is raw deflate ending on a
+// byte boundary (Z_SYNC_FLUSH; the last band Z_FINISH), so the bands join
+// into one valid stream; the zlib header leads it and the Adler-32 of the
+// whole (adler32_combine of the bands') ends it. Bands depend on the image
+// size only, so the bytes never depend on the thread count. Each band
+// restarts the 32 KiB dictionary: ~0.2% larger than one stream for 8 bands
+// of a 1024×681 render, at half the time on 2 cores (bench_image,
+// docs/PERFORMANCE.md "Start-up and image files"). Filter: Up on every row
+// (smooth images: the fastest choice, within 5% of per-row heuristics).
+namespace {
+
+void put32(std::uint8_t* p, std::uint32_t v) {
+  p[0] = std::uint8_t(v >> 24), p[1] = std::uint8_t(v >> 16), p[2] = std::uint8_t(v >> 8), p[3] = std::uint8_t(v);
+}
+
+// One chunk: length, type, data, CRC of type + data.
+Status put_chunk(const Sink& sink, const char type[4], const std::uint8_t* data, std::size_t n) {
+  std::uint8_t head[8], tail[4];
+  put32(head, std::uint32_t(n));
+  std::memcpy(head + 4, type, 4);
+  uLong crc = crc32(0, head + 4, 4);
+  if (n) crc = crc32_z(crc, data, n);
+  put32(tail, std::uint32_t(crc));
+  if (auto st = sink(head, 8); !st) return st;
+  if (n)
+    if (auto st = sink(data, n); !st) return st;
+  return sink(tail, 4);
+}
+
+struct Band {
+  std::vector<std::uint8_t> out;  // the band's deflate bytes
+  uLong adler = 1;
+  uLong crc = 0;  // CRC-32 of "IDAT", the zlib header (first band) and out
+  std::size_t raw = 0;  // filtered bytes in the band
+  int error = Z_OK;
 };
 
-int write_cb(spng_ctx*, void* user, void* data, std::size_t len) {
-  auto* s = static_cast<SinkState*>(user);
-  s->status = (*s->sink)(data, len);
-  return s->status ? 0 : SPNG_IO_ERROR;
-}
+struct Deflater {
+  z_stream z{};
+  bool ready = false;
+  Deflater() = default;
+  Deflater(const Deflater&) = delete;
+  Deflater& operator=(const Deflater&) = delete;
+  ~Deflater() {
+    if (ready) deflateEnd(&z);
+  }
+};
 
 }  // namespace
 
 Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
-  Ctx ctx(spng_ctx_new(SPNG_CTX_ENCODER));
-  if (!ctx) throw std::bad_alloc();
-  SinkState state{&sink, Ok{}};
-  spng_set_png_stream(ctx.get(), write_cb, &state);
-  spng_ihdr ihdr{};
-  ihdr.width = std::uint32_t(img.width);
-  ihdr.height = std::uint32_t(img.height);
-  ihdr.bit_depth = std::uint8_t(bits);
-  ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
-  spng_set_ihdr(ctx.get(), &ihdr);
-  spng_set_srgb(ctx.get(), 0);  // perceptual
-  spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, std::clamp(level, 0, 9));
-  // Smooth images: the Up predictor alone is the fastest choice and within
-  // 5% of the per-row heuristics' size (bench/bench_image.cpp; figures in
-  // docs/PERFORMANCE.md, "Start-up and image files").
-  spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_UP);
-  const std::size_t n = img.rgb.size();
-  int r;
-  if (bits == 16) {
-    std::vector<std::uint16_t> px(n);
-    for (std::size_t k = 0; k < n; ++k) px[k] = to_u16(img.rgb[k]);
-    r = spng_encode_image(ctx.get(), px.data(), n * 2, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
-  } else {
-    std::vector<std::uint8_t> px(n);
-    for (std::size_t k = 0; k < n; ++k) px[k] = to_u8(img.rgb[k]);
-    r = spng_encode_image(ctx.get(), px.data(), n, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+  const std::size_t W = std::size_t(img.width), H = std::size_t(img.height);
+  const std::size_t bps = bits == 16 ? 2 : 1, row = W * 3 * bps;  // bytes per row, no filter byte
+  if (W == 0 || H == 0 || W > 0x7fffffff || H > 0x7fffffff || img.rgb.size() != W * H * 3)
+    return make_error(ErrorCode::Argument, "PNG encoder: bad image size");
+  level = std::clamp(level, 0, 9);
+  // ~256 KiB of raw rows per band.
+  const std::size_t band_rows = std::max<std::size_t>(1, (std::size_t(1) << 18) / (row + 1));
+  const std::size_t bands = (H + band_rows - 1) / band_rows;
+  std::vector<Band> band(bands);
+  const int threads = std::max(1, max_threads());
+  std::vector<Deflater> def(static_cast<std::size_t>(threads));
+  // Level 1 (the default) is zlib's run-length strategy: on Up-filtered
+  // renders, whose rows differ little, it is faster than level 1's LZ77 and
+  // 12% smaller (fish.xml at 1024 px: 11.4 ms, 414 KB against 13.8 ms, 473
+  // KB; smaller than levels 2 and 3 too). Levels 2-9 are zlib's own.
+  const int strategy = level == 1 ? Z_RLE : Z_DEFAULT_STRATEGY;
+  // zlib header (RFC 1950): deflate, 32 KiB window, FLEVEL from the level.
+  const int flevel = level < 2 ? 0 : level < 6 ? 1 : level == 6 ? 2 : 3;
+  std::uint8_t zhead[2] = {0x78, std::uint8_t(flevel << 6)};
+  zhead[1] = std::uint8_t(zhead[1] + (31 - (zhead[0] * 256 + zhead[1]) % 31) % 31);
+  auto sample = [&](std::size_t y, std::uint8_t* dst) {
+    const float* src = img.rgb.data() + y * W * 3;
+    if (bps == 1) {
+      for (std::size_t k = 0; k < 3 * W; ++k) dst[k] = to_u8(src[k]);
+    } else {
+      for (std::size_t k = 0; k < 3 * W; ++k) {
+        const std::uint16_t v = to_u16(src[k]);
+        dst[2 * k] = std::uint8_t(v >> 8), dst[2 * k + 1] = std::uint8_t(v);
+      }
+    }
+  };
+  parallel_for_slot(bands, 1, [&](int slot, std::size_t b0, std::size_t b1) {
+    std::vector<std::uint8_t> prev(row), cur(row), filtered;
+    Deflater& d = def[std::size_t(slot)];
+    for (std::size_t b = b0; b < b1; ++b) {
+      Band& bd = band[b];
+      const std::size_t y0 = b * band_rows, y1 = std::min(H, y0 + band_rows);
+      filtered.resize((y1 - y0) * (row + 1));
+      if (y0 > 0) sample(y0 - 1, prev.data());
+      else std::fill(prev.begin(), prev.end(), std::uint8_t(0));
+      std::uint8_t* f = filtered.data();
+      for (std::size_t y = y0; y < y1; ++y) {
+        sample(y, cur.data());
+        *f++ = 2;  // Up: Raw(x) - Prior(x), modulo 256
+        for (std::size_t k = 0; k < row; ++k) f[k] = std::uint8_t(cur[k] - prev[k]);
+        f += row;
+        std::swap(prev, cur);
+      }
+      bd.raw = filtered.size();
+      bd.adler = adler32_z(adler32_z(0, nullptr, 0), filtered.data(), filtered.size());
+      if (!d.ready) {
+        if ((bd.error = deflateInit2(&d.z, level, Z_DEFLATED, -15, 8, strategy)) != Z_OK) return;
+        d.ready = true;
+      } else if ((bd.error = deflateReset(&d.z)) != Z_OK) {
+        return;
+      }
+      bd.out.resize(deflateBound(&d.z, uLong(filtered.size())) + 16);
+      d.z.next_in = filtered.data();
+      d.z.avail_in = uInt(filtered.size());
+      d.z.next_out = bd.out.data();
+      d.z.avail_out = uInt(bd.out.size());
+      const int r = deflate(&d.z, b + 1 == bands ? Z_FINISH : Z_SYNC_FLUSH);
+      if (d.z.avail_in != 0 || (b + 1 == bands ? r != Z_STREAM_END : r != Z_OK)) {
+        bd.error = r == Z_OK ? Z_BUF_ERROR : r;
+        return;
+      }
+      bd.out.resize(bd.out.size() - d.z.avail_out);
+      bd.crc = crc32(0, reinterpret_cast<const Bytef*>("IDAT"), 4);
+      if (b == 0) bd.crc = crc32(bd.crc, zhead, 2);
+      bd.crc = crc32_z(bd.crc, bd.out.data(), bd.out.size());
+    }
+  });
+  for (const Band& bd : band)
+    if (bd.error != Z_OK) {
+      if (bd.error == Z_MEM_ERROR) throw std::bad_alloc();
+      return make_error(ErrorCode::Internal, "PNG encoder: zlib error " + std::to_string(bd.error));
+    }
+
+  static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (auto st = sink(kSignature, 8); !st) return st;
+  std::uint8_t ihdr[13];
+  put32(ihdr, std::uint32_t(W));
+  put32(ihdr + 4, std::uint32_t(H));
+  ihdr[8] = std::uint8_t(bits), ihdr[9] = 2, ihdr[10] = 0, ihdr[11] = 0, ihdr[12] = 0;  // RGB, not interlaced
+  if (auto st = put_chunk(sink, "IHDR", ihdr, 13); !st) return st;
+  const std::uint8_t srgb = 0;  // rendering intent: perceptual
+  if (auto st = put_chunk(sink, "sRGB", &srgb, 1); !st) return st;
+  uLong adler = band[0].adler;
+  for (std::size_t b = 1; b < bands; ++b) adler = adler32_combine(adler, band[b].adler, z_off_t(band[b].raw));
+  std::uint8_t ztail[4];
+  put32(ztail, std::uint32_t(adler));
+  // One IDAT per band; the first also holds the zlib header, the last the
+  // Adler-32 (a chunk boundary may fall anywhere in the stream).
+  for (std::size_t b = 0; b < bands; ++b) {
+    const std::vector<std::uint8_t>& o = band[b].out;
+    const bool first = b == 0, last = b + 1 == bands;
+    const std::size_t n = o.size() + (first ? 2 : 0) + (last ? 4 : 0);
+    if (n > 0x7fffffffu) return make_error(ErrorCode::Limit, "PNG encoder: band too large");
+    std::uint8_t head[8], tail[4];
+    put32(head, std::uint32_t(n));
+    std::memcpy(head + 4, "IDAT", 4);
+    uLong crc = band[b].crc;
+    if (last) crc = crc32(crc, ztail, 4);
+    put32(tail, std::uint32_t(crc));
+    if (auto st = sink(head, 8); !st) return st;
+    if (first)
+      if (auto st = sink(zhead, 2); !st) return st;
+    if (!o.empty())
+      if (auto st = sink(o.data(), o.size()); !st) return st;
+    if (last)
+      if (auto st = sink(ztail, 4); !st) return st;
+    if (auto st = sink(tail, 4); !st) return st;
   }
-  if (!state.status) return state.status;
-  if (r != 0) return make_error(ErrorCode::Io, std::string("PNG encoder: ") + spng_strerror(r));
-  return Ok{};
+  return put_chunk(sink, "IEND", nullptr, 0);
 }
 
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,

@@ -129,6 +129,25 @@ TEST(BezierLength, CuspMatchesDensePolyline) {
   EXPECT_NEAR(bezier_length(c) / polyline_length(c, 1000000), 1.0, 1e-9);
 }
 
+TEST(BezierLength, NearCuspsAndPartialLengthsMatchDensePolylines) {
+  // The cusp above with its speed minimum lifted by eps (P2 moved): the
+  // speed is smooth but nearly singular; its minimum cuts the quadrature
+  // interval. Whole lengths, lengths up to t, and the fraction table of
+  // ArcLength against polylines of 10^6 chords (the chord error is ~1e-11
+  // here: the curvature stays below ~1/eps only on ~eps of the length).
+  for (double eps : {1e-1, 1e-3, 1e-5}) {
+    Cubic c{Vec2(0, 0), Vec2(100, 100), Vec2(0, 100 - 100 * eps), Vec2(100, 0)};
+    const double whole = polyline_length(c, 1000000);
+    EXPECT_NEAR(bezier_length(c) / whole, 1.0, 1e-9) << eps;
+    const ArcLength al(curve_of({c[0], c[1], c[2], c[3]}));
+    for (double t : {0.1, 0.4999, 0.5, 0.5001, 0.73}) {
+      const double part = polyline_length(c, 1000000, t);
+      EXPECT_NEAR(bezier_length(c, t) / part, 1.0, 1e-9) << eps << " " << t;
+      EXPECT_NEAR(al.fraction({0, t}), part / whole, 1e-9) << eps << " " << t;
+    }
+  }
+}
+
 TEST(BezierLength, SplitHalvesAddUp) {
   std::mt19937 rng(5);
   for (int k = 0; k < 100; ++k) {

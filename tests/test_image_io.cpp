@@ -2,12 +2,15 @@
 // The image module's built-in codecs against independent ones: PNG against
 // pypng (python3-png) and OpenImageIO, JPEG against libjpeg-turbo's cjpeg /
 // djpeg and OpenImageIO; truncated and corrupt files; the plugin formats.
+#include <dcurves/core/parallel.h>
 #include <dcurves/image/image_io.h>
 
 #include "testing.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
+#include <tuple>
 
 #include <cmath>
 #include <cstdint>
@@ -63,17 +66,25 @@ void write_bytes(const fs::path& p, const std::vector<std::uint8_t>& b) {
 
 }  // namespace
 
+// The writer deflates bands of ~256 KiB of rows in parallel and joins them
+// into one zlib stream: one band (61x37), several (400x1500: 7 bands of 8
+// bits, 14 of 16), at the stored, run-length and LZ77 levels.
 TEST(ImagePng, WritesExactValuesThatOpenImageIoReads) {
-  const Image img = gradient(61, 37);
+  for (const auto& [W, H, level] : {std::tuple{61, 37, 1}, std::tuple{400, 1500, 0},
+                                    std::tuple{400, 1500, 1}, std::tuple{400, 1500, 6}})
   for (int bits : {8, 16}) {
+    SCOPED_TRACE(std::to_string(W) + "x" + std::to_string(H) + " level " + std::to_string(level));
+    const Image img = gradient(W, H);
     const fs::path p = temp_dir() / ("g" + std::to_string(bits) + ".png");
     ImageWriteOptions o;
     o.bits = bits;
+    o.png_level = level;
+    o.force = true;
     ASSERT_TRUE(write_image(img, p.string(), o));
     int w, h, n;
     auto px = oiio_pixels(p, w, h, n);
-    ASSERT_EQ(w, 61);
-    ASSERT_EQ(h, 37);
+    ASSERT_EQ(w, W);
+    ASSERT_EQ(h, H);
     ASSERT_EQ(n, 3);
     const double q = bits == 16 ? 65535 : 255;
     for (std::size_t k = 0; k < px.size(); ++k)
@@ -84,6 +95,35 @@ TEST(ImagePng, WritesExactValuesThatOpenImageIoReads) {
     ASSERT_TRUE(back) << back.error().to_string();
     for (std::size_t k = 0; k < px.size(); ++k) ASSERT_FLOAT_EQ(back->rgb[k], px[k]);
   }
+}
+
+// The bytes are the same whatever the thread count (bands depend on the
+// image size only), and pypng, which checks every chunk's CRC and the zlib
+// stream's Adler-32, reads the file to the same values.
+TEST(ImagePng, BytesDoNotDependOnThreadsAndPypngReadsThem) {
+  const Image img = gradient(333, 2001);
+  std::vector<std::uint8_t> ref;
+  for (int threads : {1, 2, 3}) {
+    ThreadCountScope scope(threads);
+    auto b = encode_png(img, 8, 1);
+    ASSERT_TRUE(b) << b.error().to_string();
+    if (ref.empty()) ref = *b;
+    else EXPECT_TRUE(*b == ref) << threads << " threads";
+  }
+  if (!have_pypng()) GTEST_SKIP() << "python3-png is not installed (scripts/setup installs it)";
+  const fs::path p = temp_dir() / "bands.png", out = temp_dir() / "bands.txt";
+  write_bytes(p, ref);
+  ASSERT_EQ(run_command(std::string(kPython) + " -c 'import png,sys; w,h,rows,i=png.Reader(filename=sys.argv[1]).read(); "
+                                            "open(sys.argv[2],\"w\").write(\" \".join(str(v) for r in rows for v in r))' " +
+                        p.string() + " " + out.string()),
+            0);
+  std::ifstream f(out);
+  std::size_t k = 0;
+  for (long v; f >> v; ++k) {
+    ASSERT_LT(k, img.rgb.size());
+    ASSERT_EQ(v, std::lround(std::clamp(double(img.rgb[k]), 0.0, 1.0) * 255)) << "sample " << k;
+  }
+  EXPECT_EQ(k, img.rgb.size());
 }
 
 // Every colour type pypng writes (grey 1–16 bits, grey+alpha, RGB, RGBA,

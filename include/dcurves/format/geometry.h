@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -48,6 +49,10 @@ class DCURVES_API ArcLength {
  private:
   std::vector<Cubic> segs_;
   std::vector<double> cum_;  // cum_[i] = length of segments [0, i)
+  // The adaptive quadrature's accepted intervals: (start t, length of the
+  // segment before it); segment i owns leaves_[leaf_begin_[i], leaf_begin_[i + 1]).
+  std::vector<std::pair<double, double>> leaves_;
+  std::vector<std::uint32_t> leaf_begin_;
   double total_ = 0;
 };
 

@@ -27,7 +27,9 @@ struct ImageWriteOptions {
   // default, also means half) or 32 (float). JPEG: 8.
   int bits = 8;
   int quality = 90;        // JPEG and WebP, 1–100
-  int png_level = 1;       // zlib level of PNG, 0–9 (1: fast, ~15% larger than 6)
+  // PNG compression, 0–9: 0 stored, 1 zlib's run-length strategy (fast; on
+  // renders ~15% larger than 6), 2–9 zlib's levels.
+  int png_level = 1;
   bool force = false;      // replace a read-only file (FileWriteOptions::force)
 };
 
