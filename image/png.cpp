@@ -64,9 +64,11 @@ struct Band {
   int error = Z_OK;
 };
 
+// A slot's reusable state: its zlib stream and buffers.
 struct Deflater {
   z_stream z{};
   bool ready = false;
+  std::vector<std::uint8_t> prev, cur, filtered, out;
   Deflater() = default;
   Deflater(const Deflater&) = delete;
   Deflater& operator=(const Deflater&) = delete;
@@ -110,8 +112,9 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
     }
   };
   parallel_for_slot(bands, 1, [&](int slot, std::size_t b0, std::size_t b1) {
-    std::vector<std::uint8_t> prev(row), cur(row), filtered;
     Deflater& d = def[std::size_t(slot)];
+    std::vector<std::uint8_t>&prev = d.prev, &cur = d.cur, &filtered = d.filtered;
+    prev.resize(row), cur.resize(row);
     for (std::size_t b = b0; b < b1; ++b) {
       Band& bd = band[b];
       const std::size_t y0 = b * band_rows, y1 = std::min(H, y0 + band_rows);
@@ -134,17 +137,17 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
       } else if ((bd.error = deflateReset(&d.z)) != Z_OK) {
         return;
       }
-      bd.out.resize(deflateBound(&d.z, uLong(filtered.size())) + 16);
+      d.out.resize(deflateBound(&d.z, uLong(filtered.size())) + 16);
       d.z.next_in = filtered.data();
       d.z.avail_in = uInt(filtered.size());
-      d.z.next_out = bd.out.data();
-      d.z.avail_out = uInt(bd.out.size());
+      d.z.next_out = d.out.data();
+      d.z.avail_out = uInt(d.out.size());
       const int r = deflate(&d.z, b + 1 == bands ? Z_FINISH : Z_SYNC_FLUSH);
       if (d.z.avail_in != 0 || (b + 1 == bands ? r != Z_STREAM_END : r != Z_OK)) {
         bd.error = r == Z_OK ? Z_BUF_ERROR : r;
         return;
       }
-      bd.out.resize(bd.out.size() - d.z.avail_out);
+      bd.out.assign(d.out.begin(), d.out.end() - std::ptrdiff_t(d.z.avail_out));
       bd.crc = crc32(0, reinterpret_cast<const Bytef*>("IDAT"), 4);
       if (b == 0) bd.crc = crc32(bd.crc, zhead, 2);
       bd.crc = crc32_z(bd.crc, bd.out.data(), bd.out.size());
@@ -156,15 +159,31 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
       return make_error(ErrorCode::Internal, "PNG encoder: zlib error " + std::to_string(bd.error));
     }
 
+  // Small pieces are gathered and handed to the sink with the next band:
+  // two sink calls per band instead of five.
+  std::vector<std::uint8_t> small;
+  auto put = [&](const void* p, std::size_t n) {
+    small.insert(small.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
+  };
+  const Sink gather = [&](const void* p, std::size_t n) -> Status {
+    put(p, n);
+    return Ok{};
+  };
+  auto flush = [&]() -> Status {
+    if (small.empty()) return Ok{};
+    Status st = sink(small.data(), small.size());
+    small.clear();
+    return st;
+  };
   static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (auto st = sink(kSignature, 8); !st) return st;
+  put(kSignature, 8);
   std::uint8_t ihdr[13];
   put32(ihdr, std::uint32_t(W));
   put32(ihdr + 4, std::uint32_t(H));
   ihdr[8] = std::uint8_t(bits), ihdr[9] = 2, ihdr[10] = 0, ihdr[11] = 0, ihdr[12] = 0;  // RGB, not interlaced
-  if (auto st = put_chunk(sink, "IHDR", ihdr, 13); !st) return st;
+  put_chunk(gather, "IHDR", ihdr, 13);
   const std::uint8_t srgb = 0;  // rendering intent: perceptual
-  if (auto st = put_chunk(sink, "sRGB", &srgb, 1); !st) return st;
+  put_chunk(gather, "sRGB", &srgb, 1);
   uLong adler = band[0].adler;
   for (std::size_t b = 1; b < bands; ++b) adler = adler32_combine(adler, band[b].adler, z_off_t(band[b].raw));
   std::uint8_t ztail[4];
@@ -182,16 +201,16 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
     uLong crc = band[b].crc;
     if (last) crc = crc32(crc, ztail, 4);
     put32(tail, std::uint32_t(crc));
-    if (auto st = sink(head, 8); !st) return st;
-    if (first)
-      if (auto st = sink(zhead, 2); !st) return st;
+    put(head, 8);
+    if (first) put(zhead, 2);
+    if (auto st = flush(); !st) return st;
     if (!o.empty())
       if (auto st = sink(o.data(), o.size()); !st) return st;
-    if (last)
-      if (auto st = sink(ztail, 4); !st) return st;
-    if (auto st = sink(tail, 4); !st) return st;
+    if (last) put(ztail, 4);
+    put(tail, 4);
   }
-  return put_chunk(sink, "IEND", nullptr, 0);
+  put_chunk(gather, "IEND", nullptr, 0);
+  return flush();
 }
 
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,

@@ -28,6 +28,11 @@ constexpr double kTailFloor = 1.2;
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
+#ifdef MADV_POPULATE_WRITE
+constexpr int kPopulateWrite = MADV_POPULATE_WRITE;
+#else
+constexpr int kPopulateWrite = 23;  // Linux's value; EINVAL on older kernels
+#endif
 // Mapped length of a big block: whole 4 KiB pages, or whole 2 MiB pages
 // when that wastes at most 1/16 of the block.
 std::size_t map_length(std::size_t bytes) {
@@ -50,6 +55,10 @@ void* big_alloc(std::size_t bytes) {
   if (a > b) munmap(m, a - b);
   if (b + kHugePage > a) munmap(reinterpret_cast<void*>(a + len), b + kHugePage - a);
   madvise(reinterpret_cast<void*>(a), len, MADV_HUGEPAGE);  // a hint: may fail
+  // Every block is written in full soon after: fault it in now, in one call
+  // (Linux >= 5.14; a hint elsewhere), instead of one trap per 4 KiB page
+  // of its tail beyond the last whole 2 MiB page.
+  madvise(reinterpret_cast<void*>(a), len, kPopulateWrite);
   return reinterpret_cast<void*>(a);
 #else
   return ::operator new(bytes, std::align_val_t(kHugePage));
