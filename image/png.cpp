@@ -162,6 +162,7 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   // Small pieces are gathered and handed to the sink with the next band:
   // two sink calls per band instead of five.
   std::vector<std::uint8_t> small;
+  small.reserve(256);
   auto put = [&](const void* p, std::size_t n) {
     small.insert(small.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
   };
@@ -181,9 +182,9 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   put32(ihdr, std::uint32_t(W));
   put32(ihdr + 4, std::uint32_t(H));
   ihdr[8] = std::uint8_t(bits), ihdr[9] = 2, ihdr[10] = 0, ihdr[11] = 0, ihdr[12] = 0;  // RGB, not interlaced
-  put_chunk(gather, "IHDR", ihdr, 13);
+  (void)put_chunk(gather, "IHDR", ihdr, 13);
   const std::uint8_t srgb = 0;  // rendering intent: perceptual
-  put_chunk(gather, "sRGB", &srgb, 1);
+  (void)put_chunk(gather, "sRGB", &srgb, 1);
   uLong adler = band[0].adler;
   for (std::size_t b = 1; b < bands; ++b) adler = adler32_combine(adler, band[b].adler, z_off_t(band[b].raw));
   std::uint8_t ztail[4];
@@ -209,7 +210,7 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
     if (last) put(ztail, 4);
     put(tail, 4);
   }
-  put_chunk(gather, "IEND", nullptr, 0);
+  (void)put_chunk(gather, "IEND", nullptr, 0);
   return flush();
 }
 
