@@ -163,7 +163,11 @@ Result<void> parse_xml(std::string_view text, const SourceMap& map, pugi::xml_do
 Result<void> parse_xml_inplace(std::string& text, const SourceMap& map, pugi::xml_document& doc) {
   if (auto st = check_xml_text(text, map); !st) return st;
   unsigned flags = pugi::parse_default & ~pugi::parse_doctype;
-  pugi::xml_parse_result r = doc.load_buffer_inplace(text.data(), text.size(), flags, pugi::encoding_utf8);
+  // With the string's own terminating NUL (writing NUL there is allowed),
+  // as pugixml's copying load_buffer has: a buffer without one makes
+  // pugixml parse its last character specially, and errors at the end of
+  // the text would then be reported one column off.
+  pugi::xml_parse_result r = doc.load_buffer_inplace(text.data(), text.size() + 1, flags, pugi::encoding_utf8);
   if (!r) return map.error_at(r.offset, ErrorCode::Parse, std::string("XML: ") + r.description());
   return Ok{};
 }

@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// libFuzzer target: bytes -> read_orzan2008. When a document parses, its
+// libFuzzer target: bytes -> read_orzan2008. The in-place reader (the one
+// load_document uses: pugixml parses its own copy of the text) must give
+// the same result, error message or document. When a document parses, its
 // written form (numbers exact) must read back with the same canvas, the same
 // number of curves and the same control points.
+#include "readers.h"
+
 #include <dcurves/format/orzan2008.h>
+#include <dcurves/format/svg.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -15,7 +20,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   opt.limits.max_file_bytes = 1 << 20;
   opt.limits.max_curves = 10000;
   opt.limits.max_segments_per_curve = 100000;
-  auto doc = read_orzan2008(std::string_view(reinterpret_cast<const char*>(data), size), opt);
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  auto doc = read_orzan2008(text, opt);
+  auto owned = detail::read_orzan2008_owned(std::string(text), opt);
+  if (doc.ok() != owned.ok() ||
+      (!doc && doc.error().to_string() != owned.error().to_string()) ||
+      (doc && write_svg(*doc) != write_svg(*owned))) {
+    std::fprintf(stderr, "in-place reader differs: %s / %s\n", doc ? "ok" : doc.error().to_string().c_str(),
+                 owned ? "ok" : owned.error().to_string().c_str());
+    std::abort();
+  }
   if (!doc) return 0;
   const std::string written = write_orzan2008(*doc);
   auto again = read_orzan2008(written, opt);
