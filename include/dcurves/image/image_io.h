@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Image files. PNG and JPEG are built in (libspng, libjpeg-turbo); every
-// other format (TIFF, EXR, WebP, HDR, PNM, BMP, … anything OpenImageIO reads
+// Image files. PNG and JPEG are built in (PNG read by libspng, written on
+// zlib in parallel bands; JPEG by libjpeg-turbo); every other format (TIFF,
+// EXR, WebP, HDR, PNM, BMP, … anything OpenImageIO reads
 // or writes) goes through the "oiio" plugin, loaded on first use
 // (include/dcurves/core/plugin.h): a process that only touches PNG and JPEG
 // never loads OpenImageIO, and where the plugin is missing only those formats
