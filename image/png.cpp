@@ -32,8 +32,8 @@ using Ctx = std::unique_ptr<spng_ctx, CtxFree>;
 // into one valid stream; the zlib header leads it and the Adler-32 of the
 // whole (adler32_combine of the bands') ends it. Bands depend on the image
 // size only, so the bytes never depend on the thread count. Each band
-// restarts the 32 KiB dictionary: ~0.2% larger than one stream for 8 bands
-// of a 1024×681 render, at half the time on 2 cores (bench_image,
+// restarts the 32 KiB dictionary: 0.02% larger than one stream for the 8
+// bands of a 1024×681 render, at half the time on 2 cores (bench_image,
 // docs/PERFORMANCE.md "Start-up and image files"). Filter: Up on every row
 // (smooth images: the fastest choice, within 5% of per-row heuristics).
 namespace {
