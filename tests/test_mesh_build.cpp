@@ -453,9 +453,9 @@ TEST(MeshStress, SmallSoupsOfEveryKind) {
   }
 }
 
-// Crossings count against max_constraint_points: 150 lines spanning the
-// canvas cross ~3 700 times, over a limit of 2 000 that their 300 end
-// points alone are well under.
+// Crossings count against max_constraint_points: these 150 lines spanning
+// the canvas cross 5 436 times (counted pairwise), over a limit of 2 000
+// that their 300 end points alone are well under.
 TEST(MeshLimit, CrossingsCountAsConstraintPoints) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
