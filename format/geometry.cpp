@@ -99,38 +99,28 @@ struct Speed {
 // Adaptive Gauss-Legendre: accept when the two halves agree with the whole to
 // within tol (halved per level). Bounded work whatever the input: depth <= 50
 // and at most kMaxSplits subdivisions per call; a non-finite estimate (a
-// speed beyond the largest double, NaN input) is returned as it is.
+// speed beyond the largest double, NaN input) is returned as it is. With
+// `leaves`, each accepted interval is recorded as (its start, `before` + the
+// length of [a0, start)), in order.
 constexpr int kMaxSplits = 1 << 16;
-double adapt(const Speed& sp, double a, double b, double whole, double tol, int depth, int& splits) {
-  double m = 0.5 * (a + b);
-  double l = sp.gauss(a, m), r = sp.gauss(m, b);
-  double diff = std::abs(l + r - whole);
-  if (depth >= 50 || !(diff > tol) || diff <= 1e-15 * std::abs(whole) || ++splits > kMaxSplits)
-    return l + r;
-  double left = adapt(sp, a, m, l, 0.5 * tol, depth + 1, splits);
-  return left + adapt(sp, m, b, r, 0.5 * tol, depth + 1, splits);
-}
-
-// adapt() that also records its accepted intervals: appends (start, length
-// of [a0, start)) of each leaf to `leaves`, in order; returns the length.
-double adapt_leaves(const Speed& sp, double a, double b, double whole, double tol, int depth, int& splits,
-                    double before, std::vector<std::pair<double, double>>& leaves) {
+using Leaves = std::vector<std::pair<double, double>>;
+double adapt(const Speed& sp, double a, double b, double whole, double tol, int depth, int& splits,
+             Leaves* leaves = nullptr, double before = 0) {
   double m = 0.5 * (a + b);
   double l = sp.gauss(a, m), r = sp.gauss(m, b);
   double diff = std::abs(l + r - whole);
   if (depth >= 50 || !(diff > tol) || diff <= 1e-15 * std::abs(whole) || ++splits > kMaxSplits) {
-    leaves.push_back({a, before});
+    if (leaves) leaves->push_back({a, before});
     return l + r;
   }
-  double left = adapt_leaves(sp, a, m, l, 0.5 * tol, depth + 1, splits, before, leaves);
-  return left + adapt_leaves(sp, m, b, r, 0.5 * tol, depth + 1, splits, before + left, leaves);
+  double left = adapt(sp, a, m, l, 0.5 * tol, depth + 1, splits, leaves, before);
+  return left + adapt(sp, m, b, r, 0.5 * tol, depth + 1, splits, leaves, before + left);
 }
 
 // Length on [a, b] with tolerance tol per unit of parameter, the interval
 // cut at the speed's interior minima; with `leaves`, the accepted intervals
-// are recorded (adapt_leaves).
-double integrate(const Speed& sp, double a, double b, double tol,
-                 std::vector<std::pair<double, double>>* leaves = nullptr) {
+// are recorded (adapt).
+double integrate(const Speed& sp, double a, double b, double tol, Leaves* leaves = nullptr) {
   double cut[4], mins[2];
   int n = 0;
   cut[n++] = a;
@@ -141,8 +131,7 @@ double integrate(const Speed& sp, double a, double b, double tol,
   for (int k = 0; k + 1 < n; ++k) {
     const double p = cut[k], q = cut[k + 1], t = tol * (q - p);
     int splits = 0;
-    len += leaves ? adapt_leaves(sp, p, q, sp.gauss(p, q), t, 0, splits, len, *leaves)
-                  : adapt(sp, p, q, sp.gauss(p, q), t, 0, splits);
+    len += adapt(sp, p, q, sp.gauss(p, q), t, 0, splits, leaves, len);
   }
   return len;
 }
