@@ -34,3 +34,10 @@ if(TARGET dcurves_convert)
   target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster
     dcurves::image dcurves::format benchmark::benchmark opencv_core opencv_imgproc)
 endif()
+if(TARGET dcurves_raster)
+  # Not a Google Benchmark: the stopping rule's study (docs/PERFORMANCE.md).
+  add_executable(study_stopping study_stopping.cpp)
+  target_compile_definitions(study_stopping PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(study_stopping PRIVATE ${PROJECT_SOURCE_DIR}/raster)
+  target_link_libraries(study_stopping PRIVATE dcurves::raster dcurves::format dcurves::core)
+endif()

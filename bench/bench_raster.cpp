@@ -93,6 +93,7 @@ void run(benchmark::State& st, const Document& doc, bool blur) {
   st.counters["raster_ms"] = s.seconds_raster * 1e3;
   st.counters["solve_ms"] = s.seconds_solve * 1e3;
   st.counters["blur_ms"] = s.seconds_blur * 1e3;
+  st.counters["blur_map_ms"] = s.seconds_blur_map * 1e3;
   st.counters["cycles"] = s.cycles;
   st.counters["pixels"] = double(last.width) * last.height;
   st.counters["ns_per_px"] = benchmark::Counter(double(last.width) * last.height * 1e-9,

@@ -3,15 +3,17 @@
 dcurves_add_module(raster
   constraints.cpp
   multigrid.cpp
+  multigrid_avx2.cpp
   direct.cpp
   blur.cpp
+  blur_avx2.cpp
   render.cpp
   colorfit.cpp
 )
 # The hot loops (smoothing, restriction, blur) are written for the
 # vectorizer; -O3 and finite math let GCC vectorize the max reductions.
 set_source_files_properties(constraints.cpp PROPERTIES COMPILE_OPTIONS "-O3")
-set_source_files_properties(multigrid.cpp blur.cpp PROPERTIES
+set_source_files_properties(multigrid.cpp multigrid_avx2.cpp blur.cpp blur_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format

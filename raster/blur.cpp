@@ -5,6 +5,7 @@
 // thread and pass.
 #include "blur.h"
 #include "grid.h"
+#include "multigrid.h"
 #include "rows.h"
 
 #include <algorithm>
@@ -14,260 +15,37 @@
 #include <cstddef>
 #include <limits>
 
+#define DCURVES_BLUR_NS isa0
+#include "blur_kernels.inc"
+#undef DCURVES_BLUR_NS
+
 namespace dcurves::raster {
 
-namespace {
-
-// sigma, or 0 for NaN and negative values. A bit test, not a comparison:
-// this file is compiled with -ffinite-math-only, under which the compiler
-// may assume no NaN reaches a comparison.
-inline float usable_sigma(float v) {
-  const std::uint32_t b = std::bit_cast<std::uint32_t>(v);
-  const bool nan = (b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0;
-  return (nan || (b >> 31) != 0) ? 0.f : v;
-}
-
-constexpr std::size_t kParallelMin = 16384;
-
-std::vector<float> kernel(double sigma) {
-  const int r = std::max(1, int(std::ceil(3 * sigma)));
-  std::vector<float> k(2 * r + 1);
-  double sum = 0;
-  for (int i = -r; i <= r; ++i) sum += k[i + r] = float(std::exp(-0.5 * i * i / (sigma * sigma)));
-  for (float& v : k) v = float(v / sum);
-  return k;
-}
-
-struct Level {
-  int W = 0, H = 0, f = 1;
-  double var = 0;  // nominal variance, output px²
-  float* c[3] = {nullptr, nullptr, nullptr};
-};
-
-// Row i of the separable blur of `src` (one plane, W x H, replicated border):
-// vertical taps into ext[r .. r+W), padded by r replicated values each side,
-// then horizontal taps into out[0..W).
-void blur_row(const float* src, int W, int H, int i, const std::vector<float>& k, float* ext,
-              float* out) {
-  const int r = int(k.size() / 2);
-  float* mid = ext + r;
-  const float* s0 = src + std::size_t(std::clamp(i - r, 0, H - 1)) * W;
-  for (int j = 0; j < W; ++j) mid[j] = k[0] * s0[j];
-  for (int m = 1; m <= 2 * r; ++m) {
-    const float w = k[m];
-    const float* s = src + std::size_t(std::clamp(i + m - r, 0, H - 1)) * W;
-    for (int j = 0; j < W; ++j) mid[j] += w * s[j];
-  }
-  for (int j = 0; j < r; ++j) {
-    ext[j] = mid[0];
-    mid[W + j] = mid[W - 1];
-  }
-  for (int j = 0; j < W; ++j) out[j] = k[0] * ext[j];
-  for (int m = 1; m <= 2 * r; ++m) {
-    const float w = k[m];
-    const float* s = ext + m;
-    for (int j = 0; j < W; ++j) out[j] += w * s[j];
-  }
-}
-
-// dst = src blurred by k, then (decimate) 2x2 box-averaged.
-void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool decimate) {
-  const int W = src.W, H = src.H, r = int(k.size() / 2);
-  struct Rows {
-    std::vector<float> ext, r0, r1;
-  };
-  std::vector<Rows> tmp(static_cast<std::size_t>(dcurves::max_threads()));  // per thread, made on first use
-  dcurves::parallel_for_slot(std::size_t(dst.H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
-    Rows& rw = tmp[std::size_t(t)];
-    if (rw.ext.empty()) {
-      rw.ext.resize(std::size_t(W) + 2 * r);
-      rw.r0.resize(W);
-      rw.r1.resize(W);
-    }
-    std::vector<float>&ext = rw.ext, &r0 = rw.r0, &r1 = rw.r1;
-    for (int I = int(b); I < int(e); ++I) {
-      for (int ch = 0; ch < 3; ++ch) {
-        float* out = dst.c[ch] + std::size_t(I) * dst.W;
-        if (!decimate) {
-          blur_row(src.c[ch], W, H, I, k, ext.data(), out);
-          continue;
-        }
-        blur_row(src.c[ch], W, H, 2 * I, k, ext.data(), r0.data());
-        blur_row(src.c[ch], W, H, std::min(2 * I + 1, H - 1), k, ext.data(), r1.data());
-        const int full = W / 2;
-        for (int J = 0; J < full; ++J)
-          out[J] = 0.25f * (r0[2 * J] + r0[2 * J + 1] + r1[2 * J] + r1[2 * J + 1]);
-        if (full < dst.W) out[full] = 0.5f * (r0[W - 1] + r1[W - 1]);
-      }
-    }
-  }, std::size_t(W) * H > kParallelMin ? 0 : 1);
-}
-
-// Weight of the level with variance vk between neighbours vm < vk < vp
-// (vp = FLT_MAX on the top level) at pixel variance v: a tent in variance.
-inline float tent(float v, float vm, float vk, float vp) {
-  const float up = (v - vm) / (vk - vm), down = (vp - v) / (vp - vk);
-  return std::clamp(std::min(up, down), 0.f, 1.f);
-}
-
-// out += w_k·L (bilinear at L.f > 1) on rows whose variances reach level k;
-// first: out = w_0·out + w_1·L instead (out holds level 0).
-void accumulate(float* const out[3], int W, int H, const float* sigma, const Level& L, float vm,
-                float vp, float vtop, bool first, const float* rmin, const float* rmax) {
-  const float vk = float(L.var);
-  const float f = float(L.f);
-  const float inv = 1.f / f;
-  // Column interpolation of level k (the same for every row).
-  std::vector<int> ja(W), jb(W);
-  std::vector<float> tx(W);
-  if (L.f > 1) {
-    for (int j = 0; j < W; ++j) {
-      const float x = (j + 0.5f) * inv - 0.5f;
-      const int x0 = int(std::floor(x));
-      tx[j] = x - float(x0);
-      ja[j] = std::clamp(x0, 0, L.W - 1);
-      jb[j] = std::clamp(x0 + 1, 0, L.W - 1);
-    }
-  }
-  struct Rows {
-    std::vector<float> wk, w0, row, tmp;
-  };
-  std::vector<Rows> rows(static_cast<std::size_t>(dcurves::max_threads()));  // per thread, made on first use
-  dcurves::parallel_for_slot(std::size_t(H), row_grain(W), [&](int t, std::size_t b, std::size_t e) {
-    Rows& rw = rows[std::size_t(t)];
-    if (rw.wk.empty()) {
-      rw.wk.resize(W);
-      rw.w0.resize(W);
-      rw.row.resize(W);
-      rw.tmp.resize(L.W);
-    }
-    std::vector<float>&wk = rw.wk, &w0 = rw.w0, &row = rw.row, &tmp = rw.tmp;
-    for (int i = int(b); i < int(e); ++i) {
-      if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
-      const float* s = sigma + std::size_t(i) * W;
-      for (int j = 0; j < W; ++j) {
-        const float v = usable_sigma(s[j]) > 0.f ? std::min(s[j] * s[j], vtop) : 0.f;  // NaN -> 0, inf -> vtop
-        wk[j] = tent(v, vm, vk, vp);
-        w0[j] = first ? std::clamp(1.f - v / vk, 0.f, 1.f) : 1.f;
-      }
-      const float y = (i + 0.5f) * inv - 0.5f;
-      const int y0 = int(std::floor(y));
-      const float ty = y - float(y0);
-      const std::size_t a = std::size_t(std::clamp(y0, 0, L.H - 1)) * L.W;
-      const std::size_t b = std::size_t(std::clamp(y0 + 1, 0, L.H - 1)) * L.W;
-      for (int ch = 0; ch < 3; ++ch) {
-        float* o = out[ch] + std::size_t(i) * W;
-        const float* lv = row.data();
-        if (L.f == 1) {
-          lv = L.c[ch] + std::size_t(i) * W;
-        } else {
-          const float* r0 = L.c[ch] + a;
-          const float* r1 = L.c[ch] + b;
-          for (int J = 0; J < L.W; ++J) tmp[J] = r0[J] + ty * (r1[J] - r0[J]);
-          for (int j = 0; j < W; ++j) row[j] = tmp[ja[j]] + tx[j] * (tmp[jb[j]] - tmp[ja[j]]);
-        }
-        for (int j = 0; j < W; ++j) o[j] = w0[j] * o[j] + wk[j] * lv[j];
-      }
-    }
-  }, std::size_t(W) * H > kParallelMin ? 0 : 1);
-}
-
-// Nominal variances of the pyramid's levels for a W x H image: level 0 (the
-// sharp image) up to the first whose sigma reaches smax, or to the first
-// that is 1 x 1 pixel (every later level would equal it: a one-pixel image
-// is unchanged by a blur with replicated borders and by the decimation).
-std::vector<double> level_variances(int W, int H, double smax) {
-  std::vector<double> var{0.0};
-  int f = 1, w = W, h = H;
-  while (std::sqrt(var.back()) < smax && (w > 1 || h > 1)) {
-    const double s = 0.5 * std::pow(2.0, (int(var.size()) - 1) / 2.0);
-    if (std::sqrt(s * s) >= 4.0 * f) {  // the decimation rule of variable_blur()
-      f *= 2;
-      w = (w + 1) / 2;
-      h = (h + 1) / 2;
-    }
-    var.push_back(s * s);
-  }
-  return var;
-}
-
-}  // namespace
+#if DCURVES_MG_HAVE_AVX2
+namespace isa1 {
+// blur_avx2.cpp
+void variable_blur_isa(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
+                       BlurScratch& sc);
+}  // namespace isa1
+#endif
 
 double saturation_sigma(int W, int H) {
-  return std::sqrt(level_variances(W, H, std::numeric_limits<double>::infinity()).back());
+  return std::sqrt(isa0::level_variances(W, H, std::numeric_limits<double>::infinity()).back());
 }
 
 void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma) {
   if (sigma <= 0) return;
-  const auto k = kernel(sigma);
+  const auto k = isa0::kernel(sigma);
   std::vector<float> src = plane, ext(W + k.size());
-  for (int i = 0; i < H; ++i) blur_row(src.data(), W, H, i, k, ext.data(), plane.data() + std::size_t(i) * W);
+  for (int i = 0; i < H; ++i) isa0::blur_row(src.data(), W, H, i, k, ext.data(), plane.data() + std::size_t(i) * W);
 }
 
 void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
                    BlurScratch& sc) {
-  const std::size_t N = std::size_t(W) * H;
-  // Per-row range of the sigmas (the levels a row needs); NaN counts as 0.
-  std::vector<float> rmin(H), rmax(H);
-  const float smax = dcurves::parallel_reduce(std::size_t(H), row_grain(W), 0.f, [&](std::size_t b, std::size_t e) {
-    float m = 0.f;
-    for (std::size_t i = b; i < e; ++i) {
-      const float* s = sigma + i * W;
-      float lo = std::numeric_limits<float>::infinity(), hi = 0.f;
-      for (int j = 0; j < W; ++j) {
-        const float v = usable_sigma(s[j]);  // NaN and negative: no blur
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-      rmin[i] = lo;
-      rmax[i] = hi;
-      m = std::max(m, hi);
-    }
-    return m;
-  }, [](float a, float b) { return std::max(a, b); }, N > kParallelMin ? 0 : 1);
-  if (smax < 0.05f) return;
-
-  // Levels up to the first with sigma >= smax, or the first of one pixel:
-  // larger sigmas (even infinite ones) take the top level, which is what
-  // any larger sigma would give.
-  const std::vector<double> var = level_variances(W, H, smax);
-  const int K = int(var.size()) - 1;
-  const float vtop = float(var[K]);
-  for (int i = 0; i < H; ++i) {  // sigma ranges -> variance ranges, clamped to the top
-    rmin[i] = std::min(rmin[i] * rmin[i], vtop);
-    rmax[i] = std::min(rmax[i] * rmax[i], vtop);
-  }
-
-  Level prev;
-  prev.W = W;
-  prev.H = H;
-  for (int c = 0; c < 3; ++c) prev.c[c] = planes[c];
-  Level cur;
-  // The sharp image is read until level 1 exists, then overwritten in place.
-  Level sharp = prev;
-  for (int k = 1; k <= K; ++k) {
-    cur = Level{};
-    cur.var = var[k];
-    const bool decimate = std::sqrt(var[k]) >= 4.0 * prev.f;
-    cur.f = decimate ? 2 * prev.f : prev.f;
-    cur.W = decimate ? (prev.W + 1) / 2 : prev.W;
-    cur.H = decimate ? (prev.H + 1) / 2 : prev.H;
-    for (int c = 0; c < 3; ++c) {
-      if (cur.f == 1) {
-        cur.c[c] = work[3 * (k & 1) + c];
-      } else {
-        std::vector<float>& v = sc.coarse[k & 1][c];
-        if (v.size() < std::size_t(cur.W) * cur.H) v.resize(std::size_t(cur.W) * cur.H);
-        cur.c[c] = v.data();
-      }
-    }
-    const double inc2 = var[k] - var[k - 1] - (decimate ? 0.25 * prev.f * prev.f : 0.0);
-    build_level(prev, cur, kernel(std::sqrt(std::max(inc2, 1e-6)) / prev.f), decimate);
-    const float vm = float(var[k - 1]);
-    const float vp = k < K ? float(var[k + 1]) : std::numeric_limits<float>::max();
-    accumulate(sharp.c, W, H, sigma, cur, vm, vp, vtop, k == 1, rmin.data(), rmax.data());
-    prev = cur;
-  }
+#if DCURVES_MG_HAVE_AVX2
+  if (Multigrid::best_isa() == 1) return isa1::variable_blur_isa(W, H, planes, sigma, work, sc);
+#endif
+  isa0::variable_blur_isa(W, H, planes, sigma, work, sc);
 }
 
 void variable_blur(int W, int H, std::vector<float>* planes, const float* sigma) {

@@ -23,18 +23,24 @@
 //    density: keeps the height of a step), Dirichlet values entering
 //    through the leaks as their leak-weighted average), or fine().u as it is
 //    (warm start).
-//  - Stopping rule: δ_k = max |α_k p_k| is the max change of CG step k and
-//    ρ = (δ_k/δ_1)^(1/(k-1)) the mean contraction per step. The remaining
-//    max error is ≤ Σ_{j>k} δ_j ≈ δ_k ρ/(1-ρ) for a geometric tail; the
-//    estimate is twice that, because single ratios δ_j/δ_{j-1} of CG
-//    fluctuate (0.1 to 1.0 on the test files: neither the last ratios nor
-//    their maximum is a usable ρ), and at least 1.2·δ_k (a slow mode that
-//    surfaces late left up to 1.11·δ_k on the peer files at 2048–4096 px).
-//    Checked against the direct solve (256–512 px) and a solve to 10⁻⁴/255
-//    (2048 px) in tests/test_raster_solver.cpp. Steps stop when the estimate is below the
-//    tolerance, at the earliest after 3 steps (cap: max_cycles).
+//  - Stopping rule: an a-posteriori estimate from the preconditioned
+//    residual. After step k the V-cycle gives z_k = M r_k anyway (for step
+//    k+1); the error e_k = A⁻¹ r_k = (MA)⁻¹ z_k, and the symmetric V-cycle
+//    has MA's spectrum in (λ_min, 1], so in the energy norm
+//    |e_k - z_k| <= (1-λ_min)/λ_min |z_k|: z_k is the error up to the
+//    factor the preconditioner leaves. The solver stops when
+//    kZetaBound·max |z_k| < tolerance and returns x_k + z_k (one more pass;
+//    the correction never raises the energy error). kZetaBound = 2.25: the
+//    max-norm ratio max |e_k - z_k| / max |z_k| measured over every step of
+//    the 5 peer files at 256–2048 px is 1.83 (bench/study_stopping,
+//    docs/PERFORMANCE.md), that is λ_min ≈ 0.35; tests check the bound
+//    against the direct solve and 10⁻⁴/255 solves. At the earliest after 2
+//    steps (cap: max_cycles). The earlier rule (a geometric tail of the
+//    steps δ_k = max |α_k p_k|) was not a bound: a slow mode surfacing late
+//    left 1.6 times its estimate on zephyr.xml at 2048 px, hence its blunt
+//    1.2·δ_k floor, which cost fish.xml a step at every size.
 //    SolveReport (the slowest channel): cycles = CG steps (one V-cycle
-//    each), rho = ρ.
+//    each, plus the one that gives z_k), rho = (δ_k/δ_1)^(1/(k-1)).
 //  - A grid without any fixed pixel (pure Neumann, singular): the initial
 //    residual is projected to zero mean (the consistent part of b) and the
 //    result normalized to zero mean.
@@ -53,6 +59,14 @@
 
 #include <cstddef>
 #include <vector>
+
+// A second build of the kernels for AVX2 + FMA, chosen at run time
+// (multigrid_avx2.cpp): x86 with GCC or Clang.
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define DCURVES_MG_HAVE_AVX2 1
+#else
+#define DCURVES_MG_HAVE_AVX2 0
+#endif
 
 namespace dcurves::raster {
 
@@ -83,6 +97,25 @@ class DCURVES_TEST_API Multigrid {
   // (the render's blur-map solve borrows the colour solve's) instead of
   // holding its own; swap back afterwards.
   void swap_work(Multigrid& other) noexcept { work_.swap(other.work_); }
+  // Instruction set of the kernels: 0 the build's baseline, 1 AVX2 + FMA
+  // (x86-64 with GCC or Clang). The default is the best this CPU runs
+  // (DCURVES_ISA=0 in the environment forces the baseline). Results agree
+  // to rounding (FMA, vector width of the sums), within any tolerance.
+  static int best_isa();
+  // Tests and studies: per channel, each CG step's δ_k = max |α_k p_k|, the
+  // max |z_k| of its preconditioned residual z_k = M r_k, and α_k, β_k
+  // (recorded while `tracing`).
+  struct Trace {
+    std::vector<double> delta, zmax, alpha, beta;
+  };
+  bool tracing = false;
+  Trace trace[3];
+  // Studies: > 0 stops by the rule's exit (x += z_k) after exactly this
+  // many steps, whatever the estimate.
+  int study_steps = 0;
+  int isa() const { return isa_; }
+  // Tests: another instruction set (clamped to what the CPU runs).
+  void set_isa(int isa) { isa_ = isa <= 0 ? 0 : best_isa(); }
 
   // A coarse level: padded arrays (one ghost ring, index (i+1)*S + j+1,
   // ghosts 0). Row equation at a free cell P:
@@ -109,15 +142,28 @@ class DCURVES_TEST_API Multigrid {
     bool par(std::size_t n) const;  // split a level of n cells by rows?
     void resize(const Grid& f, const std::vector<Level>& coarse, int threads);
   };
+  // The kernels, one specialization per instruction set (I: 0 baseline,
+  // 1 AVX2 + FMA; multigrid_kernels.inc).
+  template <int I>
+  void build_isa(bool fmg_data);
+  template <int I>
   SolveReport solve_channel(Work& w, int c, double tolerance, bool fmg, bool preview, int max_cycles);
+  template <int I>
   void relax(Work& w, int l, float* u, const float* b, int color);
+  template <int I>
   void restrict_residual(Work& w, int l, const float* u, const float* b);
+  template <int I>
   void correct(Work& w, int l, float* u, bool solution);
+  template <int I>
   void correct_row(const Work& w, int l, float* u, int i, bool solution, float* tp) const;
+  template <int I>
   void vcycle(Work& w, int l, float* u, const float* b);
+  SolveReport solve_one(Work& w, int c, double tolerance, bool fmg, bool preview, int max_cycles);
   Grid fine_;
+  int isa_ = best_isa();
   std::vector<Level> coarse_;  // coarse_[l-1] is level l
   std::vector<Work> work_;     // one per channel solved at once
+  std::vector<float> tmp_[14];  // build()'s per-level temporaries
   std::size_t nfixed_ = 0;
   bool fmg_ready_ = false;
 };

@@ -209,6 +209,7 @@ struct Renderer::Impl {
         mgb.swap_work(mg);
         stats.blur_cycles = rep.cycles;
       }
+      stats.seconds_blur_map += since(t0);
       stats.seconds_blur += since(t0);
     }
     return Ok{};

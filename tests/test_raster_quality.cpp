@@ -93,8 +93,10 @@ TEST(RasterBlur, HugeSigmaSaturates) {
   for (int q = 0; q < W * H; q += 2) sig[q] = NAN;
   sig[W * H / 2 + W / 3] = 4.f;  // one blurred pixel so the pyramid runs
   raster::variable_blur(W, H, planes, sig.data());
-  for (int q = 0; q < W * H; ++q)
-    if (q != W * H / 2 + W / 3) ASSERT_EQ(planes[0][q], base[q]) << q;
+  for (int q = 0; q < W * H; ++q) {
+    if (q == W * H / 2 + W / 3) continue;
+    ASSERT_EQ(planes[0][q], base[q]) << q;
+  }
 }
 
 // The renderer with a blur far beyond the image: what the saturated pyramid

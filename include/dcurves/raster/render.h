@@ -67,6 +67,7 @@ struct RenderStats {
   std::size_t sources = 0;   // Dirichlet (colour-source) pixels
   std::size_t dropped = 0;   // colour sources dropped by the stencil test
   double seconds_raster = 0, seconds_solve = 0, seconds_blur = 0;
+  double seconds_blur_map = 0;  // the blur-map diffusion (part of seconds_blur)
 };
 
 // A reusable renderer: keeps its buffers and multigrid hierarchy between

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The raster solver's stopping rule, studied (raster/multigrid.h,
+// docs/PERFORMANCE.md): for each peer file and width, the true max error
+// after each CG step (against the same solver run to 10⁻⁵/255) beside what
+// the solver sees: δ_k = max |α_k p_k|, ζ_k = max |M r_k| and the smallest
+// Ritz value θ_k of the preconditioned operator (from the CG coefficients).
+//   study_stopping [width ...]      (default 256 512 1024 2048)
+// Env: DCURVES_PEER_SAMPLES (the orzan2008 folder).
+#include <dcurves/format/io.h>
+
+#include "constraints.h"
+#include "grid.h"
+#include "multigrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace dcurves;
+using raster::Grid;
+using raster::Multigrid;
+
+namespace {
+
+std::filesystem::path peer_dir() {
+  if (const char* e = std::getenv("DCURVES_PEER_SAMPLES")) return e;
+  return std::filesystem::path(DCURVES_SOURCE_DIR).parent_path() / "shared" / "peer-samples" / "orzan2008";
+}
+
+void fill(Multigrid& mg, const Document& doc, int width) {
+  raster::Frame fr;
+  fr.sx = fr.sy = width / doc.canvas.width;
+  const int height = std::max(1, int(std::lround(width * doc.canvas.height / doc.canvas.width)));
+  Grid& g = mg.fine();
+  g.resize(width, height, 3);
+  raster::RasterScratch sc;
+  raster::rasterize(doc, fr, 3, g, nullptr, 1, sc);
+}
+
+double max_diff(const Grid& a, const Grid& b, int c) {
+  double m = 0;
+  for (std::size_t p = 0; p < a.size(); ++p) m = std::max(m, double(std::fabs(a.u[c][p] - b.u[c][p])));
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> widths;
+  for (int i = 1; i < argc; ++i) widths.push_back(std::atoi(argv[i]));
+  if (widths.empty()) widths = {256, 512, 1024, 2048};
+  std::printf("file width ch step true/255 delta/255 zeta/255 theta corrected/255\n");
+  for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
+    auto doc = load_document((peer_dir() / name).string());
+    if (!doc) {
+      std::fprintf(stderr, "%s: %s\n", name, doc.error().to_string().c_str());
+      return 1;
+    }
+    for (int w : widths) {
+      Multigrid mg;
+      fill(mg, *doc, w);
+      const Grid input = mg.fine();
+      mg.build(true);
+      mg.solve(1e-5 / 255, true, false, 400);
+      const Grid ref = mg.fine();
+      // Step counts 1..10: the same deterministic solve stopped after k steps.
+      mg.fine() = input;
+      mg.build(true);
+      mg.tracing = true;
+      mg.solve(1e-9, true, false, 10);
+      const Multigrid::Trace tr[3] = {mg.trace[0], mg.trace[1], mg.trace[2]};
+      mg.tracing = false;
+      for (int k = 1; k <= 10; ++k) {
+        // After k steps and the exit's correction x += z_k.
+        mg.fine() = input;
+        mg.build(true);
+        mg.study_steps = k;
+        mg.solve(1e-9, true, false, 20);
+        mg.study_steps = 0;
+        double corrected[3];
+        for (int c = 0; c < 3; ++c) corrected[c] = max_diff(mg.fine(), ref, c);
+        mg.fine() = input;
+        mg.build(true);
+        mg.solve(1e-9, true, false, k);
+        for (int c = 0; c < 3; ++c) {
+          const Multigrid::Trace& t = tr[c];
+          if (int(t.delta.size()) < k) continue;
+          // Lanczos tridiagonal of steps 1..k: T_jj = 1/α_j + β_{j-1}/α_{j-1},
+          // T_j,j+1 = √β_j / α_j (α_j = trace alpha[j-1], β_j = beta[j]).
+          std::vector<double> d(k), e(k, 0.0);
+          for (int j = 0; j < k; ++j) {
+            d[j] = 1.0 / t.alpha[j] + (j > 0 ? t.beta[j] / t.alpha[j - 1] : 0.0);
+            if (j + 1 < k) e[j] = std::sqrt(t.beta[j + 1]) / t.alpha[j];
+          }
+          // Smallest eigenvalue by bisection on the Sturm count.
+          double lo = 0, hi = 0;
+          for (int j = 0; j < k; ++j) hi = std::max(hi, d[j] + 2 * std::fabs(e[j]) + (j ? std::fabs(e[j - 1]) : 0));
+          for (int it = 0; it < 100; ++it) {
+            const double x = 0.5 * (lo + hi);
+            int neg = 0;
+            double q = 1;
+            for (int j = 0; j < k; ++j) {
+              q = d[j] - x - (j ? e[j - 1] * e[j - 1] / q : 0.0);
+              if (q == 0) q = 1e-300;
+              neg += q < 0;
+            }
+            (neg >= 1 ? hi : lo) = x;
+          }
+          const double zeta = int(t.zmax.size()) > k ? t.zmax[k] : NAN;
+          std::printf("%s %d %d %d %.4f %.4f %.4f %.4f %.4f\n", name, w, c, k, max_diff(mg.fine(), ref, c) * 255,
+                      t.delta[k - 1] * 255, zeta * 255, lo, corrected[c] * 255);
+        }
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The variable blur's kernels (blur_kernels.inc) for AVX2 + FMA, used when
+// the CPU has them. Headers first, then the target pragma (see
+// multigrid_avx2.cpp): only the .inc's code is compiled for AVX2.
+#include "blur.h"
+#include "grid.h"
+#include "multigrid.h"
+#include "rows.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#if DCURVES_MG_HAVE_AVX2
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+#endif
+
+#define DCURVES_BLUR_NS isa1
+#include "blur_kernels.inc"
+#undef DCURVES_BLUR_NS
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#endif

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The multigrid kernels (multigrid_kernels.inc) for AVX2 + FMA, used when
+// the CPU has them (Multigrid::best_isa()). Every header is included
+// before the target pragma, so only the code of the .inc (kernels,
+// lambdas, the Multigrid specializations <1>) is compiled for AVX2; the
+// inline functions and templates of the headers keep the baseline, and a
+// copy of them that the linker keeps is safe on any CPU.
+#include "multigrid.h"
+#include "rows.h"
+
+#include <dcurves/core/parallel.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#if DCURVES_MG_HAVE_AVX2
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+#endif
+
+#define DCURVES_MG_ISA 1
+#include "multigrid_kernels.inc"
+#undef DCURVES_MG_ISA
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#endif
