@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 #define DCURVES_BLUR_NS isa0

@@ -14,10 +14,19 @@ namespace {
 // sigma, or 0 for NaN and negative values. A bit test, not a comparison:
 // this file is compiled with -ffinite-math-only, under which the compiler
 // may assume no NaN reaches a comparison.
+// As a signed integer the bits of a float order like its value for
+// positive floats; NaN (either sign) is above +inf in magnitude, negatives
+// (and -0) have the sign bit: one branch-free test the vectorizer takes.
 inline float usable_sigma(float v) {
-  const std::uint32_t b = std::bit_cast<std::uint32_t>(v);
-  const bool nan = (b & 0x7f800000u) == 0x7f800000u && (b & 0x007fffffu) != 0;
-  return (nan || (b >> 31) != 0) ? 0.f : v;
+  const std::int32_t b = std::bit_cast<std::int32_t>(v);
+  const bool ok = b > 0 && b <= 0x7f800000;  // +0 < v <= +inf
+  return ok ? v : 0.f;
+}
+// Variance of a sigma for the pyramid: NaN, negative -> 0, large -> vtop.
+inline float sigma_variance(float s, float vtop) {
+  const std::int32_t b = std::bit_cast<std::int32_t>(s);
+  const bool ok = b > 0 && b <= 0x7f800000;
+  return ok ? std::min(s * s, vtop) : 0.f;
 }
 
 constexpr std::size_t kParallelMin = 16384;
@@ -40,29 +49,62 @@ struct Level {
 // Row i of the separable blur of `src` (one plane, W x H, replicated border):
 // vertical taps into ext[r .. r+W), padded by r replicated values each side,
 // then horizontal taps into out[0..W).
+// 8 floats in a vector register (two on SSE); loads and stores unaligned.
+typedef float V8 __attribute__((vector_size(32)));
+inline V8 load8(const float* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store8(float* p, V8 v) { std::memcpy(p, &v, sizeof v); }
+
+// out[j] = k[r]·x_r[j] + Σ_{m<r} k[m]·(x_m[j] + x_{2r-m}[j]) for j in
+// [0, W) (the kernel is symmetric), 32 columns at a time in registers.
+inline void taps(const float* const* x, const std::vector<float>& k, int W, float* out) {
+  const int r = int(k.size() / 2);
+  int j = 0;
+  for (; j + 32 <= W; j += 32) {
+    const V8 kc = V8{} + k[r];
+    V8 a0 = kc * load8(x[r] + j), a1 = kc * load8(x[r] + j + 8);
+    V8 a2 = kc * load8(x[r] + j + 16), a3 = kc * load8(x[r] + j + 24);
+    for (int m = 0; m < r; ++m) {
+      const V8 km = V8{} + k[m];
+      const float *p = x[m] + j, *q = x[2 * r - m] + j;
+      a0 += km * (load8(p) + load8(q));
+      a1 += km * (load8(p + 8) + load8(q + 8));
+      a2 += km * (load8(p + 16) + load8(q + 16));
+      a3 += km * (load8(p + 24) + load8(q + 24));
+    }
+    store8(out + j, a0);
+    store8(out + j + 8, a1);
+    store8(out + j + 16, a2);
+    store8(out + j + 24, a3);
+  }
+  for (; j < W; ++j) {
+    float a = k[r] * x[r][j];
+    for (int m = 0; m < r; ++m) a += k[m] * (x[m][j] + x[2 * r - m][j]);
+    out[j] = a;
+  }
+}
+
 void blur_row(const float* src, int W, int H, int i, const std::vector<float>& k, float* ext,
               float* out) {
   const int r = int(k.size() / 2);
   float* mid = ext + r;
-  const float* s0 = src + std::size_t(std::clamp(i - r, 0, H - 1)) * W;
-  for (int j = 0; j < W; ++j) mid[j] = k[0] * s0[j];
-  for (int m = 1; m <= 2 * r; ++m) {
-    const float w = k[m];
-    const float* s = src + std::size_t(std::clamp(i + m - r, 0, H - 1)) * W;
-    for (int j = 0; j < W; ++j) mid[j] += w * s[j];
-  }
+  // Row pointers: on the stack for the pyramid's kernels (r <= 9, blur.h),
+  // on the heap for the wider ones of gaussian_blur().
+  const float* small[32];
+  std::vector<const float*> wide(2 * r + 1 > 32 ? std::size_t(2 * r + 1) : 0);
+  const float** x = wide.empty() ? small : wide.data();
+  for (int m = 0; m <= 2 * r; ++m) x[m] = src + std::size_t(std::clamp(i + m - r, 0, H - 1)) * W;
+  taps(x, k, W, mid);
   for (int j = 0; j < r; ++j) {
     ext[j] = mid[0];
     mid[W + j] = mid[W - 1];
   }
-  for (int j = 0; j < W; ++j) out[j] = k[0] * ext[j];
-  for (int m = 1; m <= 2 * r; ++m) {
-    const float w = k[m];
-    const float* s = ext + m;
-    for (int j = 0; j < W; ++j) out[j] += w * s[j];
-  }
+  for (int m = 0; m <= 2 * r; ++m) x[m] = ext + m;
+  taps(x, k, W, out);
 }
-
 // dst = src blurred by k, then (decimate) 2x2 box-averaged.
 void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool decimate) {
   const int W = src.W, H = src.H, r = int(k.size() / 2);
@@ -98,8 +140,9 @@ void build_level(const Level& src, Level& dst, const std::vector<float>& k, bool
 
 // Weight of the level with variance vk between neighbours vm < vk < vp
 // (vp = FLT_MAX on the top level) at pixel variance v: a tent in variance.
-inline float tent(float v, float vm, float vk, float vp) {
-  const float up = (v - vm) / (vk - vm), down = (vp - v) / (vp - vk);
+// iu = 1/(vk - vm), id = 1/(vp - vk).
+inline float tent(float v, float vm, float vp, float iu, float id) {
+  const float up = (v - vm) * iu, down = (vp - v) * id;
   return std::clamp(std::min(up, down), 0.f, 1.f);
 }
 
@@ -108,6 +151,7 @@ inline float tent(float v, float vm, float vk, float vp) {
 void accumulate(float* const out[3], int W, int H, const float* sigma, const Level& L, float vm,
                 float vp, float vtop, bool first, const float* rmin, const float* rmax) {
   const float vk = float(L.var);
+  const float iu = 1.f / (vk - vm), id = 1.f / (vp - vk), ik = 1.f / vk;
   const float f = float(L.f);
   const float inv = 1.f / f;
   // Column interpolation of level k (the same for every row).
@@ -139,9 +183,9 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
       if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
       const float* s = sigma + std::size_t(i) * W;
       for (int j = 0; j < W; ++j) {
-        const float v = usable_sigma(s[j]) > 0.f ? std::min(s[j] * s[j], vtop) : 0.f;  // NaN -> 0, inf -> vtop
-        wk[j] = tent(v, vm, vk, vp);
-        w0[j] = first ? std::clamp(1.f - v / vk, 0.f, 1.f) : 1.f;
+        const float v = sigma_variance(s[j], vtop);  // NaN -> 0, inf -> vtop
+        wk[j] = tent(v, vm, vp, iu, id);
+        w0[j] = first ? std::clamp(1.f - v * ik, 0.f, 1.f) : 1.f;
       }
       const float y = (i + 0.5f) * inv - 0.5f;
       const int y0 = int(std::floor(y));
