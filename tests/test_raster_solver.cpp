@@ -9,6 +9,7 @@
 #include "direct.h"
 #include "grid.h"
 #include "multigrid.h"
+#include "pipeline.h"
 
 #include <dcurves/format/io.h>
 
@@ -129,31 +130,91 @@ TEST(RasterSolver, WithinToleranceOfDirectOnPeerFiles) {
   }
 }
 
-// At 2048 px a direct solve is too heavy for the suite; the reference is the
-// same solver run to 10⁻⁴/255. The two files where the stopping rule once
-// under-estimated the error (zephyr, face: 0.58 and 0.64/255 left at a
-// 0.5/255 tolerance, before the 1.2·δ floor of multigrid.h).
-TEST(RasterSolver, WithinToleranceAt2048) {
+// The solve at `tol` against the same solver run to 10⁻⁴/255 (beyond the
+// direct solve's reach), on the grid `mg` holds; the error is below tol
+// less the reference's own.
+void expect_within_reference(Multigrid& mg, double tol, const std::string& what) {
+  const Grid input = mg.fine();
+  mg.build(true);
+  mg.solve(1e-4 / 255, true, false, 400);
+  const Grid ref = mg.fine();
+  mg.fine() = input;
+  mg.build(true);
+  const raster::SolveReport rep = mg.solve(tol, true, false);
+  const double m = max_diff(mg.fine(), ref);
+  std::printf("%s: %d steps, max |mg - reference| = %.4f/255 (estimate %.4f, tolerance %.4f)\n", what.c_str(),
+              rep.cycles, m * 255, rep.error_estimate * 255, tol * 255);
+  EXPECT_TRUE(rep.converged) << what;
+  EXPECT_LE(rep.error_estimate, tol) << what;
+  EXPECT_LE(m, tol - 1e-4 / 255) << what;
+}
+
+// Every peer file at 256 to 2048 px, colour at the default tolerance and
+// at 0.1/255 (the stopping rule of multigrid.h is a bound there too).
+TEST(RasterSolver, WithinToleranceOnPeerFilesAtEverySize) {
   if (dcurves::testing::peer_samples_dir().empty())
     GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
-  for (const char* name : {"zephyr.xml", "face.xml"}) {
+  for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
     auto doc = peer(name);
     ASSERT_TRUE(doc);
-    Multigrid mg;
-    fill(mg, *doc, 2048);
-    const Grid input = mg.fine();
-    mg.build(true);
-    mg.solve(1e-4 / 255, true, false, 400);
-    const Grid ref = mg.fine();
-    mg.fine() = input;
-    mg.build(true);
-    const raster::SolveReport rep = mg.solve(0.5 / 255, true, false);
-    const double m = max_diff(mg.fine(), ref);
-    std::printf("%s at 2048 px: %d steps, max |mg - reference| = %.4f/255 (estimate %.4f)\n", name,
-                rep.cycles, m * 255, rep.error_estimate * 255);
-    EXPECT_TRUE(rep.converged) << name;
-    EXPECT_LE(m, 0.5 / 255 - 1e-4 / 255) << name;
+    for (int w : {256, 512, 1024, 2048}) {
+      Multigrid mg;
+      fill(mg, *doc, w);
+      expect_within_reference(mg, 0.5 / 255, std::string(name) + " at " + std::to_string(w) + " px");
+      if (w <= 512) {
+        fill(mg, *doc, w);
+        expect_within_reference(mg, 0.1 / 255, std::string(name) + " at " + std::to_string(w) + " px");
+      }
+    }
   }
+}
+
+// The blur map's system (rasterize()'s second grid: sigmas fixed on the
+// curves, Laplace between) at the renderer's blur tolerance, in output px.
+TEST(RasterSolver, BlurMapWithinToleranceOnPeerFiles) {
+  if (dcurves::testing::peer_samples_dir().empty())
+    GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
+  int with_blur = 0;
+  for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
+    auto doc = peer(name);
+    ASSERT_TRUE(doc);
+    for (int w : {256, 512, 1024, 2048}) {
+      raster::Frame fr;
+      fr.sx = fr.sy = w / doc->canvas.width;
+      const int h = std::max(1, int(std::lround(w * doc->canvas.height / doc->canvas.width)));
+      Multigrid colour, blur;
+      colour.fine().resize(w, h, 3);
+      blur.fine().resize(w, h, 1);
+      raster::RasterScratch sc;
+      const raster::RasterResult rr = raster::rasterize(*doc, fr, 3, colour.fine(), &blur.fine(), fr.sx, sc);
+      if (rr.max_sigma < raster::kBlurMin) continue;
+      ++with_blur;
+      // kBlurTolerance is in output px; the comparison helper counts /255.
+      expect_within_reference(blur, raster::kBlurTolerance,
+                              std::string(name) + " blur map at " + std::to_string(w) + " px");
+    }
+  }
+  EXPECT_GT(with_blur, 0) << "no peer file has a blur";
+}
+
+// The two builds of the kernels (baseline and AVX2 + FMA, multigrid.h) on
+// the same grid: each within the tolerance of the 10⁻⁴/255 solve, and
+// within twice the tolerance of each other.
+TEST(RasterSolver, InstructionSetsAgree) {
+  if (Multigrid::best_isa() == 0) GTEST_SKIP() << "this CPU (or DCURVES_ISA=0) runs the baseline kernels only";
+  auto doc = peer("fish.xml");
+  if (!doc) GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
+  Grid out[2];
+  for (int isa : {0, 1}) {
+    Multigrid mg;
+    mg.set_isa(isa);
+    ASSERT_EQ(mg.isa(), isa);
+    fill(mg, *doc, 512);
+    expect_within_reference(mg, 0.5 / 255, "fish.xml at 512 px, instruction set " + std::to_string(isa));
+    out[isa] = mg.fine();
+  }
+  EXPECT_LE(max_diff(out[0], out[1]), 2 * 0.5 / 255);
+  EXPECT_GT(max_diff(out[0], out[1]), 0.0) << "the same bits: was the second build used?";
 }
 
 // fish.xml (1220 curves): the same step count (±1) at every size.
