@@ -9,45 +9,56 @@
 //    constrained cells and narrow channels keep their coupling): edges
 //    between unknowns × 1/2 (the scale of bilinear interpolation, Braess's
 //    over-correction), leak edges × a scale per level (multigrid.cpp).
-//  - Preconditioner: a symmetric V(1,1) cycle: red-black Gauss-Seidel
-//    (red, black before; black, red after), bilinear prolongation P to the
-//    free cells and restriction R = Pᵀ, exact solve on 1x1. It is SPD for any
-//    SPD coarse operators, so CG converges whatever their quality near the
-//    constraints; the scales above only set the rate. Why CG: as a
-//    stationary iteration the same cycle depends on the leak scale
-//    (fish.xml at 2048 px: ρ ≈ 0.28 at 3/4 on every level, divergent at
-//    0.6), and unscaled Galerkin operators converge slowly (ρ ≈ 0.94 at
-//    512 px).
+//  - Preconditioner: one symmetric cycle from level 1: red-black
+//    Gauss-Seidel (red, black before; black, red after), bilinear
+//    prolongation P to the free cells and restriction R = Pᵀ, exact solve
+//    on 1x1; a W-cycle (each coarse level of at least 2048 cells visited
+//    twice, a V-cycle below). Symmetric and SPD for any SPD coarse
+//    operators (twice a convergent cycle is 2M - MAM), so CG converges
+//    whatever their quality near the constraints; the scales above only set
+//    the rate. The W-cycle keeps the step count from growing with the size
+//    (the coarse levels' own error grows with their number: zephyr.xml
+//    took 4, 6, 6, 7 steps at 256, 1024, 2048, 4096 px with a V-cycle, 4,
+//    4, 4, 5 now) at ~10 % more work per step. Why CG: as a stationary
+//    iteration the same cycle depends on the leak scale (fish.xml at 2048
+//    px: ρ ≈ 0.28 at 3/4 on every level, divergent at 0.6), and unscaled
+//    Galerkin operators converge slowly (ρ ≈ 0.94 at 512 px).
 //  - Start: full multigrid (the same cycles, as a stationary solver, on the
 //    restricted problems: b summed over the free children / 2 (a line
 //    density: keeps the height of a step), Dirichlet values entering
 //    through the leaks as their leak-weighted average), or fine().u as it is
 //    (warm start).
 //  - Stopping rule: an a-posteriori estimate from the preconditioned
-//    residual. After step k the V-cycle gives z_k = M r_k anyway (for step
-//    k+1); the error e_k = A⁻¹ r_k = (MA)⁻¹ z_k, and the symmetric V-cycle
+//    residual. After step k the cycle gives z_k = M r_k anyway (for step
+//    k+1); the error e_k = A⁻¹ r_k = (MA)⁻¹ z_k, and the symmetric cycle
 //    has MA's spectrum in (λ_min, 1], so in the energy norm
 //    |e_k - z_k| <= (1-λ_min)/λ_min |z_k|: z_k is the error up to the
 //    factor the preconditioner leaves. The solver stops when
 //    kZetaBound·max |z_k| < tolerance and returns x_k + z_k (one more pass;
-//    the correction never raises the energy error). kZetaBound = 2.25: the
+//    the correction never raises the energy error). kZetaBound = 1: the
 //    max-norm ratio max |e_k - z_k| / max |z_k| measured over every step of
-//    the 5 peer files at 256–2048 px is 1.83 (bench/study_stopping,
-//    docs/PERFORMANCE.md), that is λ_min ≈ 0.35; tests check the bound
-//    against the direct solve and 10⁻⁴/255 solves. At the earliest after 2
-//    steps (cap: max_cycles). The earlier rule (a geometric tail of the
-//    steps δ_k = max |α_k p_k|) was not a bound: a slow mode surfacing late
-//    left 1.6 times its estimate on zephyr.xml at 2048 px, hence its blunt
-//    1.2·δ_k floor, which cost fish.xml a step at every size.
-//    SolveReport (the slowest channel): cycles = CG steps (one V-cycle
+//    the 5 peer files at 256–2048 px is 0.77 (1.83 with a V-cycle;
+//    bench/study_stopping, docs/PERFORMANCE.md); tests check the bound
+//    against the direct solve and 10⁻⁴/255 solves. At the earliest after 1
+//    step (cap: max_cycles). It costs nothing: z_k is needed for the next
+//    step, and only the last one is extra. The earlier rule (a geometric
+//    tail of the steps δ_k = max |α_k p_k|) was not a bound: a slow mode
+//    surfacing late left 1.6 times its estimate on zephyr.xml at 2048 px,
+//    hence its blunt 1.2·δ_k floor, which cost fish.xml a step at every
+//    size. SolveReport (the slowest channel): cycles = CG steps (one cycle
 //    each, plus the one that gives z_k), rho = (δ_k/δ_1)^(1/(k-1)).
 //  - A grid without any fixed pixel (pure Neumann, singular): the initial
 //    residual is projected to zero mean (the consistent part of b) and the
 //    result normalized to zero mean.
 //  - Threads: channels are solved in parallel, one thread each (no
-//    barriers, so nothing spins on a loaded machine); a single channel is
-//    split by rows, its passes fused into row pipelines. Results do not
+//    barriers, so nothing spins on a loaded machine), as many at once as
+//    there are threads; the channels left over (3 on 2 threads: one) are
+//    split by rows, their passes fused into row pipelines. Results do not
 //    depend on the thread count.
+//  - Instruction sets: the kernels (multigrid_kernels.inc) are compiled for
+//    the build's baseline and for AVX2 + FMA, chosen at run time
+//    (best_isa()); the AVX2 build takes ~30 % less time on this project's
+//    machine (docs/PERFORMANCE.md).
 //  - Memory (bytes()), per fine pixel: ~9 B for the coarse operators and FMG
 //    data, ~15 B per channel solved at once (r, z, p; coarse u, b): 39 B
 //    with 2 threads, 54 B with 3 or more.

@@ -18,10 +18,12 @@ namespace dcurves::raster {
 
 // The stopping rule (multigrid.h): the error of x_k + z_k is at most
 // kZetaBound · max |z_k|, z_k = M r_k. Measured over every step of the 5
-// peer files at 256–2048 px (bench/study_stopping): max 1.83 (face.xml,
-// 2048 px, step 6); 2.25 leaves 23 %.
-static constexpr double kZetaBound = 2.25;
-static constexpr int kMinSteps = 2;
+// peer files at 256–2048 px (bench/study_stopping, W-cycle): max 0.77
+// (face.xml, 2048 px, step 3); 1.0 leaves 30 %.
+static constexpr double kZetaBound = 1.0;
+static constexpr int kMinSteps = 1;
+// Coarse levels of at least this many cells are visited twice (W-cycle).
+static constexpr std::size_t kWCycleMinCells = 2048;
 
 namespace {
 // Scales of the Galerkin sums P0ᵀ A P0. Edges between unknowns: 1/2, the
@@ -630,7 +632,9 @@ void Multigrid::vcycle<DCURVES_MG_ISA>(Work& w, int l, float* u, const float* b)
   relax<DCURVES_MG_ISA>(w, l, u, b, 0);
   relax<DCURVES_MG_ISA>(w, l, u, b, 1);
   restrict_residual<DCURVES_MG_ISA>(w, l, u, b);
-  vcycle<DCURVES_MG_ISA>(w, l + 1, w.u[l].data(), w.b[l].data());
+  // W-cycle where the next level is not tiny (multigrid.h).
+  const bool w_cycle = std::size_t(coarse_[l].W) * coarse_[l].H >= kWCycleMinCells;
+  for (int g = 0; g < (w_cycle ? 2 : 1); ++g) vcycle<DCURVES_MG_ISA>(w, l + 1, w.u[l].data(), w.b[l].data());
   correct<DCURVES_MG_ISA>(w, l, u, false);
   relax<DCURVES_MG_ISA>(w, l, u, b, 1);
   relax<DCURVES_MG_ISA>(w, l, u, b, 0);
