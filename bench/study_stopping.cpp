@@ -4,7 +4,9 @@
 // after each CG step (against the same solver run to 10⁻⁵/255) beside what
 // the solver sees: δ_k = max |α_k p_k|, ζ_k = max |M r_k| and the smallest
 // Ritz value θ_k of the preconditioned operator (from the CG coefficients).
-//   study_stopping [width ...]      (default 256 512 1024 2048)
+//   study_stopping [width ...]          (default 256 512 1024 2048)
+//   study_stopping --steps [width ...]  CG steps of a cold solve to 0.5/255
+//                                       per file and width (default 256 .. 4096)
 // Env: DCURVES_PEER_SAMPLES (the orzan2008 folder).
 #include <dcurves/format/io.h>
 
@@ -51,8 +53,31 @@ double max_diff(const Grid& a, const Grid& b, int c) {
 
 int main(int argc, char** argv) {
   std::vector<int> widths;
-  for (int i = 1; i < argc; ++i) widths.push_back(std::atoi(argv[i]));
-  if (widths.empty()) widths = {256, 512, 1024, 2048};
+  const bool steps = argc > 1 && std::string(argv[1]) == "--steps";
+  for (int i = steps ? 2 : 1; i < argc; ++i) widths.push_back(std::atoi(argv[i]));
+  if (widths.empty()) widths = steps ? std::vector<int>{256, 512, 1024, 2048, 4096} : std::vector<int>{256, 512, 1024, 2048};
+  if (steps) {
+    std::printf("file");
+    for (int w : widths) std::printf(" %d", w);
+    std::printf("\n");
+    for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
+      auto doc = load_document((peer_dir() / name).string());
+      if (!doc) {
+        std::fprintf(stderr, "%s: %s\n", name, doc.error().to_string().c_str());
+        return 1;
+      }
+      std::printf("%s", name);
+      for (int w : widths) {
+        Multigrid mg;
+        fill(mg, *doc, w);
+        mg.build(true);
+        std::printf(" %d", mg.solve(0.5 / 255, true, false).cycles);
+        std::fflush(stdout);
+      }
+      std::printf("\n");
+    }
+    return 0;
+  }
   std::printf("file width ch step true/255 delta/255 zeta/255 theta corrected/255\n");
   for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
     auto doc = load_document((peer_dir() / name).string());

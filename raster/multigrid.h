@@ -17,9 +17,9 @@
 //    operators (twice a convergent cycle is 2M - MAM), so CG converges
 //    whatever their quality near the constraints; the scales above only set
 //    the rate. The W-cycle keeps the step count from growing with the size
-//    (the coarse levels' own error grows with their number: zephyr.xml
-//    took 4, 6, 6, 7 steps at 256, 1024, 2048, 4096 px with a V-cycle, 4,
-//    4, 4, 5 now) at ~10 % more work per step. Why CG: as a stationary
+//    (the coarse levels' own error grows with their number: with a V-cycle
+//    and the bound 2.25 it needed, zephyr.xml took 4, 6, 6, 7 steps at 256,
+//    1024, 2048, 4096 px; 4, 4, 4, 5 now) at ~10 % more work per step. Why CG: as a stationary
 //    iteration the same cycle depends on the leak scale (fish.xml at 2048
 //    px: ρ ≈ 0.28 at 3/4 on every level, divergent at 0.6), and unscaled
 //    Galerkin operators converge slowly (ρ ≈ 0.94 at 512 px).
@@ -174,7 +174,7 @@ class DCURVES_TEST_API Multigrid {
   int isa_ = best_isa();
   std::vector<Level> coarse_;  // coarse_[l-1] is level l
   std::vector<Work> work_;     // one per channel solved at once
-  std::vector<float> tmp_[14];  // build()'s per-level temporaries
+  Plane tmp_[14];  // build()'s per-level temporaries (released at its end)
   std::size_t nfixed_ = 0;
   bool fmg_ready_ = false;
 };

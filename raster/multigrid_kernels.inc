@@ -62,8 +62,7 @@ namespace {
 // Level 1 from the fine grid (the sums of build() with unit weights; the
 // leak edges of a free pixel are its fixed in-grid neighbours). Writes we,
 // ws, fb, the free marker idg = 1, and the temporaries leak, B, LD.
-void first_level(const Grid& f, Multigrid::Level& c, bool fmg, std::vector<float>& leak,
-                 std::vector<float>* B, std::vector<float>* LD) {
+void first_level(const Grid& f, Multigrid::Level& c, bool fmg, Plane& leak, Plane* B, Plane* LD) {
   const int W = f.W, H = f.H, C = f.channels;
   // Per fine row of the children, column by column (branch-free), then
   // summed over the 2x2 children: fm = fixed marker (rows 2I-1 .. 2I+2,
@@ -210,14 +209,16 @@ void Multigrid::build_isa<DCURVES_MG_ISA>(bool fmg_data) {
   nfixed_ = 0;
   for (float a : f.a) nfixed_ += a == 0.f;
   // Per-level temporaries of the cells of the finer level (leak, B, LD)
-  // and of the level being built (nleak, nB, nLD): kept between builds.
-  // Only the cells inside a level are written and read.
-  std::vector<float>& leak = tmp_[0];
-  std::vector<float>& nleak = tmp_[1];
-  std::vector<float>* B = tmp_ + 2;
-  std::vector<float>* nB = tmp_ + 5;
-  std::vector<float>* LD = tmp_ + 8;
-  std::vector<float>* nLD = tmp_ + 11;
+  // and of the level being built (nleak, nB, nLD), on big_alloc() (one
+  // fault per 2 MiB, not zeroed: only the cells inside a level are written
+  // and read), released at the end: the CG work sets that solve() then
+  // allocates take their place, so the peak does not grow.
+  Plane& leak = tmp_[0];
+  Plane& nleak = tmp_[1];
+  Plane* B = tmp_ + 2;
+  Plane* nB = tmp_ + 5;
+  Plane* LD = tmp_ + 8;
+  Plane* nLD = tmp_ + 11;
   int Wf = f.W, Hf = f.H;
   std::size_t l = 0;
   while (Wf > 1 || Hf > 1) {
@@ -318,6 +319,7 @@ void Multigrid::build_isa<DCURVES_MG_ISA>(bool fmg_data) {
   }
   coarse_.resize(l);
   fmg_ready_ = fmg_data;
+  for (Plane& t : tmp_) Plane().swap(t);
 }
 
 namespace {
