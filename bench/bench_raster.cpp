@@ -7,7 +7,7 @@
 //    runs without the peer folder.
 // Every iteration is a cold, converged render (no warm start) by one
 // Renderer, so buffers are reused as in an animation. Counters: the phases
-// of the last render (ms), V-cycles, and ns per output pixel.
+// of the last render (ms), CG steps (cycles), and ns per output pixel.
 #include <dcurves/core/parallel.h>
 #include <dcurves/format/io.h>
 #include <dcurves/raster/render.h>

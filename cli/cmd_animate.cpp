@@ -242,7 +242,7 @@ void add_animate(CLI::App& app, int& status) {
       ->check(range(0, 1024));
   sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
   sub->add_flag("-v,--verbose", o->verbose,
-                "Print the frame count, total V-cycles and times to stderr");
+                "Print the frame count, total multigrid cycles and times to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress bar");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
@@ -340,7 +340,7 @@ void add_animate(CLI::App& app, int& status) {
     if (o->verbose) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr,
-                   "animate: %d frames, %dx%d px, %g fps, %s start: %ld V-cycles (%.2f per frame), "
+                   "animate: %d frames, %dx%d px, %g fps, %s start: %ld cycles (%.2f per frame), "
                    "%ld blur cycles; diffusion %.3f s, render %.3f s, total %.3f s\n",
                    frames, size->width, size->height, o->fps, o->cold ? "cold" : "warm", cycles,
                    double(cycles) / frames, blur_cycles, solve_s, render_s, total);

@@ -245,7 +245,7 @@ void add_render(CLI::App& app, int& status) {
       std::fprintf(stderr,
                    "render: %dx%d px, %zu curves; read %.1f ms, render %.1f ms (constraints %.1f, "
                    "diffusion %.1f, blur %.1f), write %.1f ms\n"
-                   "render: %d V-cycles, rho %.3f, estimated max error %.3f/255%s; %zu colour-source "
+                   "render: %d cycles, rho %.3f, estimated max error %.3f/255%s; %zu colour-source "
                    "pixels, %zu samples dropped by the stencil test\n",
                    img->width, img->height, doc->curves.size(), ms(t0, t1), ms(t1, t2),
                    st.seconds_raster * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3, ms(t2, t3),

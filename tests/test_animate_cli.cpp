@@ -133,7 +133,7 @@ TEST(AnimateCli, WritesOneImagePerFrameNumberedFromZero) {
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "frames"), fs::directory_iterator()), 5);
   EXPECT_NE(log.find("animate: 5 frames, 48x32 px, 4 fps, warm start:"), std::string::npos) << log;
-  EXPECT_NE(log.find("V-cycles"), std::string::npos) << log;
+  EXPECT_NE(log.find(" cycles ("), std::string::npos) << log;
   ASSERT_EQ(cli("animate " + quote(anim) + " -o " + quote((dir / "frames" / "f%03d.png").string()) +
                     " --fps 4 --width 48 -v --cold",
                 &log),

@@ -59,9 +59,9 @@ struct RenderOptions {
 
 // What one render did (for tests, benchmarks and --verbose output).
 struct RenderStats {
-  int cycles = 0;            // multigrid V-cycles on the finest level (colour)
+  int cycles = 0;            // CG steps, one multigrid cycle each (colour)
   double error_estimate = 0; // estimated max error at exit (colour)
-  double rho = 0;            // measured contraction factor per V-cycle
+  double rho = 0;            // measured contraction factor per step
   bool converged = false;
   int blur_cycles = 0;
   std::size_t sources = 0;   // Dirichlet (colour-source) pixels
