@@ -173,6 +173,51 @@ std::size_t Multigrid::bytes() const {
   return n * sizeof(float);
 }
 
+namespace {
+SolveReport slowest(const SolveReport* reps, int n) {
+  SolveReport rep;
+  rep.converged = true;
+  for (int c = 0; c < n; ++c) {
+    rep.cycles = std::max(rep.cycles, reps[c].cycles);
+    rep.error_estimate = std::max(rep.error_estimate, reps[c].error_estimate);
+    rep.rho = std::max(rep.rho, reps[c].rho);
+    rep.converged = rep.converged && reps[c].converged;
+  }
+  return rep;
+}
+}  // namespace
+
+void Multigrid::solve_together(Multigrid& a, const Params& pa, SolveReport& ra, Multigrid& b, const Params& pb,
+                               SolveReport& rb) {
+  const int Ca = a.fine_.channels, Cb = b.fine_.channels, N = Ca + Cb, T = dcurves::max_threads();
+  bool same = a.fine_.W == b.fine_.W && a.fine_.H == b.fine_.H && a.coarse_.size() == b.coarse_.size();
+  for (std::size_t l = 0; same && l < a.coarse_.size(); ++l)
+    same = a.coarse_[l].W == b.coarse_[l].W && a.coarse_[l].H == b.coarse_[l].H;
+  if (!same || T < 2 || N % T != 0 || a.tracing || b.tracing || a.study_steps || b.study_steps) {
+    ra = a.solve(pa.tolerance, pa.fmg, pa.preview, pa.max_cycles);
+    b.swap_work(a);  // b borrows a's work sets (same size)
+    rb = b.solve(pb.tolerance, pb.fmg, pb.preview, pb.max_cycles);
+    b.swap_work(a);
+    return;
+  }
+  if (int(a.work_.size()) < T) a.work_.resize(T);
+  for (int t = 0; t < T; ++t) {
+    a.work_[t].threads = 1;
+    a.work_[t].resize(a.fine_, a.coarse_, 1);
+  }
+  SolveReport reps[6];
+  dcurves::parallel_for_slot(std::size_t(N), 1, [&](int t, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      Work& w = a.work_[std::size_t(t)];
+      const int c = int(k);
+      reps[k] = c < Ca ? a.solve_one(w, c, pa.tolerance, pa.fmg, pa.preview, pa.max_cycles)
+                       : b.solve_one(w, c - Ca, pb.tolerance, pb.fmg, pb.preview, pb.max_cycles);
+    }
+  }, T);
+  ra = slowest(reps, Ca);
+  rb = slowest(reps + Ca, Cb);
+}
+
 SolveReport Multigrid::solve(double tolerance, bool fmg, bool preview, int max_cycles) {
   const int C = fine_.channels, T = dcurves::max_threads();
   if (tracing)
@@ -204,15 +249,7 @@ SolveReport Multigrid::solve(double tolerance, bool fmg, bool preview, int max_c
     w.resize(fine_, coarse_, T);
     for (int c = whole; c < C; ++c) reps[c] = solve_one(w, c, tolerance, fmg, preview, max_cycles);
   }
-  SolveReport rep;
-  rep.converged = true;
-  for (int c = 0; c < C; ++c) {
-    rep.cycles = std::max(rep.cycles, reps[c].cycles);
-    rep.error_estimate = std::max(rep.error_estimate, reps[c].error_estimate);
-    rep.rho = std::max(rep.rho, reps[c].rho);
-    rep.converged = rep.converged && reps[c].converged;
-  }
-  return rep;
+  return slowest(reps, C);
 }
 
 }  // namespace dcurves::raster

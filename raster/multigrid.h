@@ -100,6 +100,19 @@ class DCURVES_TEST_API Multigrid {
   // build(true)); else start from fine().u as it is (warm start). preview:
   // stop after the start and two steps (no convergence test).
   SolveReport solve(double tolerance, bool fmg, bool preview, int max_cycles = 200);
+  // Two solvers on grids of the same size, their channels solved side by
+  // side, one thread each (the render's colour and blur map: 4 channels on
+  // 2 threads take 2 channel solves, against 1.5 + a blur map split by
+  // rows, which a second thread speeds up little). Uses a's work sets.
+  // Falls back to a.solve() then b.solve() where the channels do not fill
+  // the threads evenly.
+  struct Params {
+    double tolerance;
+    bool fmg, preview;
+    int max_cycles = 200;
+  };
+  static void solve_together(Multigrid& a, const Params& pa, SolveReport& ra, Multigrid& b, const Params& pb,
+                             SolveReport& rb);
   int levels() const { return 1 + static_cast<int>(coarse_.size()); }
   // Bytes held by the coarse levels, CG vectors and scratch (not fine()).
   std::size_t bytes() const;

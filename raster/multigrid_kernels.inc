@@ -21,7 +21,7 @@ namespace dcurves::raster {
 // peer files at 256–2048 px (bench/study_stopping, W-cycle): max 0.77
 // (face.xml, 2048 px, step 3); 1.0 leaves 30 %.
 static constexpr double kZetaBound = 1.0;
-static constexpr int kMinSteps = 1;
+static constexpr int kMinSteps = 0;
 // Coarse levels of at least this many cells are visited twice (W-cycle).
 static constexpr std::size_t kWCycleMinCells = 2048;
 
@@ -739,9 +739,10 @@ SolveReport Multigrid::solve_channel<DCURVES_MG_ISA>(Work& w, int ch, double tol
     });
     const double zeta = zmx.load();
     if (tracing) trace[ch].zmax.push_back(zeta);
-    if (k > 0) {
+    {
       // The stopping rule (multigrid.h): x_k + z_k is within
-      // kZetaBound·max |z_k| of the solution.
+      // kZetaBound·max |z_k| of the solution (k = 0 too: the start, full
+      // multigrid or the previous frame, may already be close enough).
       rep.error_estimate = kZetaBound * zeta;
       if (study_steps > 0 ? rep.cycles == study_steps
                           : rep.cycles >= kMinSteps && rep.error_estimate < tolerance) {

@@ -188,27 +188,34 @@ struct Renderer::Impl {
         });
       }
       mg.build(!warm);
-      raster::SolveReport rep = mg.solve(o.tolerance, !warm, o.preview);
+      raster::SolveReport rep;
+      if (*have_blur) {
+        // The blur map's 1 channel is solved beside the 3 colour channels
+        // (Multigrid::solve_together); its build is the blur phase's own
+        // time, its solve is counted in the diffusion's.
+        const auto tb = Clock::now();
+        mgb.build(true);
+        const double b = since(tb);
+        stats.seconds_blur_map += b;
+        stats.seconds_blur += b;
+        stats.seconds_solve -= b;
+        raster::SolveReport rb;
+        raster::Multigrid::solve_together(mg, {o.tolerance, !warm, o.preview}, rep, mgb,
+                                          {kBlurTolerance, true, o.preview}, rb);
+        stats.blur_cycles = rb.cycles;
+      } else {
+        rep = mg.solve(o.tolerance, !warm, o.preview);
+      }
       stats.cycles = rep.cycles;
       stats.error_estimate = rep.error_estimate;
       stats.rho = rep.rho;
       stats.converged = rep.converged;
     }
     stats.seconds_solve += since(t0);
-    if (*have_blur) {
+    if (*have_blur && o.solver == Solver::Direct) {
       t0 = Clock::now();
-      if (o.solver == Solver::Direct) {
-        Status s = raster::solve_direct(*bg);
-        if (!s) return s;
-      } else {
-        mgb.build(true);
-        // The colour solve is done: its CG work sets serve the blur map
-        // (same grid size), which saves ~15 B per output pixel.
-        mgb.swap_work(mg);
-        raster::SolveReport rep = mgb.solve(kBlurTolerance, true, o.preview);
-        mgb.swap_work(mg);
-        stats.blur_cycles = rep.cycles;
-      }
+      Status s = raster::solve_direct(*bg);
+      if (!s) return s;
       stats.seconds_blur_map += since(t0);
       stats.seconds_blur += since(t0);
     }

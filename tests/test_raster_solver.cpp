@@ -197,6 +197,39 @@ TEST(RasterSolver, BlurMapWithinToleranceOnPeerFiles) {
   EXPECT_GT(with_blur, 0) << "no peer file has a blur";
 }
 
+// The render's colour and blur map solved side by side (4 channels, one
+// thread each) give the same bits as the two solves one after the other
+// (each channel's solve does not depend on its thread or the thread count).
+TEST(RasterSolver, SolveTogetherEqualsSeparateSolves) {
+  auto doc = peer("fish.xml");
+  if (!doc) GTEST_SKIP() << "peer samples (../shared/peer-samples/orzan2008) absent";
+  raster::Frame fr;
+  fr.sx = fr.sy = 384 / doc->canvas.width;
+  const int h = int(std::lround(384 * doc->canvas.height / doc->canvas.width));
+  Multigrid colour, blur;
+  colour.fine().resize(384, h, 3);
+  blur.fine().resize(384, h, 1);
+  raster::RasterScratch sc;
+  const raster::RasterResult rr = raster::rasterize(*doc, fr, 3, colour.fine(), &blur.fine(), fr.sx, sc);
+  ASSERT_GE(rr.max_sigma, raster::kBlurMin);
+  const Grid c0 = colour.fine(), b0 = blur.fine();
+  colour.build(true);
+  blur.build(true);
+  const raster::SolveReport rc = colour.solve(0.5 / 255, true, false);
+  const raster::SolveReport rb = blur.solve(raster::kBlurTolerance, true, false);
+  const Grid c1 = colour.fine(), b1 = blur.fine();
+  colour.fine() = c0;
+  blur.fine() = b0;
+  colour.build(true);
+  blur.build(true);
+  raster::SolveReport tc, tb;
+  Multigrid::solve_together(colour, {0.5 / 255, true, false}, tc, blur, {raster::kBlurTolerance, true, false}, tb);
+  EXPECT_EQ(max_diff(colour.fine(), c1), 0.0);
+  EXPECT_EQ(max_diff(blur.fine(), b1), 0.0);
+  EXPECT_EQ(tc.cycles, rc.cycles);
+  EXPECT_EQ(tb.cycles, rb.cycles);
+}
+
 // The two builds of the kernels (baseline and AVX2 + FMA, multigrid.h) on
 // the same grid: each within the tolerance of the 10⁻⁴/255 solve, and
 // within twice the tolerance of each other.

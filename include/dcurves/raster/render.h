@@ -67,7 +67,10 @@ struct RenderStats {
   std::size_t sources = 0;   // Dirichlet (colour-source) pixels
   std::size_t dropped = 0;   // colour sources dropped by the stencil test
   double seconds_raster = 0, seconds_solve = 0, seconds_blur = 0;
-  double seconds_blur_map = 0;  // the blur-map diffusion (part of seconds_blur)
+  // The blur map's share of seconds_blur: with the multigrid renderer its
+  // hierarchy's build only (its solve runs beside the colour channels and
+  // is counted in seconds_solve), with the direct solver all of it.
+  double seconds_blur_map = 0;
 };
 
 // A reusable renderer: keeps its buffers and multigrid hierarchy between
