@@ -13,12 +13,14 @@ dcurves_add_module(raster
 # The hot loops (smoothing, restriction, blur) are written for the
 # vectorizer; -O3 and finite math let GCC vectorize the max reductions.
 set_source_files_properties(constraints.cpp PROPERTIES COMPILE_OPTIONS "-O3")
-set_source_files_properties(multigrid.cpp multigrid_avx2.cpp blur.cpp blur_avx2.cpp PROPERTIES
+set_source_files_properties(multigrid.cpp multigrid_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros")
-# blur's 8-float vectors pass between internal inline functions only: the
-# ABI note GCC gives for them without AVX does not apply.
-set_source_files_properties(blur.cpp PROPERTIES COMPILE_OPTIONS
-  "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros;$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
+# The blur takes NaN sigmas (as 0), so its compares must see them: no
+# -ffinite-math-only there. Its 8-float vectors pass between internal
+# inline functions only: the ABI note GCC gives for them without AVX does
+# not apply.
+set_source_files_properties(blur.cpp blur_avx2.cpp PROPERTIES COMPILE_OPTIONS
+  "-O3;-fno-math-errno;-fno-trapping-math;-fno-signed-zeros;$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format
   PRIVATE dcurves::core $<BUILD_INTERFACE:Eigen3::Eigen>)

@@ -11,12 +11,10 @@ namespace dcurves::raster::DCURVES_BLUR_NS {
 
 namespace {
 
-// sigma, or 0 for NaN and negative values. A bit test, not a comparison:
-// this file is compiled with -ffinite-math-only, under which the compiler
-// may assume no NaN reaches a comparison.
-// As a signed integer the bits of a float order like its value for
-// positive floats; NaN (either sign) is above +inf in magnitude, negatives
-// (and -0) have the sign bit: one branch-free test the vectorizer takes.
+// sigma, or 0 for NaN and negative values, as a bit test: as a signed
+// integer the bits of a float order like its value for positive floats;
+// NaN (either sign) is above +inf in magnitude, negatives (and -0) have the
+// sign bit.
 inline float usable_sigma(float v) {
   const std::int32_t b = std::bit_cast<std::int32_t>(v);
   const bool ok = b > 0 && b <= 0x7f800000;  // +0 < v <= +inf
@@ -154,17 +152,17 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
   const float iu = 1.f / (vk - vm), id = 1.f / (vp - vk), ik = 1.f / vk;
   const float f = float(L.f);
   const float inv = 1.f / f;
-  // Column interpolation of level k (the same for every row).
-  std::vector<int> ja(W), jb(W);
-  std::vector<float> tx(W);
-  if (L.f > 1) {
-    for (int j = 0; j < W; ++j) {
-      const float x = (j + 0.5f) * inv - 0.5f;
-      const int x0 = int(std::floor(x));
-      tx[j] = x - float(x0);
-      ja[j] = std::clamp(x0, 0, L.W - 1);
-      jb[j] = std::clamp(x0 + 1, 0, L.W - 1);
-    }
+  // Column interpolation of level k, the same for every row: column
+  // j = f·J + t lies at J + (t + 0.5)/f - 0.5 level pixels, between level
+  // columns J + d_t and J + d_t + 1 (d_t = -1 or 0) at weight w_t, so each
+  // phase t is a contiguous pass over the level row (padded by its edge
+  // values: the replicated border).
+  std::vector<int> dt(std::size_t(L.f));
+  std::vector<float> wt(std::size_t(L.f));
+  for (int t = 0; t < L.f; ++t) {
+    const float x = (t + 0.5f) * inv - 0.5f;
+    dt[std::size_t(t)] = x < 0.f ? -1 : 0;
+    wt[std::size_t(t)] = x < 0.f ? x + 1.f : x;
   }
   struct Rows {
     std::vector<float> wk, w0, row, tmp;
@@ -176,17 +174,43 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
       rw.wk.resize(W);
       rw.w0.resize(W);
       rw.row.resize(W);
-      rw.tmp.resize(L.W);
+      rw.tmp.resize(std::size_t(L.W) + 2);
     }
     std::vector<float>&wk = rw.wk, &w0 = rw.w0, &row = rw.row, &tmp = rw.tmp;
     for (int i = int(b); i < int(e); ++i) {
       if (first ? rmax[i] <= 0.f : (rmax[i] <= vm || rmin[i] >= vp)) continue;
-      const float* s = sigma + std::size_t(i) * W;
-      for (int j = 0; j < W; ++j) {
-        const float v = sigma_variance(s[j], vtop);  // NaN -> 0, inf -> vtop
-        wk[j] = tent(v, vm, vp, iu, id);
-        w0[j] = first ? std::clamp(1.f - v * ik, 0.f, 1.f) : 1.f;
+      const float* __restrict s = sigma + std::size_t(i) * W;
+      float* __restrict pk = wk.data();
+      float* __restrict p0 = w0.data();
+      // NaN and negative sigmas -> 0 (an ordered compare is false for NaN:
+      // the blur files are built without -ffinite-math-only), large ones
+      // (inf too) -> vtop; 8 columns at a time (GCC does not vectorize
+      // this loop by itself), then the rest.
+      int j = 0;
+      {
+        const V8 zero = V8{}, one = zero + 1.f, vt = zero + vtop, vmv = zero + vm, vpv = zero + vp;
+        const V8 iuv = zero + iu, idv = zero + id, ikv = zero + ik;
+        for (; j + 8 <= W; j += 8) {
+          const V8 sj = load8(s + j);
+          const V8 sq = sj * sj;
+          const V8 v = sj > zero ? (sq < vt ? sq : vt) : zero;
+          const V8 up = (v - vmv) * iuv, down = (vpv - v) * idv;
+          V8 t = up < down ? up : down;
+          t = t > zero ? t : zero;
+          store8(pk + j, t < one ? t : one);
+          V8 z = one - v * ikv;
+          z = z > zero ? z : zero;
+          store8(p0 + j, z < one ? z : one);
+        }
       }
+      for (; j < W; ++j) {
+        const float sj = s[j];
+        const float v = sj > 0.f ? std::min(sj * sj, vtop) : 0.f;
+        const float up = (v - vm) * iu, down = (vp - v) * id;
+        pk[j] = std::min(std::max(std::min(up, down), 0.f), 1.f);
+        p0[j] = std::min(std::max(1.f - v * ik, 0.f), 1.f);
+      }
+      if (!first) std::fill(p0, p0 + W, 1.f);
       const float y = (i + 0.5f) * inv - 0.5f;
       const int y0 = int(std::floor(y));
       const float ty = y - float(y0);
@@ -200,8 +224,18 @@ void accumulate(float* const out[3], int W, int H, const float* sigma, const Lev
         } else {
           const float* r0 = L.c[ch] + a;
           const float* r1 = L.c[ch] + b;
-          for (int J = 0; J < L.W; ++J) tmp[J] = r0[J] + ty * (r1[J] - r0[J]);
-          for (int j = 0; j < W; ++j) row[j] = tmp[ja[j]] + tx[j] * (tmp[jb[j]] - tmp[ja[j]]);
+          float* tp = tmp.data() + 1;  // tp[-1 .. L.W]
+          for (int J = 0; J < L.W; ++J) tp[J] = r0[J] + ty * (r1[J] - r0[J]);
+          tp[-1] = tp[0];
+          tp[L.W] = tp[L.W - 1];
+          const int F = L.f;
+          for (int t = 0; t < F; ++t) {
+            const float w = wt[std::size_t(t)];
+            const float* q = tp + dt[std::size_t(t)];
+            float* rt = row.data() + t;
+            const int n = (W - t + F - 1) / F;  // columns f·J + t < W
+            for (int J = 0; J < n; ++J) rt[std::size_t(J) * F] = q[J] + w * (q[J + 1] - q[J]);
+          }
         }
         for (int j = 0; j < W; ++j) o[j] = w0[j] * o[j] + wk[j] * lv[j];
       }
