@@ -41,3 +41,8 @@ if(TARGET dcurves_raster)
   target_include_directories(study_stopping PRIVATE ${PROJECT_SOURCE_DIR}/raster)
   target_link_libraries(study_stopping PRIVATE dcurves::raster dcurves::format dcurves::core)
 endif()
+if(TARGET dcurves_raster)
+  # Not a Google Benchmark: warm against cold starts (docs/PERFORMANCE.md).
+  add_executable(study_warm study_warm.cpp)
+  target_link_libraries(study_warm PRIVATE dcurves::raster dcurves::format)
+endif()

@@ -39,8 +39,8 @@
 //    max-norm ratio max |e_k - z_k| / max |z_k| measured over every step of
 //    the 5 peer files at 256–2048 px is 0.77 (1.83 with a V-cycle;
 //    bench/study_stopping, docs/PERFORMANCE.md); tests check the bound
-//    against the direct solve and 10⁻⁴/255 solves. At the earliest after 1
-//    step (cap: max_cycles). It costs nothing: z_k is needed for the next
+//    against the direct solve and 10⁻⁴/255 solves. It may stop before the
+//    first step (a warm start already close enough; cap: max_cycles). It costs nothing: z_k is needed for the next
 //    step, and only the last one is extra. The earlier rule (a geometric
 //    tail of the steps δ_k = max |α_k p_k|) was not a bound: a slow mode
 //    surfacing late left 1.6 times its estimate on zephyr.xml at 2048 px,
