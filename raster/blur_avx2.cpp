@@ -17,20 +17,9 @@
 #include <vector>
 
 #if DCURVES_MG_HAVE_AVX2
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-#endif
-
+#include "avx2_begin.h"
 #define DCURVES_BLUR_NS isa1
 #include "blur_kernels.inc"
 #undef DCURVES_BLUR_NS
-
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+#include "avx2_end.h"
 #endif

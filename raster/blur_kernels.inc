@@ -20,12 +20,6 @@ inline float usable_sigma(float v) {
   const bool ok = b > 0 && b <= 0x7f800000;  // +0 < v <= +inf
   return ok ? v : 0.f;
 }
-// Variance of a sigma for the pyramid: NaN, negative -> 0, large -> vtop.
-inline float sigma_variance(float s, float vtop) {
-  const std::int32_t b = std::bit_cast<std::int32_t>(s);
-  const bool ok = b > 0 && b <= 0x7f800000;
-  return ok ? std::min(s * s, vtop) : 0.f;
-}
 
 constexpr std::size_t kParallelMin = 16384;
 
