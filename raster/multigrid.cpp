@@ -19,7 +19,6 @@
 
 namespace dcurves::raster {
 
-
 namespace {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
 #ifdef MADV_POPULATE_WRITE
