@@ -55,6 +55,11 @@ int main(int argc, char** argv) {
   std::vector<int> widths;
   const bool steps = argc > 1 && std::string(argv[1]) == "--steps";
   for (int i = steps ? 2 : 1; i < argc; ++i) widths.push_back(std::atoi(argv[i]));
+  for (int w : widths)
+    if (w < 1 || w > 16384) {
+      std::fprintf(stderr, "study_stopping: width %d is not in 1..16384\n", w);
+      return 2;
+    }
   if (widths.empty()) widths = steps ? std::vector<int>{256, 512, 1024, 2048, 4096} : std::vector<int>{256, 512, 1024, 2048};
   if (steps) {
     std::printf("file");

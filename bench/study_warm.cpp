@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int width = std::atoi(argv[2]);
+  if (width < 1 || width > 16384) {
+    std::fprintf(stderr, "study_warm: WIDTH %s is not in 1..16384\n", argv[2]);
+    return 2;
+  }
   const double d = std::atof(argv[3]);  // output px per frame
   const int frames = argc > 4 ? std::atoi(argv[4]) : 10;
   const double k = width / doc->canvas.width;
