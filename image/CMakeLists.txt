@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# dcurves::image — image files: PNG (read: libspng; write: zlib) and JPEG (libjpeg-turbo) built
+# dcurves::image — image files: PNG (read: libspng; write: zlib, checksums on libdeflate) and JPEG (libjpeg-turbo) built
 # in; every other format through OpenImageIO in the "oiio" plugin
 # (dcurves-oiio.so), loaded on first use.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET GLOBAL spng)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)
 find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 dcurves_add_module(image
@@ -14,7 +15,9 @@ dcurves_add_module(image
 )
 target_link_libraries(dcurves_image
   PUBLIC dcurves::core
-  PRIVATE PkgConfig::SPNG JPEG::JPEG ZLIB::ZLIB)
+  PRIVATE PkgConfig::SPNG PkgConfig::LIBDEFLATE JPEG::JPEG ZLIB::ZLIB)
+# Without FP-exception semantics the PNG writer's row quantizer vectorizes.
+set_source_files_properties(png.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 
 # The plugin: OpenImageIO is looked for only here; without it (or with
 # DCURVES_WITH_OIIO=OFF) the other formats report what to install.

@@ -46,13 +46,16 @@ inline Status check_image(const Image& img) {
 }
 
 
-// 8/16-bit quantization: round(clamp(v, 0, 1)·(2^bits − 1)).
+// 8/16-bit quantization: round(clamp(v, 0, 1)·(2^bits − 1)), halves up, NaN
+// to 0 (max(0, v) is 0 for NaN). v·255 is exact in double, so the sum and its
+// truncation are too.
 inline std::uint8_t to_u8(float v) {
-  const double d = v > 0.f ? (v < 1.f ? double(v) : 1.0) : 0.0;  // NaN: 0
-  return std::uint8_t(d * 255 + 0.5);
+  const float c = std::min(std::max(0.f, v), 1.f);
+  return std::uint8_t(int(double(c) * 255.0 + 0.5));
 }
 inline std::uint16_t to_u16(float v) {
-  return std::uint16_t(std::clamp(double(v), 0.0, 1.0) * 65535 + 0.5);
+  const float c = std::min(std::max(0.f, v), 1.f);
+  return std::uint16_t(int(double(c) * 65535.0 + 0.5));
 }
 // The sRGB transfer functions (IEC 61966-2-1), odd-symmetric.
 inline float srgb_to_linear(float v) {

@@ -1,17 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // PNG: read on libspng, every colour type and bit depth (grey, grey+alpha,
 // RGB, RGBA, palette with tRNS, 1–16 bits, interlaced); written here on
-// zlib, RGB 8/16-bit with an sRGB chunk, deflated in parallel bands. Truncated data and CRC errors are decoder errors.
+// zlib and libdeflate, RGB 8/16-bit with an sRGB chunk, deflated in
+// parallel bands. Truncated data and CRC errors are decoder errors.
 #include "codecs.h"
 
 #include <dcurves/core/parallel.h>
 
+#include <libdeflate.h>
 #include <spng.h>
 #include <zlib.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,19 +31,98 @@ using Ctx = std::unique_ptr<spng_ctx, CtxFree>;
 }  // namespace
 
 // The writer: PNG chunks framed here, the zlib stream made of row bands
-// deflated in parallel (pigz's scheme). Each band is raw deflate ending on a
-// byte boundary (Z_SYNC_FLUSH; the last band Z_FINISH), so the bands join
-// into one valid stream; the zlib header leads it and the Adler-32 of the
-// whole (adler32_combine of the bands') ends it. Bands depend on the image
-// size only, so the bytes never depend on the thread count. Each band
-// restarts the 32 KiB dictionary: 0.02% larger than one stream for the 8
-// bands of a 1024×681 render, at half the time on 2 cores (bench_image,
-// docs/PERFORMANCE.md "Start-up and image files"). Filter: Up on every row
-// (smooth images: the fastest choice, within 5% of per-row heuristics).
+// deflated in parallel (pigz's scheme). Each band but the last is raw
+// deflate from zlib ending on a byte boundary (Z_SYNC_FLUSH), so the next
+// band can follow it; the last band, the second half of the rows, is one
+// whole raw deflate stream from libdeflate (faster than zlib, but its last
+// block is final, so nothing can follow it). The zlib header leads the
+// stream and the Adler-32 of the whole (adler32_combine of the bands') ends
+// it. Bands depend on the image size only, so the bytes never depend on the
+// thread count. Each band restarts the 32 KiB dictionary (0.02% larger than
+// one stream for 8 bands of a 1024×681 render). Filter: Paeth on every row
+// (PNG spec §9.4; the encoder's side has no serial dependency, so it
+// vectorizes): on renders 14% smaller than Up, and faster to deflate.
+// Checksums on libdeflate (SIMD; zlib's Adler-32 alone was 4% of the time).
+// Timings: docs/PERFORMANCE.md, "Start-up and image files".
 namespace {
 
 void put32(std::uint8_t* p, std::uint32_t v) {
   p[0] = std::uint8_t(v >> 24), p[1] = std::uint8_t(v >> 16), p[2] = std::uint8_t(v >> 8), p[3] = std::uint8_t(v);
+}
+
+// The row kernels, inlined into an AVX2 copy and a baseline copy; the AVX2
+// one runs where the CPU has it and DCURVES_ISA is not "0" (the switch the
+// raster kernels obey too): 2.7× faster there. The results are the same
+// bytes (integer arithmetic, and doubles that are exact).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define DCURVES_PNG_AVX2 1
+#else
+#define DCURVES_PNG_AVX2 0
+#endif
+
+// to_u8 over a row of n samples.
+[[gnu::always_inline]] inline void quantize_row8_body(const float* __restrict src, std::uint8_t* __restrict dst,
+                                                     std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) dst[k] = to_u8(src[k]);
+}
+
+// Paeth filter (PNG spec §9.4) of one row of n bytes, bpp bytes a pixel:
+// out = Raw(x) − PaethPredictor(Raw(x−bpp), Prior(x), Prior(x−bpp)), mod
+// 256. The distances are at most 510, so 16-bit lanes hold them.
+[[gnu::always_inline]] inline void paeth_filter_body(const std::uint8_t* __restrict cur,
+                                                    const std::uint8_t* __restrict prev,
+                                                    std::uint8_t* __restrict out, std::size_t n, std::size_t bpp) {
+  for (std::size_t k = 0; k < bpp; ++k) out[k] = std::uint8_t(cur[k] - prev[k]);  // a = c = 0
+  for (std::size_t k = bpp; k < n; ++k) {
+    const std::int16_t a = cur[k - bpp], b = prev[k], c = prev[k - bpp];
+    const std::int16_t pa = std::int16_t(b < c ? c - b : b - c), pb = std::int16_t(a < c ? c - a : a - c);
+    const std::int16_t s = std::int16_t(a + b - 2 * c), pc = std::int16_t(s < 0 ? -s : s);
+    const std::int16_t p = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+    out[k] = std::uint8_t(cur[k] - p);
+  }
+}
+
+void quantize_row8_base(const float* src, std::uint8_t* dst, std::size_t n) { quantize_row8_body(src, dst, n); }
+void paeth_filter_base(const std::uint8_t* cur, const std::uint8_t* prev, std::uint8_t* out, std::size_t n,
+                       std::size_t bpp) {
+  paeth_filter_body(cur, prev, out, n, bpp);
+}
+#if DCURVES_PNG_AVX2
+[[gnu::target("avx2")]] void quantize_row8_avx2(const float* src, std::uint8_t* dst, std::size_t n) {
+  quantize_row8_body(src, dst, n);
+}
+[[gnu::target("avx2")]] void paeth_filter_avx2(const std::uint8_t* cur, const std::uint8_t* prev,
+                                               std::uint8_t* out, std::size_t n, std::size_t bpp) {
+  paeth_filter_body(cur, prev, out, n, bpp);
+}
+#endif
+
+bool use_avx2() {
+#if DCURVES_PNG_AVX2
+  static const bool yes = [] {
+    const char* e = std::getenv("DCURVES_ISA");
+    if (e && e[0] == '0' && e[1] == 0) return false;
+    __builtin_cpu_init();
+    return bool(__builtin_cpu_supports("avx2"));
+  }();
+  return yes;
+#else
+  return false;
+#endif
+}
+
+void quantize_row8(const float* src, std::uint8_t* dst, std::size_t n) {
+#if DCURVES_PNG_AVX2
+  if (use_avx2()) return quantize_row8_avx2(src, dst, n);
+#endif
+  quantize_row8_base(src, dst, n);
+}
+void paeth_filter(const std::uint8_t* cur, const std::uint8_t* prev, std::uint8_t* out, std::size_t n,
+                  std::size_t bpp) {
+#if DCURVES_PNG_AVX2
+  if (use_avx2()) return paeth_filter_avx2(cur, prev, out, n, bpp);
+#endif
+  paeth_filter_base(cur, prev, out, n, bpp);
 }
 
 // One chunk: length, type, data, CRC of type + data.
@@ -47,8 +130,8 @@ Status put_chunk(const Sink& sink, const char type[4], const std::uint8_t* data,
   std::uint8_t head[8], tail[4];
   put32(head, std::uint32_t(n));
   std::memcpy(head + 4, type, 4);
-  uLong crc = crc32(0, head + 4, 4);
-  if (n) crc = crc32_z(crc, data, n);
+  std::uint32_t crc = libdeflate_crc32(0, head + 4, 4);
+  if (n) crc = libdeflate_crc32(crc, data, n);
   put32(tail, std::uint32_t(crc));
   if (auto st = sink(head, 8); !st) return st;
   if (n)
@@ -57,24 +140,45 @@ Status put_chunk(const Sink& sink, const char type[4], const std::uint8_t* data,
 }
 
 struct Band {
-  std::vector<std::uint8_t> out;  // the band's deflate bytes
+  std::vector<std::uint8_t> out;  // the band's deflate bytes (zlib bands)
+  const std::uint8_t* data = nullptr;  // the deflate bytes: out's, or the tail's buffer
+  std::size_t size = 0;
   uLong adler = 1;
-  uLong crc = 0;  // CRC-32 of "IDAT", the zlib header (first band) and out
+  std::uint32_t crc = 0;  // CRC-32 of "IDAT", the zlib header (first band) and the bytes
   std::size_t raw = 0;  // filtered bytes in the band
   int error = Z_OK;
 };
 
-// A slot's reusable state: its zlib stream and buffers.
+// Uninitialized bytes: the encoder writes every byte it reads.
+using Bytes = std::unique_ptr<std::uint8_t[]>;
+Bytes bytes(std::size_t n) { return Bytes(new std::uint8_t[n]); }
+
+// One job's buffers: two sampled rows, the filtered band, the deflate
+// output. Made on the calling thread before the jobs run: a pool thread's
+// own malloc arena is fresh memory, and its page faults cost ~2 ms (of a
+// 6 ms encode) in a one-shot process.
+struct Scratch {
+  Bytes prev, cur, filtered, out;
+  std::size_t out_size = 0;
+  Scratch(std::size_t row, std::size_t filtered_size, std::size_t out_cap)
+      : prev(bytes(row)), cur(bytes(row)), filtered(bytes(filtered_size)), out(bytes(out_cap)),
+        out_size(out_cap) {}
+};
+
+// A slot's zlib stream, initialized on the calling thread too.
 struct Deflater {
   z_stream z{};
   bool ready = false;
-  std::vector<std::uint8_t> prev, cur, filtered, out;
   Deflater() = default;
   Deflater(const Deflater&) = delete;
   Deflater& operator=(const Deflater&) = delete;
   ~Deflater() {
     if (ready) deflateEnd(&z);
   }
+};
+
+struct CompressorFree {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
 };
 
 }  // namespace
@@ -85,25 +189,60 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   if (W == 0 || H == 0 || W > 0x7fffffff || H > 0x7fffffff || img.rgb.size() != W * H * 3)
     return make_error(ErrorCode::Argument, "PNG encoder: bad image size");
   level = std::clamp(level, 0, 9);
-  // ~256 KiB of raw rows per band.
-  const std::size_t band_rows = std::max<std::size_t>(1, (std::size_t(1) << 18) / (row + 1));
-  const std::size_t bands = (H + band_rows - 1) / band_rows;
+  // The last band (the tail), half the rows up to ~1.5 MiB of raw bytes,
+  // goes to libdeflate, which is faster than zlib (1.7× at level 1) but can
+  // only end a stream: its last block is final. The rows before it are zlib
+  // bands, each ending on a sync flush. On 2 threads one deflates the tail
+  // while the other does the bands, then helps with what is left.
+  const std::size_t tail_cap = std::max<std::size_t>(1, (std::size_t(3) << 19) / (row + 1));
+  const std::size_t tail_rows = level == 0 ? 0 : std::clamp<std::size_t>((H + 1) / 2, 1, tail_cap);
+  const std::size_t head = H - tail_rows;
+  // Bands of ~64 KiB of raw rows for Z_RLE (distance-1 matches only: a
+  // restart loses no dictionary; small bands balance the threads), ~256 KiB
+  // for LZ77.
+  const std::size_t band_bytes = std::size_t(1) << (level == 1 ? 16 : 18);
+  const std::size_t band_rows = std::max<std::size_t>(1, band_bytes / (row + 1));
+  const std::size_t bands = (head + band_rows - 1) / band_rows + (tail_rows > 0);
   std::vector<Band> band(bands);
-  const int threads = std::max(1, max_threads());
-  std::vector<Deflater> def(static_cast<std::size_t>(threads));
-  // Level 1 (the default) is zlib's run-length strategy: on Up-filtered
-  // renders, whose rows differ little, it is faster than level 1's LZ77 and
-  // 12% smaller (fish.xml at 1024 px: 11.4 ms, 414 KB against 13.8 ms, 473
-  // KB; smaller than levels 2 and 3 too). Levels 2-9 are zlib's own.
+  const std::size_t head_bands = bands - (tail_rows > 0);
   const int strategy = level == 1 ? Z_RLE : Z_DEFAULT_STRATEGY;
+  // One per pool slot that may run (parallel_for_slot: fewer than
+  // min(threads, jobs)); none when the tail is the only band.
+  const std::size_t slots =
+      head_bands == 0 ? 0 : std::min<std::size_t>(std::size_t(std::max(1, max_threads())), bands);
+  std::vector<Deflater> def(slots);
+  std::vector<Scratch> scratch;
+  scratch.reserve(slots);
+  for (std::size_t i = 0; i < slots; ++i) {
+    Deflater& d = def[i];
+    if (int r = deflateInit2(&d.z, level, Z_DEFLATED, -15, 8, strategy); r != Z_OK) {
+      if (r == Z_MEM_ERROR) throw std::bad_alloc();
+      return make_error(ErrorCode::Internal, "PNG encoder: zlib error " + std::to_string(r));
+    }
+    d.ready = true;
+    const std::size_t f = band_rows * (row + 1);
+    scratch.emplace_back(row, f, deflateBound(&d.z, uLong(f)) + 16);
+  }
+  std::unique_ptr<libdeflate_compressor, CompressorFree> tail_c;
+  std::optional<Scratch> tail_s;
+  if (tail_rows > 0) {
+    tail_c.reset(libdeflate_alloc_compressor(level));
+    if (!tail_c) throw std::bad_alloc();
+    const std::size_t f = tail_rows * (row + 1);
+    tail_s.emplace(row, f, libdeflate_deflate_compress_bound(tail_c.get(), f));
+  }
+  // Level 1 (the default) is zlib's run-length strategy (`strategy` above):
+  // on Paeth-filtered renders it is faster than level 1's LZ77 and 24%
+  // smaller. Levels 2-9 are zlib's own; the tail takes libdeflate's level of
+  // the same number.
   // zlib header (RFC 1950): deflate, 32 KiB window, FLEVEL from the level.
   const int flevel = level < 2 ? 0 : level < 6 ? 1 : level == 6 ? 2 : 3;
   std::uint8_t zhead[2] = {0x78, std::uint8_t(flevel << 6)};
   zhead[1] = std::uint8_t(zhead[1] + (31 - (zhead[0] * 256 + zhead[1]) % 31) % 31);
-  auto sample = [&](std::size_t y, std::uint8_t* dst) {
+  auto sample = [&](std::size_t y, std::uint8_t* __restrict dst) {
     const float* src = img.rgb.data() + y * W * 3;
     if (bps == 1) {
-      for (std::size_t k = 0; k < 3 * W; ++k) dst[k] = to_u8(src[k]);
+      quantize_row8(src, dst, 3 * W);
     } else {
       for (std::size_t k = 0; k < 3 * W; ++k) {
         const std::uint16_t v = to_u16(src[k]);
@@ -111,46 +250,52 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
       }
     }
   };
-  parallel_for_slot(bands, 1, [&](int slot, std::size_t b0, std::size_t b1) {
-    Deflater& d = def[std::size_t(slot)];
-    std::vector<std::uint8_t>&prev = d.prev, &cur = d.cur, &filtered = d.filtered;
-    prev.resize(row), cur.resize(row);
-    for (std::size_t b = b0; b < b1; ++b) {
+  // The tail (the longest job) is taken first.
+  parallel_for_slot(bands, 1, [&](int slot, std::size_t j0, std::size_t j1) {
+    for (std::size_t j = j0; j < j1; ++j) {
+      const std::size_t b = tail_rows > 0 ? (j + bands - 1) % bands : j;
+      const bool is_tail = tail_rows > 0 && b + 1 == bands;
+      Scratch& sc = is_tail ? *tail_s : scratch[std::size_t(slot)];
       Band& bd = band[b];
-      const std::size_t y0 = b * band_rows, y1 = std::min(H, y0 + band_rows);
-      filtered.resize((y1 - y0) * (row + 1));
-      if (y0 > 0) sample(y0 - 1, prev.data());
-      else std::fill(prev.begin(), prev.end(), std::uint8_t(0));
-      std::uint8_t* f = filtered.data();
+      const std::size_t y0 = is_tail ? head : b * band_rows, y1 = is_tail ? H : std::min(head, y0 + band_rows);
+      std::uint8_t *prev = sc.prev.get(), *cur = sc.cur.get(), *f = sc.filtered.get();
+      if (y0 > 0) sample(y0 - 1, prev);
+      else std::memset(prev, 0, row);
       for (std::size_t y = y0; y < y1; ++y) {
-        sample(y, cur.data());
-        *f++ = 2;  // Up: Raw(x) - Prior(x), modulo 256
-        for (std::size_t k = 0; k < row; ++k) f[k] = std::uint8_t(cur[k] - prev[k]);
+        sample(y, cur);
+        *f++ = 4;
+        paeth_filter(cur, prev, f, row, 3 * bps);
         f += row;
         std::swap(prev, cur);
       }
-      bd.raw = filtered.size();
-      bd.adler = adler32_z(adler32_z(0, nullptr, 0), filtered.data(), filtered.size());
-      if (!d.ready) {
-        if ((bd.error = deflateInit2(&d.z, level, Z_DEFLATED, -15, 8, strategy)) != Z_OK) return;
-        d.ready = true;
-      } else if ((bd.error = deflateReset(&d.z)) != Z_OK) {
-        return;
+      bd.raw = (y1 - y0) * (row + 1);
+      bd.adler = libdeflate_adler32(1, sc.filtered.get(), bd.raw);
+      if (is_tail) {
+        bd.size = libdeflate_deflate_compress(tail_c.get(), sc.filtered.get(), bd.raw, sc.out.get(), sc.out_size);
+        if (bd.size == 0) {
+          bd.error = Z_BUF_ERROR;
+          return;
+        }
+        bd.data = sc.out.get();
+      } else {
+        z_stream& z = def[std::size_t(slot)].z;
+        if ((bd.error = deflateReset(&z)) != Z_OK) return;
+        z.next_in = sc.filtered.get();
+        z.avail_in = uInt(bd.raw);
+        z.next_out = sc.out.get();
+        z.avail_out = uInt(sc.out_size);
+        const bool last = b + 1 == bands;
+        const int r = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+        if (z.avail_in != 0 || (last ? r != Z_STREAM_END : r != Z_OK)) {
+          bd.error = r == Z_OK ? Z_BUF_ERROR : r;
+          return;
+        }
+        bd.out.assign(sc.out.get(), sc.out.get() + (sc.out_size - z.avail_out));
+        bd.data = bd.out.data(), bd.size = bd.out.size();
       }
-      d.out.resize(deflateBound(&d.z, uLong(filtered.size())) + 16);
-      d.z.next_in = filtered.data();
-      d.z.avail_in = uInt(filtered.size());
-      d.z.next_out = d.out.data();
-      d.z.avail_out = uInt(d.out.size());
-      const int r = deflate(&d.z, b + 1 == bands ? Z_FINISH : Z_SYNC_FLUSH);
-      if (d.z.avail_in != 0 || (b + 1 == bands ? r != Z_STREAM_END : r != Z_OK)) {
-        bd.error = r == Z_OK ? Z_BUF_ERROR : r;
-        return;
-      }
-      bd.out.assign(d.out.begin(), d.out.end() - std::ptrdiff_t(d.z.avail_out));
-      bd.crc = crc32(0, reinterpret_cast<const Bytef*>("IDAT"), 4);
-      if (b == 0) bd.crc = crc32(bd.crc, zhead, 2);
-      bd.crc = crc32_z(bd.crc, bd.out.data(), bd.out.size());
+      bd.crc = libdeflate_crc32(0, "IDAT", 4);
+      if (b == 0) bd.crc = libdeflate_crc32(bd.crc, zhead, 2);
+      bd.crc = libdeflate_crc32(bd.crc, bd.data, bd.size);
     }
   });
   for (const Band& bd : band)
@@ -159,22 +304,18 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
       return make_error(ErrorCode::Internal, "PNG encoder: zlib error " + std::to_string(bd.error));
     }
 
-  // Small pieces are gathered and handed to the sink with the next band:
-  // two sink calls per band instead of five.
-  std::vector<std::uint8_t> small;
-  small.reserve(256);
+  // The whole file is gathered and handed to the sink at once: one write
+  // instead of two per band (the bands are small at level 1).
+  std::size_t total = 8 + 25 + 13 + 12 + 2 + 4;  // signature, IHDR, sRGB, IEND, zlib head and tail
+  for (const Band& bd : band) total += 12 + bd.size;
+  std::vector<std::uint8_t> file;
+  file.reserve(total);
   auto put = [&](const void* p, std::size_t n) {
-    small.insert(small.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
+    file.insert(file.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
   };
   const Sink gather = [&](const void* p, std::size_t n) -> Status {
     put(p, n);
     return Ok{};
-  };
-  auto flush = [&]() -> Status {
-    if (small.empty()) return Ok{};
-    Status st = sink(small.data(), small.size());
-    small.clear();
-    return st;
   };
   static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   put(kSignature, 8);
@@ -192,26 +333,24 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   // One IDAT per band; the first also holds the zlib header, the last the
   // Adler-32 (a chunk boundary may fall anywhere in the stream).
   for (std::size_t b = 0; b < bands; ++b) {
-    const std::vector<std::uint8_t>& o = band[b].out;
+    const Band& o = band[b];
     const bool first = b == 0, last = b + 1 == bands;
-    const std::size_t n = o.size() + (first ? 2 : 0) + (last ? 4 : 0);
+    const std::size_t n = o.size + (first ? 2 : 0) + (last ? 4 : 0);
     if (n > 0x7fffffffu) return make_error(ErrorCode::Limit, "PNG encoder: band too large");
     std::uint8_t head[8], tail[4];
     put32(head, std::uint32_t(n));
     std::memcpy(head + 4, "IDAT", 4);
-    uLong crc = band[b].crc;
-    if (last) crc = crc32(crc, ztail, 4);
+    std::uint32_t crc = band[b].crc;
+    if (last) crc = libdeflate_crc32(crc, ztail, 4);
     put32(tail, std::uint32_t(crc));
     put(head, 8);
     if (first) put(zhead, 2);
-    if (auto st = flush(); !st) return st;
-    if (!o.empty())
-      if (auto st = sink(o.data(), o.size()); !st) return st;
+    put(o.data, o.size);
     if (last) put(ztail, 4);
     put(tail, 4);
   }
   (void)put_chunk(gather, "IEND", nullptr, 0);
-  return flush();
+  return sink(file.data(), file.size());
 }
 
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,

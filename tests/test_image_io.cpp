@@ -12,6 +12,9 @@
 
 #include <tuple>
 
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -34,8 +37,8 @@ Image gradient(int w, int h) {
   for (int i = 0; i < h; ++i)
     for (int j = 0; j < w; ++j) {
       float* p = img.pixel(i, j);
-      p[0] = float(j) / (w - 1);
-      p[1] = float(i) / (h - 1);
+      p[0] = float(j) / float(std::max(w - 1, 1));
+      p[1] = float(i) / float(std::max(h - 1, 1));
       p[2] = 0.5f + 0.5f * std::sin(0.05f * float(i + 2 * j));
     }
   return img;
@@ -66,12 +69,17 @@ void write_bytes(const fs::path& p, const std::vector<std::uint8_t>& b) {
 
 }  // namespace
 
-// The writer deflates bands of ~256 KiB of rows in parallel and joins them
-// into one zlib stream: one band (61x37), several (400x1500: 7 bands of 8
-// bits, 14 of 16), at the stored, run-length and LZ77 levels.
+// The writer deflates bands of rows in parallel and joins them into one
+// zlib stream: zlib bands ending on a sync flush, then a libdeflate tail
+// (half the rows, at most ~1.5 MiB). Cases: the tail alone (1 row, 2 rows),
+// one zlib band and the tail (61x37), several (400x1500), a capped tail
+// (400x3000: 1309 tail rows, 8-bit), zlib bands alone (level 0: stored), at
+// the run-length (1) and LZ77 levels (2, 6, 9).
 TEST(ImagePng, WritesExactValuesThatOpenImageIoReads) {
-  for (const auto& [W, H, level] : {std::tuple{61, 37, 1}, std::tuple{400, 1500, 0},
-                                    std::tuple{400, 1500, 1}, std::tuple{400, 1500, 6}})
+  for (const auto& [W, H, level] :
+       {std::tuple{5, 1, 1}, std::tuple{7, 2, 6}, std::tuple{61, 37, 1}, std::tuple{400, 1500, 0},
+        std::tuple{400, 1500, 1}, std::tuple{400, 1500, 2}, std::tuple{400, 1500, 6},
+        std::tuple{400, 3000, 1}, std::tuple{300, 900, 9}})
   for (int bits : {8, 16}) {
     SCOPED_TRACE(std::to_string(W) + "x" + std::to_string(H) + " level " + std::to_string(level));
     const Image img = gradient(W, H);
@@ -124,6 +132,82 @@ TEST(ImagePng, BytesDoNotDependOnThreadsAndPypngReadsThem) {
     ASSERT_EQ(v, std::lround(std::clamp(double(img.rgb[k]), 0.0, 1.0) * 255)) << "sample " << k;
   }
   EXPECT_EQ(k, img.rgb.size());
+}
+
+// Quantization is round(clamp(v, 0, 1)·255) with halves up, exactly: the
+// floats nearest each k + 1/2 on both sides, out-of-range values and
+// non-finite ones (NaN and -inf to 0, +inf to 255), as OpenImageIO reads them.
+TEST(ImagePng, QuantizesHalvesUpAndClampsNonFinite) {
+  Image img;
+  std::vector<float> v = {0.f, 1.f, -0.25f, 1.5f, std::nanf(""), -INFINITY, INFINITY};
+  std::vector<long> want = {0, 255, 0, 255, 0, 0, 255};
+  for (int k = 0; k < 255; ++k) {
+    const float m = float((k + 0.5) / 255.0);  // nearest float to the midpoint
+    for (float x : {std::nextafter(m, 0.f), m, std::nextafter(m, 1.f)}) {
+      v.push_back(x);
+      want.push_back(double(x) * 255 >= k + 0.5 ? k + 1 : k);
+    }
+  }
+  while (v.size() % 3) v.push_back(0.f), want.push_back(0);
+  img.width = int(v.size() / 3);
+  img.height = 2;
+  img.rgb = v;
+  img.rgb.insert(img.rgb.end(), v.begin(), v.end());
+  const fs::path p = temp_dir() / "quantize.png";
+  ImageWriteOptions o;
+  o.force = true;
+  ASSERT_TRUE(write_image(img, p.string(), o));
+  int w, h, n;
+  auto px = oiio_pixels(p, w, h, n);
+  ASSERT_EQ(px.size(), 2 * v.size());
+  for (std::size_t k = 0; k < px.size(); ++k)
+    ASSERT_EQ(std::lround(px[k] * 255), want[k % v.size()]) << "sample " << k << ", value " << v[k % v.size()];
+}
+
+// A photo-like image for the ISA check: noise on a gradient, so that every
+// branch of the Paeth predictor is taken, with out-of-range and non-finite
+// samples.
+static Image noisy(int w, int h) {
+  Image img = gradient(w, h);
+  std::mt19937 g(7);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  for (float& v : img.rgb) v += u(g);
+  img.rgb[5] = std::nanf(""), img.rgb[11] = INFINITY, img.rgb[17] = -INFINITY;
+  return img;
+}
+
+// Run by BaselineAndAvx2KernelsWriteTheSameBytes in a child process with
+// DCURVES_ISA=0 (without DCURVES_PNG_ISA_OUT it checks nothing).
+TEST(ImagePng, IsaChild) {
+  const char* out = std::getenv("DCURVES_PNG_ISA_OUT");
+  if (!out) GTEST_SKIP() << "run by ImagePng.BaselineAndAvx2KernelsWriteTheSameBytes";
+  for (int bits : {8, 16}) {
+    auto b = encode_png(noisy(257, 300), bits, 1);
+    ASSERT_TRUE(b);
+    write_bytes(std::string(out) + std::to_string(bits), *b);
+  }
+}
+
+// The row kernels (quantizer, Paeth filter) have an AVX2 copy and a
+// baseline one (DCURVES_ISA=0 forces it): both write the same bytes.
+TEST(ImagePng, BaselineAndAvx2KernelsWriteTheSameBytes) {
+  const fs::path out = temp_dir() / "isa0-";
+  std::string a0 = "/proc/self/exe", a1 = "--gtest_filter=ImagePng.IsaChild";
+  char* argv[] = {a0.data(), a1.data(), nullptr};
+  std::string e1 = "DCURVES_ISA=0", e2 = "DCURVES_PNG_ISA_OUT=" + out.string();
+  char* envp[] = {e1.data(), e2.data(), nullptr};
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, envp), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  for (int bits : {8, 16}) {
+    auto b = encode_png(noisy(257, 300), bits, 1);
+    ASSERT_TRUE(b);
+    const auto base = bytes_of(out.string() + std::to_string(bits));
+    ASSERT_FALSE(base.empty()) << bits << " bits";
+    EXPECT_TRUE(*b == base) << bits << " bits: the baseline kernels wrote other bytes";
+  }
 }
 
 // Every colour type pypng writes (grey 1–16 bits, grey+alpha, RGB, RGBA,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Image files. PNG and JPEG are built in (PNG read by libspng, written on
-// zlib in parallel bands; JPEG by libjpeg-turbo); every other format (TIFF,
+// zlib and libdeflate in parallel bands; JPEG by libjpeg-turbo); every other format (TIFF,
 // EXR, WebP, HDR, PNM, BMP, … anything OpenImageIO reads
 // or writes) goes through the "oiio" plugin, loaded on first use
 // (include/dcurves/core/plugin.h): a process that only touches PNG and JPEG
@@ -28,8 +28,9 @@ struct ImageWriteOptions {
   // default, also means half) or 32 (float). JPEG: 8.
   int bits = 8;
   int quality = 90;        // JPEG and WebP, 1–100
-  // PNG compression, 0–9: 0 stored, 1 zlib's run-length strategy (fast; on
-  // renders ~15% larger than 6), 2–9 zlib's levels.
+  // PNG compression, 0–9: 0 stored, 1 run-length (zlib's Z_RLE; fast; on
+  // renders ~7% larger than 6), 2–9 zlib's levels. The last half of the rows
+  // goes to libdeflate at the same level (image/png.cpp).
   int png_level = 1;
   bool force = false;      // replace a read-only file (FileWriteOptions::force)
 };
