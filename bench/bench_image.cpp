@@ -4,7 +4,8 @@
 // $DCURVES_PEER_SAMPLES) at each zlib level, PNG decode, JPEG encode and
 // decode. Counters: encoded size (bytes). png_encode_spng is the peer of
 // png_encode: libspng's own single-threaded encoder (our reader's library)
-// with the same filter (Up) and zlib level, in the same run.
+// at the same zlib level, with Up (the writer we had before) and with
+// Paeth (our filter), in the same run; png_decode_up reads its Up file.
 #include <dcurves/format/io.h>
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
@@ -51,37 +52,56 @@ void png_encode(benchmark::State& st) {
   st.counters["bytes"] = double(bytes);
 }
 
+// libspng's encoder (the writer we had before), one filter on every row.
+std::vector<std::uint8_t> spng_encode(const Image& img, int level, int filter) {
+  std::vector<std::uint8_t> px(img.rgb.size());
+  for (std::size_t k = 0; k < px.size(); ++k)
+    px[k] = std::uint8_t(std::clamp(double(img.rgb[k]), 0.0, 1.0) * 255 + 0.5);
+  spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
+  spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
+  spng_ihdr ihdr{};
+  ihdr.width = std::uint32_t(img.width);
+  ihdr.height = std::uint32_t(img.height);
+  ihdr.bit_depth = 8;
+  ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
+  spng_set_ihdr(ctx, &ihdr);
+  spng_set_srgb(ctx, 0);
+  spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, level);
+  spng_set_option(ctx, SPNG_FILTER_CHOICE, filter);
+  std::vector<std::uint8_t> bytes;
+  if (spng_encode_image(ctx, px.data(), px.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) == 0) {
+    std::size_t n = 0;
+    int err = 0;
+    auto* out = static_cast<std::uint8_t*>(spng_get_png_buffer(ctx, &n, &err));
+    if (out) bytes.assign(out, out + n);
+    std::free(out);
+  }
+  spng_ctx_free(ctx);
+  return bytes;
+}
+
+// Args: zlib level, libspng filter choice (Up 4, Paeth 16).
 void png_encode_spng(benchmark::State& st) {
   const Image* img = fish();
   if (!img) return st.SkipWithError("peer file fish.xml absent");
   std::size_t bytes = 0;
-  std::vector<std::uint8_t> px(img->rgb.size());
   for (auto _ : st) {
-    for (std::size_t k = 0; k < px.size(); ++k)
-      px[k] = std::uint8_t(std::clamp(double(img->rgb[k]), 0.0, 1.0) * 255 + 0.5);
-    spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
-    spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
-    spng_ihdr ihdr{};
-    ihdr.width = std::uint32_t(img->width);
-    ihdr.height = std::uint32_t(img->height);
-    ihdr.bit_depth = 8;
-    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
-    spng_set_ihdr(ctx, &ihdr);
-    spng_set_srgb(ctx, 0);
-    spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, int(st.range(0)));
-    spng_set_option(ctx, SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_UP);
-    if (spng_encode_image(ctx, px.data(), px.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) != 0) {
-      spng_ctx_free(ctx);
-      return st.SkipWithError("spng_encode_image failed");
-    }
-    std::size_t n = 0;
-    int err = 0;
-    void* out = spng_get_png_buffer(ctx, &n, &err);
-    bytes = n;
-    std::free(out);
-    spng_ctx_free(ctx);
+    auto b = spng_encode(*img, int(st.range(0)), int(st.range(1)));
+    if (b.empty()) return st.SkipWithError("spng_encode_image failed");
+    bytes = b.size();
+    benchmark::DoNotOptimize(b.data());
   }
   st.counters["bytes"] = double(bytes);
+}
+
+// Decoding an Up-filtered file (libspng's, level 1): the reader's cost of
+// our Paeth rows is png_decode against this.
+void png_decode_up(benchmark::State& st) {
+  const Image* img = fish();
+  if (!img) return st.SkipWithError("peer file fish.xml absent");
+  const auto b = spng_encode(*img, 1, SPNG_FILTER_CHOICE_UP);
+  if (b.empty()) return st.SkipWithError("spng_encode_image failed");
+  for (auto _ : st) benchmark::DoNotOptimize(decode_image(b.data(), b.size())->rgb.data());
 }
 
 void png_decode(benchmark::State& st) {
@@ -117,8 +137,15 @@ BENCHMARK(png_encode)
     ->Args({1, 16})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(png_encode_spng)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(png_encode_spng)
+    ->Args({1, SPNG_FILTER_CHOICE_UP})
+    ->Args({6, SPNG_FILTER_CHOICE_UP})
+    ->Args({1, SPNG_FILTER_CHOICE_PAETH})
+    ->Args({6, SPNG_FILTER_CHOICE_PAETH})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(png_decode)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(png_decode_up)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(jpeg_encode)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(jpeg_decode)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
