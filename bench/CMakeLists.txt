@@ -39,7 +39,7 @@ if(TARGET dcurves_raster)
   add_executable(study_stopping study_stopping.cpp)
   target_compile_definitions(study_stopping PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(study_stopping PRIVATE ${PROJECT_SOURCE_DIR}/raster)
-  target_link_libraries(study_stopping PRIVATE dcurves::raster dcurves::format dcurves::core)
+  target_link_libraries(study_stopping PRIVATE dcurves::raster dcurves::image dcurves::format dcurves::core)
 endif()
 if(TARGET dcurves_raster)
   # Not a Google Benchmark: warm against cold starts (docs/PERFORMANCE.md).

@@ -7,8 +7,15 @@
 //   study_stopping [width ...]          (default 256 512 1024 2048)
 //   study_stopping --steps [width ...]  CG steps of a cold solve to 0.5/255
 //                                       per file and width (default 256 .. 4096)
+//   study_stopping --map FILE WIDTH K OUT.png
+//                                       where the error is after K steps: a PNG
+//                                       of max over channels |error| (white at
+//                                       its maximum, fixed pixels blue) and the
+//                                       worst pixels with their distance to a
+//                                       fixed one
 // Env: DCURVES_PEER_SAMPLES (the orzan2008 folder).
 #include <dcurves/format/io.h>
+#include <dcurves/image/image_io.h>
 
 #include "constraints.h"
 #include "grid.h"
@@ -51,7 +58,76 @@ double max_diff(const Grid& a, const Grid& b, int c) {
 
 }  // namespace
 
+// --map: the error after k steps of a cold solve, against a 10⁻⁵/255 one.
+int error_map(const char* file, int w, int k, const char* out) {
+  auto doc = load_document(file);
+  if (!doc) {
+    std::fprintf(stderr, "%s: %s\n", file, doc.error().to_string().c_str());
+    return 1;
+  }
+  if (w < 1 || w > 16384 || k < 1) {
+    std::fprintf(stderr, "study_stopping: width 1..16384 and K >= 1\n");
+    return 2;
+  }
+  Multigrid mg;
+  fill(mg, *doc, w);
+  const Grid input = mg.fine();
+  mg.build(true);
+  mg.solve(1e-5 / 255, true, false, 400);
+  const Grid ref = mg.fine();
+  mg.fine() = input;
+  mg.build(true);
+  mg.study_steps = k;
+  mg.solve(1e-9, true, false, 20);
+  const Grid& g = mg.fine();
+  const int W = g.W, H = g.H;
+  std::vector<double> e(std::size_t(W) * H, 0.0);
+  for (std::size_t p = 0; p < e.size(); ++p)
+    for (int c = 0; c < 3; ++c) e[p] = std::max(e[p], double(std::fabs(g.u[c][p] - ref.u[c][p])));
+  const double emax = std::max(1e-30, *std::max_element(e.begin(), e.end()));
+  // Distance (Chebyshev, in pixels, capped) from each pixel to a fixed one.
+  auto fixed = [&](int x, int y) { return input.a[std::size_t(y) * W + x] == 0.f; };
+  Image img;
+  img.width = W, img.height = H;
+  img.rgb.assign(std::size_t(W) * H * 3, 0.f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      float* px = img.pixel(y, x);
+      if (fixed(x, y)) px[2] = 0.6f;
+      else px[0] = px[1] = px[2] = float(std::min(1.0, e[std::size_t(y) * W + x] / emax));
+    }
+  if (Status st = write_image(img, out); !st) {
+    std::fprintf(stderr, "%s\n", st.error().to_string().c_str());
+    return 1;
+  }
+  std::vector<std::size_t> order(e.size());
+  for (std::size_t p = 0; p < e.size(); ++p) order[p] = p;
+  const std::size_t top = std::min<std::size_t>(12, e.size());
+  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(top), order.end(),
+                    [&](std::size_t a, std::size_t b) { return e[a] > e[b]; });
+  std::printf("x y error/255 distance-to-fixed\n");
+  for (std::size_t i = 0; i < top; ++i) {
+    const int x = int(order[i] % W), y = int(order[i] / W);
+    int d = 0;
+    for (; d < 64; ++d) {
+      bool hit = false;
+      for (int yy = std::max(0, y - d); yy <= std::min(H - 1, y + d) && !hit; ++yy)
+        for (int xx = std::max(0, x - d); xx <= std::min(W - 1, x + d) && !hit; ++xx) hit = fixed(xx, yy);
+      if (hit) break;
+    }
+    std::printf("%d %d %.4f %d\n", x, y, e[order[i]] * 255, d);
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--map") {
+    if (argc != 6) {
+      std::fprintf(stderr, "usage: study_stopping --map FILE WIDTH K OUT.png\n");
+      return 2;
+    }
+    return error_map(argv[2], std::atoi(argv[3]), std::atoi(argv[4]), argv[5]);
+  }
   std::vector<int> widths;
   const bool steps = argc > 1 && std::string(argv[1]) == "--steps";
   for (int i = steps ? 2 : 1; i < argc; ++i) widths.push_back(std::atoi(argv[i]));
