@@ -40,16 +40,6 @@ std::filesystem::path peer_dir() {
   return std::filesystem::path(DCURVES_SOURCE_DIR).parent_path() / "shared" / "peer-samples" / "orzan2008";
 }
 
-void fill(Multigrid& mg, const Document& doc, int width) {
-  raster::Frame fr;
-  fr.sx = fr.sy = width / doc.canvas.width;
-  const int height = std::max(1, int(std::lround(width * doc.canvas.height / doc.canvas.width)));
-  Grid& g = mg.fine();
-  g.resize(width, height, 3);
-  raster::RasterScratch sc;
-  raster::rasterize(doc, fr, 3, g, nullptr, 1, sc);
-}
-
 double max_diff(const Grid& a, const Grid& b, int c) {
   double m = 0;
   for (std::size_t p = 0; p < a.size(); ++p) m = std::max(m, double(std::fabs(a.u[c][p] - b.u[c][p])));
@@ -57,6 +47,22 @@ double max_diff(const Grid& a, const Grid& b, int c) {
 }
 
 }  // namespace
+
+// The grid of `doc` at `w` px and its 10⁻⁵/255 solve; mg is left built on
+// the input, ready for a solve from it.
+struct Problem {
+  Grid input, ref;
+};
+Problem reference(Multigrid& mg, const Document& doc, int w) {
+  raster::rasterize_canvas(doc, w, mg.fine());
+  Problem p{mg.fine(), {}};
+  mg.build(true);
+  mg.solve(1e-5 / 255, true, false, 400);
+  p.ref = mg.fine();
+  mg.fine() = p.input;
+  mg.build(true);
+  return p;
+}
 
 // --map: the error after k steps of a cold solve, against a 10⁻⁵/255 one.
 int error_map(const char* file, int w, int k, const char* out) {
@@ -70,13 +76,7 @@ int error_map(const char* file, int w, int k, const char* out) {
     return 2;
   }
   Multigrid mg;
-  fill(mg, *doc, w);
-  const Grid input = mg.fine();
-  mg.build(true);
-  mg.solve(1e-5 / 255, true, false, 400);
-  const Grid ref = mg.fine();
-  mg.fine() = input;
-  mg.build(true);
+  const auto [input, ref] = reference(mg, *doc, w);
   mg.study_steps = k;
   mg.solve(1e-9, true, false, 20);
   const Grid& g = mg.fine();
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
       std::printf("%s", name);
       for (int w : widths) {
         Multigrid mg;
-        fill(mg, *doc, w);
+        raster::rasterize_canvas(*doc, w, mg.fine());
         mg.build(true);
         std::printf(" %d", mg.solve(0.5 / 255, true, false).cycles);
         std::fflush(stdout);
@@ -168,14 +168,8 @@ int main(int argc, char** argv) {
     }
     for (int w : widths) {
       Multigrid mg;
-      fill(mg, *doc, w);
-      const Grid input = mg.fine();
-      mg.build(true);
-      mg.solve(1e-5 / 255, true, false, 400);
-      const Grid ref = mg.fine();
+      const auto [input, ref] = reference(mg, *doc, w);
       // Step counts 1..10: the same deterministic solve stopped after k steps.
-      mg.fine() = input;
-      mg.build(true);
       mg.tracing = true;
       mg.solve(1e-9, true, false, 10);
       const Multigrid::Trace tr[3] = {mg.trace[0], mg.trace[1], mg.trace[2]};

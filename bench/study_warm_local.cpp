@@ -26,16 +26,6 @@ using raster::Multigrid;
 
 namespace {
 
-void fill(Multigrid& mg, const Document& doc, int width) {
-  raster::Frame fr;
-  fr.sx = fr.sy = width / doc.canvas.width;
-  const int height = std::max(1, int(std::lround(width * doc.canvas.height / doc.canvas.width)));
-  Grid& g = mg.fine();
-  g.resize(width, height, 3);
-  raster::RasterScratch sc;
-  raster::rasterize(doc, fr, 3, g, nullptr, 1, sc);
-}
-
 double max_error(const Grid& g, const Grid& ref) {
   double m = 0;
   for (int c = 0; c < 3; ++c)
@@ -85,10 +75,10 @@ int main(int argc, char** argv) {
   for (Curve& c : moved.curves)
     for (Vec2& p : c.points) p.x += d / k;
   Multigrid m0, m1;
-  fill(m0, *doc, w);
+  raster::rasterize_canvas(*doc, w, m0.fine());
   m0.build(true);
   m0.solve(1e-5 / 255, true, false, 400);
-  fill(m1, moved, w);
+  raster::rasterize_canvas(moved, w, m1.fine());
   const Grid input = m1.fine();
   m1.build(true);
   m1.solve(1e-5 / 255, true, false, 400);

@@ -421,4 +421,13 @@ void antialias(Grid& g, const RasterScratch& sc) {
   }
 }
 
+RasterResult rasterize_canvas(const Document& doc, int width, Grid& g) {
+  Frame fr;
+  fr.sx = fr.sy = width / doc.canvas.width;
+  const int height = std::max(1, int(std::lround(width * doc.canvas.height / doc.canvas.width)));
+  g.resize(width, height, 3);
+  RasterScratch sc;
+  return rasterize(doc, fr, 3, g, nullptr, 1, sc);
+}
+
 }  // namespace dcurves::raster

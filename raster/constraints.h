@@ -119,4 +119,9 @@ DCURVES_TEST_API void antialias(Grid& g, const RasterScratch& sc);
 DCURVES_TEST_API RasterResult rasterize(const Document& doc, const Frame& frame, double offset, Grid& color,
                        Grid* blur, double blur_scale, RasterScratch& scratch);
 
+// The whole canvas at `width` px (the height from the aspect ratio, at
+// least 1), 3 channels, colour-source offset 3 px (RenderOptions' default),
+// no blur: the colour grid a plain render builds. For tests and studies.
+DCURVES_TEST_API RasterResult rasterize_canvas(const Document& doc, int width, Grid& color);
+
 }  // namespace dcurves::raster

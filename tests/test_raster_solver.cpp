@@ -26,17 +26,6 @@ using raster::Multigrid;
 
 namespace {
 
-// Rasterizes `doc` at `width` px into mg.fine() (as render() does).
-void fill(Multigrid& mg, const Document& doc, int width) {
-  raster::Frame fr;
-  fr.sx = fr.sy = width / doc.canvas.width;
-  const int height = std::max(1, int(std::lround(width * doc.canvas.height / doc.canvas.width)));
-  Grid& g = mg.fine();
-  g.resize(width, height, 3);
-  raster::RasterScratch sc;
-  raster::rasterize(doc, fr, 3, g, nullptr, 1, sc);
-}
-
 double max_diff(const Grid& a, const Grid& b) {
   double m = 0;
   for (int c = 0; c < a.channels; ++c)
@@ -47,7 +36,7 @@ double max_diff(const Grid& a, const Grid& b) {
 // Multigrid at each tolerance against the direct solve of the same grid.
 void expect_within_tolerance(const Document& doc, int width, const std::string& name) {
   Multigrid mg;
-  fill(mg, doc, width);
+  raster::rasterize_canvas(doc, width, mg.fine());
   const Grid input = mg.fine();
   Grid exact = input;
   ASSERT_TRUE(raster::solve_direct(exact).ok());
@@ -95,7 +84,7 @@ std::optional<Document> peer(const char* name) {
 
 raster::SolveReport cold_solve(const Document& doc, int width) {
   Multigrid mg;
-  fill(mg, doc, width);
+  raster::rasterize_canvas(doc, width, mg.fine());
   mg.build(true);
   return mg.solve(0.5 / 255, true, false);
 }
@@ -159,10 +148,10 @@ TEST(RasterSolver, WithinToleranceOnPeerFilesAtEverySize) {
     ASSERT_TRUE(doc);
     for (int w : {256, 512, 1024, 2048}) {
       Multigrid mg;
-      fill(mg, *doc, w);
+      raster::rasterize_canvas(*doc, w, mg.fine());
       expect_within_reference(mg, 0.5 / 255, std::string(name) + " at " + std::to_string(w) + " px");
       if (w <= 512) {
-        fill(mg, *doc, w);
+        raster::rasterize_canvas(*doc, w, mg.fine());
         expect_within_reference(mg, 0.1 / 255, std::string(name) + " at " + std::to_string(w) + " px");
       }
     }
@@ -242,7 +231,7 @@ TEST(RasterSolver, InstructionSetsAgree) {
     Multigrid mg;
     mg.set_isa(isa);
     ASSERT_EQ(mg.isa(), isa);
-    fill(mg, *doc, 512);
+    raster::rasterize_canvas(*doc, 512, mg.fine());
     expect_within_reference(mg, 0.5 / 255, "fish.xml at 512 px, instruction set " + std::to_string(isa));
     out[isa] = mg.fine();
   }
@@ -285,11 +274,11 @@ TEST(RasterSolver, WarmStartNeedsFewerSteps) {
   const Document* docs[2] = {&d, &moved};
   for (const Document* next : docs) {
     Multigrid mg;
-    fill(mg, d, 512);
+    raster::rasterize_canvas(d, 512, mg.fine());
     mg.build(true);
     const raster::SolveReport cold = mg.solve(0.5 / 255, true, false);
     const Grid prev = mg.fine();
-    fill(mg, *next, 512);
+    raster::rasterize_canvas(*next, 512, mg.fine());
     Grid& g = mg.fine();
     for (int c = 0; c < 3; ++c)
       for (std::size_t p = 0; p < g.size(); ++p)
