@@ -64,7 +64,7 @@ void add_abstract(CLI::App& app, int& status) {
   CLI::App* sub = app.add_subcommand("abstract", kAbstractHelp);
   sub->add_option("input", o->in, "Input photo (any format OpenImageIO reads)")->required();
   sub->add_option("-o,--output", o->out,
-                  "Output: an image (.png, .jpg, .tif, .exr, ...) for detail and shape, an .svg for lines;\n"
+                  "Output: an image (.png, .jpg, .tif, .exr, ...) for detail and shape, an .svg or .svgz for lines;\n"
                   "written atomically")
       ->required();
   sub->add_option("--mode", o->mode, "detail (default), shape or lines")
@@ -109,9 +109,9 @@ void add_abstract(CLI::App& app, int& status) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool lines = o->mode == "lines";
     const std::string ext = lower_extension(o->out);
-    if (lines && ext != ".svg") {
+    if (lines && ext != ".svg" && ext != ".svgz") {
       status = report("abstract", make_error(ErrorCode::Argument,
-                                             "--mode lines writes an .svg, not '" + ext + "'"));
+                                             "--mode lines writes an .svg or .svgz, not '" + ext + "'"));
       return;
     }
     if (Status st = lines ? Status{} : check_image_output(o->out); !st) {
@@ -156,7 +156,7 @@ void add_abstract(CLI::App& app, int& status) {
         status = report("abstract", svg.error());
         return;
       }
-      if (Status st = write_file_atomic(o->out, *svg, fo); !st) {
+      if (Status st = write_document_text(o->out, *svg, fo); !st) {
         status = report("abstract", st.error());
         return;
       }

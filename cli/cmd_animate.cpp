@@ -76,12 +76,12 @@ void add_keyframe(CLI::App& app, int& status) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
       "keyframe",
-      "Assemble drawings (.svg or 2008 .xml, one per keyframe) into one animation file:\n"
+      "Assemble drawings (.svg, .svgz or 2008 .xml, one per keyframe) into one animation file:\n"
       "curves are matched by id, and geometry, colours and blur are interpolated between\n"
       "keyframes (thesis ch. 3 §4). All inputs share one canvas; their curve ids must match\n"
       "unless --fade.");
   sub->add_option("inputs", o->in, "Keyframe drawings, in time order")->required();
-  sub->add_option("-o,--output", o->out, "Output animation (.svg, format 1.1); written atomically")
+  sub->add_option("-o,--output", o->out, "Output animation (.svg, or .svgz gzipped; format 1.1); written atomically")
       ->required();
   sub->add_option("--times", o->times,
                   "T0,T1,...: keyframe times in seconds, increasing, one per input (default\n"
@@ -154,7 +154,7 @@ void add_keyframe(CLI::App& app, int& status) {
     if (Status st = validate(anim); !st) return fail(st.error());
     FileWriteOptions fo;
     fo.force = o->force;
-    if (Status st = write_file_atomic(o->out, write_animation(anim), fo); !st) return fail(st.error());
+    if (Status st = write_document_text(o->out, write_animation(anim), fo); !st) return fail(st.error());
     status = 0;
   });
 }
@@ -230,7 +230,7 @@ void add_animate(CLI::App& app, int& status) {
       "numbered from 0. Every frame is a multigrid render warm-started from the previous\n"
       "frame's solution (--cold: without). Output: numbered images (a pattern such as\n"
       "frames/%04d.png; .png, .tif, .tiff or .exr) or a video (.mp4: mp4v, .avi: MJPG).");
-  sub->add_option("input", o->in, "Animation file (.svg)")->required();
+  sub->add_option("input", o->in, "Animation file (.svg or .svgz)")->required();
   sub->add_option("-o,--output", o->out,
                   "frames/%04d.png (one image per frame, each written atomically) or OUT.mp4 /\n"
                   "OUT.avi (written to a temporary file, renamed when complete)")

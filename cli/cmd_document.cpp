@@ -174,7 +174,7 @@ void add_info(CLI::App& app, int& status) {
   CLI::App* sub = app.add_subcommand(
       "info", "Print a summary of a diffusion-curve file: canvas, counts of curves, segments and\n"
               "stops, tight bounds of the geometry.");
-  sub->add_option("file", o->file, "Input file (.svg in our format, or 2008 .xml)")->required();
+  sub->add_option("file", o->file, "Input file (.svg or .svgz in our format, or 2008 .xml)")->required();
   sub->add_flag("--json", o->json, "Print the summary as a JSON object");
   sub->callback([o, &status] {
     auto doc = load_document(o->file);
@@ -217,7 +217,7 @@ void add_validate(CLI::App& app, int& status) {
   CLI::App* sub = app.add_subcommand(
       "validate", "Check a file against the format (spec/format.md) and the input limits.\n"
                   "Prints the first problem with its file, line and column; exit 1 if invalid.");
-  sub->add_option("file", *file, "Input file (.svg or 2008 .xml)")->required();
+  sub->add_option("file", *file, "Input file (.svg, .svgz or 2008 .xml)")->required();
   sub->callback([file, &status] {
     auto anim = load_animation(*file);
     if (!anim) {
@@ -252,9 +252,9 @@ void add_convert(CLI::App& app, int& status) {
                  "  .mesh      the solved mesh as text (dcurves-mesh 1, spec/mesh.md)"
 #endif
       );
-  sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
+  sub->add_option("input", o->in, "Input file (.svg, .svgz or .xml)")->required();
   sub->add_option("output", o->out,
-                  "Output file (.svg or .xml"
+                  "Output file (.svg, .svgz (gzip) or .xml"
 #ifdef DCURVES_HAVE_mesh
                   "; .pdf, .mesh.svg or .mesh"
 #endif
@@ -337,7 +337,7 @@ void add_convert(CLI::App& app, int& status) {
     const FileFormat fmt = format_from_extension(o->out);
     if (fmt == FileFormat::Unknown) {
       status = report("convert", make_error(ErrorCode::Argument,
-                                            "unknown output format: use a .svg or .xml name"
+                                            "unknown output format: use a .svg, .svgz or .xml name"
 #ifdef DCURVES_HAVE_mesh
                                             " (or .pdf, .mesh.svg, .mesh)"
 #endif
@@ -358,7 +358,7 @@ void add_convert(CLI::App& app, int& status) {
         status = report("convert", anim.error());
         return;
       }
-      if (Status st = write_file_atomic(o->out, write_animation(*anim), fo); !st) {
+      if (Status st = write_document_text(o->out, write_animation(*anim), fo); !st) {
         status = report("convert", st.error());
         return;
       }

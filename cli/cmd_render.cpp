@@ -30,9 +30,9 @@ namespace {
 // its XML kept) and write_file_atomic() (temporary file, then rename).
 Status update_preview(const std::string& path, RenderOptions ro, int size, bool force) {
   if (format_from_extension(path) != FileFormat::Svg)
-    return make_error(ErrorCode::Argument, "--update-preview needs an .svg input (the 2008 format has no preview)",
+    return make_error(ErrorCode::Argument, "--update-preview needs an .svg or .svgz input (the 2008 format has no preview)",
                       path);
-  auto text = read_file(path);
+  auto text = read_document_text(path);
   if (!text) return text.error();
   SvgReadOptions so;
   so.source_name = path;
@@ -44,7 +44,7 @@ Status update_preview(const std::string& path, RenderOptions ro, int size, bool 
   if (!updated) return updated.error();
   FileWriteOptions fo;
   fo.force = force;
-  return write_file_atomic(path, *updated, fo);
+  return write_document_text(path, *updated, fo);
 }
 
 }  // namespace
@@ -60,12 +60,12 @@ void add_render(CLI::App& app, int& status) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
       "render",
-      "Render a diffusion-curve file (.svg or 2008 .xml) to an image: colour sources beside\n"
+      "Render a diffusion-curve file (.svg, .svgz or 2008 .xml) to an image: colour sources beside\n"
       "each curve, the Poisson diffusion between them, then the curves' blur. The output\n"
       "format follows the extension: .png (8/16-bit) and .jpg built in; through OpenImageIO\n"
       ".tif/.tiff (8/16-bit), .exr (half or float, linear values), .webp, .hdr, .ppm, .bmp,\n"
       ".tga. Default size: the canvas size in pixels.");
-  sub->add_option("input", o->in, "Input file (.svg or .xml)")->required();
+  sub->add_option("input", o->in, "Input file (.svg, .svgz or .xml)")->required();
   sub->add_option("-o,--output", o->out,
                   "Output image (.png, .jpg, .tif, .exr, ...); written atomically. Required unless\n"
                   "--update-preview is given");

@@ -23,9 +23,9 @@ namespace {
 Status check_document_output(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".svg" && ext != ".xml")
-    return make_error(ErrorCode::Argument,
-                      "unknown output extension '" + ext + "' (use .svg, or .xml for the 2008 format)");
+  if (ext != ".svg" && ext != ".svgz" && ext != ".xml")
+    return make_error(ErrorCode::Argument, "unknown output extension '" + ext +
+                                               "' (use .svg, .svgz (gzip), or .xml for the 2008 format)");
   return Ok{};
 }
 
@@ -122,7 +122,7 @@ void add_vectorize(CLI::App& app, int& status) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("vectorize", kVectorizeHelp);
   sub->add_option("input", o->in, "Input bitmap")->required();
-  sub->add_option("-o,--output", o->out, "Output document (.svg, or .xml for the 2008 format); written atomically")
+  sub->add_option("-o,--output", o->out, "Output document (.svg, .svgz gzipped, or .xml for the 2008 format); written atomically")
       ->required();
   add_structure_options(sub, o->v.structure);
   sub->add_option("--despeckle", o->v.despeckle, "Drop pixel chains shorter than this, pixels (default 5)")
@@ -232,10 +232,10 @@ void add_sample_colors(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("sample-colors", kSampleColorsHelp);
-  sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg or .xml)")
+  sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg, .svgz or .xml)")
       ->required();
   sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads)")->required();
-  sub->add_option("-o,--output", o->out, "Output document (.svg or .xml); written atomically")->required();
+  sub->add_option("-o,--output", o->out, "Output document (.svg, .svgz or .xml); written atomically")->required();
   add_sample_options(sub, o->s.sample);
   add_color_fit_options(sub, o->s.color_fit);
   add_structure_options(sub, o->s.structure);

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
     CLI::App app{
         "dcurves " DCURVES_VERSION " - diffusion curves: vector images whose curves carry a colour\n"
         "on each side and a blur, rendered by solving a Poisson equation between the curves.\n"
-        "Files: our SVG extension (.svg, spec/format.md) and the 2008 prototype XML (.xml).",
+        "Files: our SVG extension (.svg, or .svgz gzipped; spec/format.md) and the 2008 prototype XML\n"
+        "(.xml).",
         "dcurves"};
     app.require_subcommand(1);
     app.set_version_flag("--version", DCURVES_VERSION);

@@ -17,4 +17,5 @@ dcurves_add_module(format
   base64.cpp
   orzan2008.cpp
 )
-target_link_libraries(dcurves_format PUBLIC dcurves::core glm::glm PRIVATE pugixml::pugixml)
+find_package(ZLIB REQUIRED)
+target_link_libraries(dcurves_format PUBLIC dcurves::core glm::glm PRIVATE pugixml::pugixml ZLIB::ZLIB)

@@ -285,7 +285,7 @@ Result<Document> read_orzan2008_owned(std::string text, const Orzan2008ReadOptio
 }  // namespace detail
 
 Result<Document> read_orzan2008_file(const std::string& path, Orzan2008ReadOptions opt) {
-  auto text = read_file(path, opt.limits.max_file_bytes);
+  auto text = read_document_text(path, opt.limits.max_file_bytes);
   if (!text) return text.error();
   opt.source_name = path;
   return detail::read_orzan2008_owned(std::move(*text), opt);
@@ -332,7 +332,7 @@ std::string write_orzan2008(const Document& doc) {
 }
 
 Status write_orzan2008_file(const Document& doc, const std::string& path) {
-  return write_file_atomic(path, write_orzan2008(doc));
+  return write_document_text(path, write_orzan2008(doc));
 }
 
 }  // namespace dcurves

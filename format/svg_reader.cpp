@@ -693,7 +693,7 @@ Result<Document> read_svg(std::string_view text, const SvgReadOptions& opt) {
 }
 
 Result<Document> read_svg_file(const std::string& path, SvgReadOptions opt) {
-  auto text = read_file(path, opt.limits.max_file_bytes);
+  auto text = read_document_text(path, opt.limits.max_file_bytes);
   if (!text) return text.error();
   opt.source_name = path;
   return read_svg(*text, opt);
@@ -704,7 +704,7 @@ Result<Animation> read_animation(std::string_view text, const SvgReadOptions& op
 }
 
 Result<Animation> read_animation_file(const std::string& path, SvgReadOptions opt) {
-  auto text = read_file(path, opt.limits.max_file_bytes);
+  auto text = read_document_text(path, opt.limits.max_file_bytes);
   if (!text) return text.error();
   opt.source_name = path;
   return read_animation(*text, opt);

@@ -183,11 +183,11 @@ std::string write_animation(const Animation& anim, const SvgWriteOptions& opt) {
 }
 
 Status write_animation_file(const Animation& anim, const std::string& path, const SvgWriteOptions& opt) {
-  return write_file_atomic(path, write_animation(anim, opt));
+  return write_document_text(path, write_animation(anim, opt));
 }
 
 Status write_svg_file(const Document& doc, const std::string& path, const SvgWriteOptions& opt) {
-  return write_file_atomic(path, write_svg(doc, opt));
+  return write_document_text(path, write_svg(doc, opt));
 }
 
 }  // namespace dcurves

@@ -110,6 +110,41 @@ TEST(Cli, ConvertSvgToXmlAndBack) {
   }
 }
 
+// .svgz through every command that reads or writes documents: convert to
+// it (gzip -t and rsvg-convert read our file), info, validate and render
+// from it, --update-preview keeps it gzipped, vectorize writes it, and a
+// truncated one fails clearly.
+TEST(Cli, SvgzInEveryCommand) {
+  const fs::path dir = temp_dir(), gz = dir / "s.svgz", png = dir / "s.png";
+  const std::string in = quote(simple_file().string());
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " convert " + in + " " + quote(gz.string()), &out), 0) << out;
+  if (have_program("gzip")) EXPECT_EQ(run_command("gzip -t " + quote(gz.string())), 0);
+  if (have_program("rsvg-convert"))
+    EXPECT_EQ(run_command("rsvg-convert " + quote(gz.string()) + " -o " + quote((dir / "rsvg.png").string()), &out),
+              0) << out;
+  ASSERT_EQ(run_command(cli() + " info " + quote(gz.string()), &out), 0) << out;
+  EXPECT_NE(out.find("curves:    2"), std::string::npos) << out;
+  EXPECT_EQ(run_command(cli() + " validate " + quote(gz.string()), &out), 0) << out;
+  ASSERT_EQ(run_command(cli() + " render " + quote(gz.string()) + " -o " + quote(png.string()) + " --width 50", &out),
+            0) << out;
+  EXPECT_TRUE(fs::exists(png));
+  ASSERT_EQ(run_command(cli() + " render " + quote(gz.string()) + " --update-preview", &out), 0) << out;
+  const std::string z = read_text(gz);
+  ASSERT_GE(z.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(z[0]), 0x1f);
+  auto doc = load_document(gz.string());
+  ASSERT_TRUE(doc) << doc.error().to_string();
+  EXPECT_EQ(doc->curves.size(), 2u);
+  const fs::path v = dir / "v.svgz";
+  ASSERT_EQ(run_command(cli() + " vectorize " + quote(png.string()) + " -o " + quote(v.string()) + " -q", &out), 0)
+      << out;
+  EXPECT_TRUE(load_document(v.string()));
+  write_text(dir / "cut.svgz", z.substr(0, z.size() / 2));
+  EXPECT_EQ(run_command(cli() + " info " + quote((dir / "cut.svgz").string()), &out), 1);
+  EXPECT_NE(out.find("truncated"), std::string::npos) << out;
+}
+
 TEST(Cli, FailedConvertLeavesNoOutput) {
   fs::path dir = temp_dir();
   fs::path bad = dir / "bad.svg";

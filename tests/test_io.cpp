@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Bounded reads, atomic writes, format dispatch.
+// Bounded reads, atomic writes, format dispatch, gzip (.svgz) against the
+// gzip program.
 #include <dcurves/format/io.h>
+#include <dcurves/format/svg.h>
 
 #include "testing.h"
 
@@ -75,6 +77,9 @@ TEST(WriteFileAtomic, UnwritableFolderLeavesOriginal) {
 
 TEST(FormatFromExtension, CaseInsensitive) {
   EXPECT_EQ(format_from_extension("a/b.SVG"), FileFormat::Svg);
+  EXPECT_EQ(format_from_extension("a/b.SvgZ"), FileFormat::Svg);
+  EXPECT_TRUE(is_svgz_path("a/b.SVGZ"));
+  EXPECT_FALSE(is_svgz_path("a/b.svg"));
   EXPECT_EQ(format_from_extension("x.xml"), FileFormat::Orzan2008);
   EXPECT_EQ(format_from_extension("x.png"), FileFormat::Unknown);
   EXPECT_EQ(format_from_extension("noext"), FileFormat::Unknown);
@@ -85,4 +90,87 @@ TEST(SaveDocument, UnknownExtensionIsAnArgumentError) {
   Status st = save_document(d, (temp_dir() / "x.pdfx").string());
   ASSERT_FALSE(st);
   EXPECT_EQ(st.error().code, ErrorCode::Argument);
+}
+
+namespace {
+
+Document one_curve() {
+  auto d = read_svg(read_text(source_dir() / "samples" / "two-sides.svg"));
+  EXPECT_TRUE(d) << d.error().to_string();
+  return d ? *d : Document{};
+}
+
+}  // namespace
+
+// A .svgz made by the gzip program reads as the plain file does.
+TEST(Svgz, ReadsWhatGzipWrites) {
+  if (!have_program("gzip")) GTEST_SKIP() << "gzip is not installed";
+  const fs::path svg = source_dir() / "samples" / "two-sides.svg", gz = temp_dir() / "two-sides.svgz";
+  ASSERT_EQ(run_command("gzip -9 -c " + quote(svg.string()) + " > " + quote(gz.string())), 0);
+  auto a = load_document(svg.string()), b = load_document(gz.string());
+  ASSERT_TRUE(a) << a.error().to_string();
+  ASSERT_TRUE(b) << b.error().to_string();
+  EXPECT_EQ(write_svg(*a), write_svg(*b));
+}
+
+// Our .svgz is what gzip -d turns back into the .svg text, the same bytes
+// each time (no name, mtime 0), and reads back as the same document.
+TEST(Svgz, WritesWhatGzipReads) {
+  if (!have_program("gzip")) GTEST_SKIP() << "gzip is not installed";
+  const Document d = one_curve();
+  const fs::path gz = temp_dir() / "out.svgz", plain = temp_dir() / "out.txt";
+  ASSERT_TRUE(save_document(d, gz.string()));
+  const std::string first = read_text(gz);
+  ASSERT_TRUE(save_document(d, gz.string()));
+  EXPECT_EQ(read_text(gz), first);
+  ASSERT_EQ(run_command("gzip -dc " + quote(gz.string()) + " > " + quote(plain.string())), 0);
+  EXPECT_EQ(read_text(plain), write_svg(d));
+  auto back = load_document(gz.string());
+  ASSERT_TRUE(back) << back.error().to_string();
+  EXPECT_EQ(write_svg(*back), write_svg(d));
+}
+
+// Concatenated members (gzip a b > c) inflate to the concatenated texts.
+TEST(Svgz, ConcatenatedMembers) {
+  auto t = gunzip(gzip("<svg") + gzip("/>"), 1 << 20, "x");
+  ASSERT_TRUE(t) << t.error().to_string();
+  EXPECT_EQ(*t, "<svg/>");
+}
+
+// A small file that inflates beyond the size limit is refused (Limit) before
+// it is all in memory; corrupt and truncated streams are Invalid, named.
+TEST(Svgz, InflationLimitAndBrokenStreams) {
+  const std::string big(std::size_t(8) << 20, ' ');
+  const std::string z = gzip(big);
+  ASSERT_LT(z.size(), std::size_t(64) << 10);
+  auto limited = gunzip(z, std::size_t(1) << 20, "bomb.svgz");
+  ASSERT_FALSE(limited);
+  EXPECT_EQ(limited.error().code, ErrorCode::Limit);
+  EXPECT_NE(limited.error().message.find("inflates to more than 1048576 bytes"), std::string::npos)
+      << limited.error().message;
+  auto whole = gunzip(z, std::size_t(9) << 20, "x");
+  ASSERT_TRUE(whole);
+  EXPECT_EQ(whole->size(), big.size());
+
+  const std::string good = gzip(write_svg(one_curve()));
+  auto cut = gunzip(std::string_view(good).substr(0, good.size() / 2), 1 << 20, "cut.svgz");
+  ASSERT_FALSE(cut);
+  EXPECT_EQ(cut.error().code, ErrorCode::Invalid);
+  EXPECT_NE(cut.error().message.find("truncated"), std::string::npos) << cut.error().message;
+  std::string bad = good;
+  bad[bad.size() / 2] ^= 0x55;
+  bad[bad.size() / 2 + 1] ^= 0x55;
+  auto corrupt = gunzip(bad, 1 << 20, "bad.svgz");
+  ASSERT_FALSE(corrupt);
+  EXPECT_EQ(corrupt.error().code, ErrorCode::Invalid);
+
+  // Through load_document: the file is named, the limit is Limits::max_file_bytes.
+  const fs::path p = temp_dir() / "bomb.svgz";
+  write_text(p, z);
+  Limits lim;
+  lim.max_file_bytes = std::size_t(1) << 20;
+  auto doc = load_document(p.string(), lim);
+  ASSERT_FALSE(doc);
+  EXPECT_EQ(doc.error().code, ErrorCode::Limit);
+  EXPECT_EQ(doc.error().file, p.string());
 }

@@ -185,7 +185,7 @@ TEST(UpdatePreviewCli, FailureLeavesTheOriginal) {
   std::string log;
   testing::write_text(dir / "old.xml", "<x/>");
   EXPECT_EQ(testing::run_command(cli() + " render " + quote((dir / "old.xml").string()) + " --update-preview", &log), 1);
-  EXPECT_NE(log.find("needs an .svg input"), std::string::npos) << log;
+  EXPECT_NE(log.find("needs an .svg or .svgz input"), std::string::npos) << log;
   EXPECT_EQ(testing::run_command(cli() + " render " + quote((dir / "old.xml").string()), &log), 1);
   EXPECT_NE(log.find("--update-preview"), std::string::npos) << log;
   int files = 0;

@@ -18,9 +18,28 @@ namespace dcurves {
 // read_file(), write_file_atomic(), AtomicFile, FileWriteOptions, check_output_path()
 // and the temporary-file register are in <dcurves/core/file.h>.
 
-// Format chosen by file extension: ".svg" (dcurves SVG) or ".xml" (2008).
+// Format chosen by file extension: ".svg" or ".svgz" (dcurves SVG; .svgz
+// gzip-compressed) or ".xml" (2008).
 enum class FileFormat { Unknown, Svg, Orzan2008 };
 DCURVES_API FileFormat format_from_extension(const std::string& path);
+// True for a ".svgz" name (any case): document writers gzip the text.
+DCURVES_API bool is_svgz_path(const std::string& path);
+
+// A document file's text: read_file(), then, when it starts with the gzip
+// magic (1f 8b; .svgz, or any gzip file), inflated (concatenated members
+// too). Limit when the file or the inflated text exceeds max_bytes; Invalid
+// for a corrupt or truncated gzip stream.
+DCURVES_API Result<std::string> read_document_text(const std::string& path,
+                                                   std::size_t max_bytes = kDefaultMaxFileBytes);
+// gunzip of a gzip stream held in memory (the same limits and errors);
+// `what` names it in errors.
+DCURVES_API Result<std::string> gunzip(std::string_view data, std::size_t max_bytes, const std::string& what);
+// gzip of `text` (RFC 1952, zlib level 9, no name, mtime 0: the same bytes
+// for the same text).
+DCURVES_API std::string gzip(std::string_view text);
+// write_file_atomic() of a document's text, gzipped when is_svgz_path(path).
+DCURVES_API Status write_document_text(const std::string& path, std::string_view text,
+                                       const FileWriteOptions& options = {});
 
 // Reads a document in either format (by extension; content sniffed when the
 // extension is unknown).
