@@ -58,7 +58,7 @@ void add_abstract(CLI::App& app, int& status) {
     LineDrawingOptions l;
     bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false,
          force = false;
-    int threads = 0;
+    int threads = 0, quality = ImageWriteOptions{}.quality;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("abstract", kAbstractHelp);
@@ -104,6 +104,7 @@ void add_abstract(CLI::App& app, int& status) {
       ->check(range(0, 1024));
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_quality_option(sub, o->quality);
   add_force_flag(sub, o->force);
   sub->callback([o, sub, &status] {
     const auto t0 = std::chrono::steady_clock::now();
@@ -176,6 +177,7 @@ void add_abstract(CLI::App& app, int& status) {
         return;
       }
       ImageWriteOptions wo;
+      wo.quality = o->quality;
       wo.force = o->force;
       if (Status ws = write_image(*img, o->out, wo); !ws) {
         status = report("abstract", ws.error());

@@ -219,7 +219,7 @@ void add_animate(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out;
     double fps = 24;
-    int width = 0, threads = 0;
+    int width = 0, threads = 0, quality = ImageWriteOptions{}.quality;
     bool cold = false, verbose = false, quiet = false, force = false;
   };
   auto o = std::make_shared<Opts>();
@@ -244,6 +244,7 @@ void add_animate(CLI::App& app, int& status) {
   sub->add_flag("-v,--verbose", o->verbose,
                 "Print the frame count, total multigrid cycles and times to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  add_quality_option(sub, o->quality);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     auto fail = [&status](const Error& e) { status = report("animate", e); };
@@ -317,6 +318,7 @@ void add_animate(CLI::App& app, int& status) {
       if (pattern) {
         const std::string name = pat.name(k);
         ImageWriteOptions wo;
+        wo.quality = o->quality;
         wo.force = o->force;
         if (Status st = write_image(*img, name, wo); !st) {
           cleanup();

@@ -52,7 +52,7 @@ Status update_preview(const std::string& path, RenderOptions ro, int size, bool 
 void add_render(CLI::App& app, int& status) {
   struct Opts {
     std::string in, out, viewport, renderer = "multigrid";
-    int width = 0, height = 0, threads = 0, bits = 0;
+    int width = 0, height = 0, threads = 0, bits = 0, quality = ImageWriteOptions{}.quality;
     double scale = 0, tolerance = 0.5, offset = 3;
     bool no_blur = false, preview = false, verbose = false, update_preview = false, force = false;
     int preview_size = 1024;
@@ -121,6 +121,7 @@ void add_render(CLI::App& app, int& status) {
   sub->add_option("--bits", o->bits,
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));
+  add_quality_option(sub, o->quality);
   sub->add_flag("--preview", o->preview, "Fast preview: stop the solver after its full-multigrid start and two steps\n(no convergence test; typically within 2/255 of the converged image)");
   sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
                 "and solver statistics to stderr");
@@ -189,6 +190,7 @@ void add_render(CLI::App& app, int& status) {
     ImageWriteOptions wo;
     const std::string ext = std::filesystem::path(o->out).extension().string();
     wo.bits = o->bits ? o->bits : (ext == ".exr" ? 16 : ext == ".hdr" ? 32 : 8);
+    wo.quality = o->quality;
     wo.force = o->force;
     if (Status st = check_image_output(o->out, wo); !st) {
       status = report("render", st.error());

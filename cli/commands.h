@@ -21,6 +21,8 @@ CLI::Validator range(double min, double max);
 
 // --force on every command that writes: replace a read-only output file.
 void add_force_flag(CLI::App* sub, bool& force);
+// --quality 1–100 (JPEG and WebP outputs; default 90, ImageWriteOptions).
+void add_quality_option(CLI::App* sub, int& quality);
 
 // Checks made before any input is read: the output's folder exists and is
 // writable, the output is not a read-only file (unless force) and is not

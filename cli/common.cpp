@@ -49,6 +49,10 @@ void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "Replace an output file that is read-only (its mode is kept)");
 }
 
+void add_quality_option(CLI::App* sub, int& quality) {
+  sub->add_option("--quality", quality, "JPEG and WebP quality, 1-100 (default 90)")->check(CLI::Range(1, 100));
+}
+
 Status check_output(const std::string& output, bool force, const std::vector<std::string>& inputs) {
   FileWriteOptions fo;
   fo.force = force;

@@ -145,6 +145,31 @@ TEST(Cli, SvgzInEveryCommand) {
   EXPECT_NE(out.find("truncated"), std::string::npos) << out;
 }
 
+// --quality reaches the JPEG encoder: the first luminance quantizer of the
+// file's DQT is IJG's table entry 16 scaled for that quality
+// ((16·s + 50) / 100, s = 5000/q below 50, else 200 − 2q): 80 at 10, 3 at the
+// default 90, 2 at 95. Out of range is a usage error.
+TEST(Cli, RenderQualityReachesJpeg) {
+  const fs::path dir = temp_dir();
+  const std::string in = quote(simple_file().string());
+  auto dc_quantizer = [](const std::string& jpg) {
+    for (std::size_t k = 0; k + 5 < jpg.size(); ++k)
+      if (static_cast<unsigned char>(jpg[k]) == 0xff && static_cast<unsigned char>(jpg[k + 1]) == 0xdb)
+        return int(static_cast<unsigned char>(jpg[k + 5]));  // FF DB, length (2), Pq|Tq, Q0
+    return -1;
+  };
+  std::string out;
+  for (const auto& [q, want] : {std::pair{10, 80}, {0, 3}, {95, 2}}) {
+    const fs::path jpg = dir / ("q" + std::to_string(q) + ".jpg");
+    const std::string opt = q ? " --quality " + std::to_string(q) : "";
+    ASSERT_EQ(run_command(cli() + " render " + in + " -o " + quote(jpg.string()) + " --width 64" + opt, &out), 0) << out;
+    EXPECT_EQ(dc_quantizer(read_text(jpg)), want) << "quality " << q;
+  }
+  EXPECT_EQ(run_command(cli() + " render " + in + " -o " + quote((dir / "x.jpg").string()) + " --quality 101", &out),
+            2);
+  EXPECT_FALSE(fs::exists(dir / "x.jpg"));
+}
+
 TEST(Cli, FailedConvertLeavesNoOutput) {
   fs::path dir = temp_dir();
   fs::path bad = dir / "bad.svg";
