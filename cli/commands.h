@@ -76,6 +76,10 @@ int run_guarded(const std::function<int()>& body);
 // Parses argv with `app` (whose callbacks run the command and set `status`):
 // the command's status, or 0/2 for --help and usage errors.
 int parse_and_run(CLI::App& app, int argc, char** argv, const int& status);
+// The nearest of `candidates` to `word` when it is a likely typo (optimal
+// string alignment distance at most 1 + |word| / 4, or `word` a prefix of at
+// least 3 characters of exactly one), else "".
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);

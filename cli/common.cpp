@@ -76,15 +76,104 @@ int clamp_threads(int requested, bool verbose, const char* command) {
   return cores;
 }
 
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    // Optimal string alignment (Levenshtein plus adjacent transpositions).
+    const std::size_t n = a.size(), m = b.size();
+    std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+    for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= n; ++i)
+      for (std::size_t j = 1; j <= m; ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[n][m];
+  };
+  std::string best, prefix;
+  std::size_t best_d = 1 + word.size() / 4 + 1, prefixes = 0;
+  for (const std::string& c : candidates) {
+    const std::size_t dd = distance(word, c);
+    if (dd < best_d) best_d = dd, best = c;
+    if (word.size() >= 3 && c.compare(0, word.size(), word) == 0) ++prefixes, prefix = c;
+  }
+  if (!best.empty()) return best;
+  return prefixes == 1 ? prefix : std::string();
+}
+
+namespace {
+
+// "unknown command" / "unknown option" with a suggestion, for the parse
+// errors that CLI11 words as "A subcommand is required" or "The following
+// arguments were not expected"; false where it is not one of those.
+bool explain_unknown(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) commands.push_back(sub->get_name());
+  auto options_of = [](const CLI::App& a) {
+    std::vector<std::string> names;
+    for (const CLI::Option* opt : a.get_options()) {
+      for (const std::string& l : opt->get_lnames()) names.push_back("--" + l);
+      for (const std::string& s : opt->get_snames()) names.push_back("-" + s);
+    }
+    return names;
+  };
+  const std::string prog = app.get_name();
+  if (argc < 2) return false;
+  const std::string first = argv[1];
+  if (first.empty()) return false;
+  if (first[0] != '-') {
+    if (std::find(commands.begin(), commands.end(), first) != commands.end()) {
+      // A known command: look for options it does not have.
+      CLI::App* sub = app.get_subcommand(first);
+      const std::vector<std::string> known = options_of(*sub);
+      for (int i = 2; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--") break;
+        if (a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9') || a[1] == '.') continue;
+        if (const auto eq = a.find('='); eq != std::string::npos) a.resize(eq);
+        if (std::find(known.begin(), known.end(), a) != known.end()) continue;
+        // -abc: a cluster of known short flags is fine.
+        if (a[1] != '-' && a.size() > 2) {
+          bool all = true;
+          for (std::size_t k = 1; k < a.size() && all; ++k)
+            all = std::find(known.begin(), known.end(), std::string("-") + a[k]) != known.end();
+          if (all) continue;
+        }
+        const std::string s = did_you_mean(a, known);
+        std::fprintf(stderr, "%s %s: unknown option '%s'%s\nRun '%s %s --help' for its options.\n", prog.c_str(),
+                     first.c_str(), a.c_str(), s.empty() ? "" : (" - did you mean '" + s + "'?").c_str(), prog.c_str(),
+                     first.c_str());
+        return true;
+      }
+      return false;
+    }
+    const std::string s = did_you_mean(first, commands);
+    std::fprintf(stderr, "%s: unknown command '%s'%s\nRun '%s --help' for the list of commands.\n", prog.c_str(),
+                 first.c_str(), s.empty() ? "" : (" - did you mean '" + s + "'?").c_str(), prog.c_str());
+    return true;
+  }
+  const std::vector<std::string> known = options_of(app);
+  if (std::find(known.begin(), known.end(), first) != known.end()) return false;
+  const std::string s = did_you_mean(first, known);
+  std::fprintf(stderr, "%s: unknown option '%s'%s\nRun '%s --help' for the commands and options.\n", prog.c_str(),
+               first.c_str(), s.empty() ? "" : (" - did you mean '" + s + "'?").c_str(), prog.c_str());
+  return true;
+}
+
+}  // namespace
+
 int parse_and_run(CLI::App& app, int argc, char** argv, const int& status) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    const bool usage = dynamic_cast<const CLI::RequiredError*>(&e) || dynamic_cast<const CLI::ExtrasError*>(&e);
+    if (usage && explain_unknown(app, argc, argv)) return 2;
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
   return status;
 }
+
 
 void use_huge_page_heap() {
 #if defined(__GLIBC__) && defined(MADV_HUGEPAGE)

@@ -6,9 +6,17 @@
 #include "vision_commands.h"
 
 #include <dcurves/core/plugin.h>
+#include <dcurves/format/animation.h>
+#include <dcurves/format/io.h>
+#include <dcurves/format/svg.h>
+#include <dcurves/image/image_io.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
 
 #ifndef DCURVES_VERSION
 #define DCURVES_VERSION "unknown"
@@ -27,6 +35,40 @@ int run_vision(int argc, char** argv) {
   return reinterpret_cast<DcurvesVisionMainFn>(*f)(argc, argv);
 }
 
+
+// -V / --version: dcurves, the format versions, the built-in libraries and
+// where each plugin is (none is loaded, so it stays as light as the rest).
+std::string version_text() {
+  std::string v = std::string("dcurves ") + DCURVES_VERSION + "\n";
+  v += std::string("format: dcurves SVG ") + dcurves::kFormatVersion + " (animations " + dcurves::kAnimationFormatVersion +
+       "; .svg, .svgz), read and written; the 2008 prototype XML (.xml)\n";
+  // Each library once (zlib serves both modules).
+  std::vector<std::string> seen;
+  std::string libs;
+  const std::string all = dcurves::format_library_versions() + ", " + dcurves::image_library_versions();
+  for (std::size_t a = 0; a <= all.size();) {
+    const std::size_t b = std::min(all.find(", ", a), all.size());
+    const std::string lib = all.substr(a, b - a);
+    if (std::find(seen.begin(), seen.end(), lib) == seen.end()) {
+      seen.push_back(lib);
+      libs += (libs.empty() ? "" : ", ") + lib;
+    }
+    a = b + 2;
+  }
+  v += "built in: " + libs + "\n";
+  v += "plugins (loaded on first use):\n";
+  const std::pair<const char*, const char*> plugins[] = {
+      {"oiio", "TIFF, EXR, WebP, ... through OpenImageIO"},
+      {"videoio", ".mp4 and .avi through OpenCV"},
+      {"vision", "vectorize, abstract, sample-colors through OpenCV"}};
+  for (const auto& [name, what] : plugins) {
+    const std::string f = dcurves::find_plugin(name);
+    v += std::string("  ") + name + ": " + what + ": " + (f.empty() ? "not installed" : f) + "\n";
+  }
+  v.pop_back();  // CLI11 ends the line
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,7 +84,8 @@ int main(int argc, char** argv) {
         "(.xml).",
         "dcurves"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", DCURVES_VERSION);
+    app.set_version_flag("-V,--version", [] { return version_text(); },
+                         "Print the version, the format versions, the libraries and the plugins, and exit");
     app.footer("Run 'dcurves <command> --help' for the options of a command.");
     int status = 0;
     dcurves::cli::add_info(app, status);

@@ -59,6 +59,15 @@ std::vector<std::string> plugin_search_path() {
   return dirs;
 }
 
+std::string find_plugin(const std::string& name) {
+  const std::string file = "dcurves-" + name + ".so";
+  for (const std::string& d : plugin_search_path()) {
+    std::error_code ec;
+    if (fs::is_regular_file(fs::path(d) / file, ec)) return (fs::path(d) / file).string();
+  }
+  return {};
+}
+
 Result<void*> load_plugin(const PluginInfo& p) {
   static std::mutex mutex;
   static std::map<std::string, void*> loaded;

@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <pugixml.hpp>
 #include <zlib.h>
 
 namespace dcurves {
@@ -106,6 +107,11 @@ std::string gzip(std::string_view text) {
   if (r != Z_STREAM_END) throw std::logic_error("gzip: deflate did not finish within deflateBound");
   out.resize(out.size() - z.avail_out);
   return out;
+}
+
+std::string format_library_versions() {
+  return "pugixml " + std::to_string(PUGIXML_VERSION / 1000) + "." + std::to_string(PUGIXML_VERSION % 1000 / 10) +
+         ", zlib " + zlibVersion();
 }
 
 Result<std::string> read_document_text(const std::string& path, std::size_t max_bytes) {

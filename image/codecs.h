@@ -18,6 +18,8 @@ namespace dcurves::image_detail {
 using Sink = std::function<Status(const void* data, std::size_t size)>;
 
 Status png_encode(const Image& img, int bits, int level, const Sink& sink);
+std::string png_library_versions();   // "libspng 0.7.3, zlib 1.2.13, libdeflate 1.14"
+std::string jpeg_library_version();   // "libjpeg-turbo 2.1.5"
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,
                          const std::string& what);
 Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality);

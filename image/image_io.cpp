@@ -108,6 +108,10 @@ Status check_image_output(const std::string& path, const ImageWriteOptions& o) {
   return Ok{};
 }
 
+std::string image_library_versions() {
+  return image_detail::png_library_versions() + ", " + image_detail::jpeg_library_version();
+}
+
 Status write_image(const Image& img, const std::string& path, const ImageWriteOptions& o) {
   if (Status s = check_image(img); !s) return s;
   if (Status s = check_image_output(path, o); !s) return s;

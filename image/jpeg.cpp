@@ -144,4 +144,14 @@ Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality) {
   return result;
 }
 
+std::string jpeg_library_version() {
+#ifdef LIBJPEG_TURBO_VERSION
+#define DCURVES_STR2(x) #x
+#define DCURVES_STR(x) DCURVES_STR2(x)
+  return "libjpeg-turbo " DCURVES_STR(LIBJPEG_TURBO_VERSION);
+#else
+  return "libjpeg " + std::to_string(JPEG_LIB_VERSION);
+#endif
+}
+
 }  // namespace dcurves::image_detail

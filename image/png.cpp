@@ -353,6 +353,11 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   return sink(file.data(), file.size());
 }
 
+std::string png_library_versions() {
+  return std::string("libspng ") + spng_version_string() + ", zlib " + zlibVersion() + ", libdeflate " +
+         LIBDEFLATE_VERSION_STRING;
+}
+
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,
                          const std::string& what) {
   Ctx ctx(spng_ctx_new(0));

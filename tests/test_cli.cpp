@@ -52,6 +52,51 @@ TEST(Cli, NoSubcommandIsAUsageError) {
   EXPECT_EQ(run_command(cli() + " frobnicate", &out), 2) << out;
 }
 
+// -V and --version: the same text, the format versions, and each built-in
+// library at the version pkg-config reports for it (an independent source),
+// and where each plugin is.
+TEST(Cli, VersionNamesFormatLibrariesAndPlugins) {
+  std::string v, V;
+  ASSERT_EQ(run_command(cli() + " --version", &v), 0) << v;
+  ASSERT_EQ(run_command(cli() + " -V", &V), 0) << V;
+  EXPECT_EQ(v, V);
+  EXPECT_EQ(v.rfind("dcurves ", 0), 0u) << v;
+  EXPECT_NE(v.find("dcurves SVG 1.0 (animations 1.1"), std::string::npos) << v;
+  for (const char* p : {"oiio:", "videoio:", "vision:"}) EXPECT_NE(v.find(p), std::string::npos) << p << "\n" << v;
+  if (!have_program("pkg-config")) GTEST_SKIP() << "pkg-config is not installed";
+  for (const auto& [pc, name] : {std::pair{"spng", "libspng"}, {"zlib", "zlib"}, {"libdeflate", "libdeflate"},
+                                 {"pugixml", "pugixml"}, {"libjpeg", "libjpeg-turbo"}}) {
+    std::string ver;
+    ASSERT_EQ(run_command(std::string("pkg-config --modversion ") + pc, &ver), 0) << pc;
+    while (!ver.empty() && (ver.back() == '\n' || ver.back() == ' ')) ver.pop_back();
+    EXPECT_NE(v.find(std::string(name) + " " + ver), std::string::npos) << name << " " << ver << "\n" << v;
+  }
+}
+
+// A mistyped command or option: exit status 2, "unknown command/option" and
+// the nearest name, for the built-in commands and the vision plugin's.
+TEST(Cli, UnknownCommandsAndOptionsGetASuggestion) {
+  const std::string in = quote(simple_file().string()), png = quote((temp_dir() / "x.png").string());
+  for (const auto& [args, want] : std::vector<std::pair<std::string, std::string>>{
+           {" rendr x.svg", "unknown command 'rendr' - did you mean 'render'?"},
+           {" vectorise x.png", "unknown command 'vectorise' - did you mean 'vectorize'?"},
+           {" --verison", "unknown option '--verison' - did you mean '--version'?"},
+           {" render " + in + " -o " + png + " --widht 100", "render: unknown option '--widht' - did you mean '--width'?"},
+           {" render " + in + " -o " + png + " --widht=100", "render: unknown option '--widht' - did you mean '--width'?"},
+           {" info " + in + " --jsno", "info: unknown option '--jsno' - did you mean '--json'?"},
+           {" vectorize x.png -o y.svg --min-lifetme 3",
+            "vectorize: unknown option '--min-lifetme' - did you mean '--min-lifetime'?"},
+           {" frobnicate", "unknown command 'frobnicate'\nRun 'dcurves --help'"}}) {
+    std::string out;
+    EXPECT_EQ(run_command(cli() + args, &out), 2) << args << "\n" << out;
+    EXPECT_NE(out.find(want), std::string::npos) << args << "\n" << out;
+  }
+  // A negative number is a value, not an option.
+  std::string out;
+  EXPECT_EQ(run_command(cli() + " render " + in + " -o " + png + " --offset -1", &out), 2) << out;
+  EXPECT_EQ(out.find("unknown option"), std::string::npos) << out;
+}
+
 TEST(Cli, InfoSummarizes) {
   std::string out;
   ASSERT_EQ(run_command(cli() + " info " + quote(simple_file().string()), &out), 0) << out;

@@ -37,6 +37,9 @@ DCURVES_API Result<void*> load_plugin(const PluginInfo& info);
 DCURVES_API Result<void*> plugin_symbol(void* handle, const char* symbol, const PluginInfo& info);
 // The folders searched, in order (for --version and error messages).
 DCURVES_API std::vector<std::string> plugin_search_path();
+// The file load_plugin() would try first for `name` ("dcurves-NAME.so" in
+// the first folder that has one), or "" where there is none. Loads nothing.
+DCURVES_API std::string find_plugin(const std::string& name);
 
 }  // namespace dcurves
 

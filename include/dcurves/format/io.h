@@ -37,6 +37,10 @@ DCURVES_API Result<std::string> gunzip(std::string_view data, std::size_t max_by
 // gzip of `text` (RFC 1952, zlib level 9, no name, mtime 0: the same bytes
 // for the same text).
 DCURVES_API std::string gzip(std::string_view text);
+// The format module's libraries, e.g. "pugixml 1.13, zlib 1.2.13". For
+// --version.
+DCURVES_API std::string format_library_versions();
+
 // write_file_atomic() of a document's text, gzipped when is_svgz_path(path).
 DCURVES_API Status write_document_text(const std::string& path, std::string_view text,
                                        const FileWriteOptions& options = {});

@@ -87,4 +87,9 @@ DCURVES_API Result<std::vector<std::uint8_t>> encode_png(const Image& image, int
                                                          int level = 1);
 DCURVES_API Result<std::vector<std::uint8_t>> encode_jpeg(const Image& image, int quality = 90);
 
+// The built-in codecs' libraries and versions, e.g. "libspng 0.7.3, zlib
+// 1.2.13, libdeflate 1.14, libjpeg-turbo 2.1.5" (what is linked: the
+// run-time versions where the library reports one). For --version.
+DCURVES_API std::string image_library_versions();
+
 }  // namespace dcurves
