@@ -100,8 +100,7 @@ void add_abstract(CLI::App& app, int& status) {
   sub->add_option("--min-width", o->l.min_width, "Lines: smallest stroke width, pixels (default 0.35)")
       ->check(range(0.01, 1000.0));
   add_structure_options(sub, o->a.structure);
-  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
-      ->check(range(0, 1024));
+  add_threads_option(sub, o->threads);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
   add_quality_option(sub, o->quality);

@@ -237,9 +237,8 @@ void add_animate(CLI::App& app, int& status) {
       ->required();
   sub->add_option("--fps", o->fps, "Frames per second (default 24)")->check(range(1e-3, 1000.0));
   sub->add_option("--width", o->width, "Output width in pixels; the height keeps the aspect ratio")
-      ->check(range(1, 16384));
-  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores, default)")
-      ->check(range(0, 1024));
+      ->check(range(1, kMaxOutputSide));
+  add_threads_option(sub, o->threads);
   sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
   sub->add_flag("-v,--verbose", o->verbose,
                 "Print the frame count, total multigrid cycles and times to stderr");

@@ -271,10 +271,7 @@ void add_convert(CLI::App& app, int& status) {
   sub->add_flag("--preview", o->preview,
                 "SVG output: render the image and embed it as a PNG preview under the curves'\n"
                 "fallback strokes, so viewers without the extension show the picture (spec §10)");
-  sub->add_option("--preview-size", o->preview_size,
-                  "Longest side of the embedded preview in pixels (default 1024; never larger\n"
-                  "than the canvas)")
-      ->check(range(16, 8192));
+  add_preview_size_option(sub, o->preview_size, "The embedded preview (--preview)");
 #endif
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
   add_force_flag(sub, o->force);

@@ -73,16 +73,13 @@ void add_render(CLI::App& app, int& status) {
                 "Re-render the input .svg's embedded preview image (spec §10) and rewrite the\n"
                 "file in place, keeping everything else in it; safe: a temporary file is\n"
                 "renamed over the original only when everything succeeded");
-  sub->add_option("--preview-size", o->preview_size,
-                  "With --update-preview: longest side of the preview in pixels (default 1024;\n"
-                  "never larger than the canvas)")
-      ->check(range(16, 16384));
+  add_preview_size_option(sub, o->preview_size, "With --update-preview, the preview");
   auto* w = sub->add_option("--width", o->width,
                             "Output width in pixels; the height keeps the aspect ratio")
-                ->check(range(1, 65536));
+                ->check(range(1, kMaxOutputSide));
   auto* h = sub->add_option("--height", o->height,
                             "Output height in pixels; the width keeps the aspect ratio")
-                ->check(range(1, 65536));
+                ->check(range(1, kMaxOutputSide));
   auto* s = sub->add_option("--scale", o->scale,
                             "Output pixels per canvas pixel (e.g. 2 doubles the canvas size)")
                 ->check(range(1e-6, 65536.0));
@@ -115,9 +112,7 @@ void add_render(CLI::App& app, int& status) {
   sub->add_option("--offset", o->offset,
                   "Distance d of the colour sources from the curve, output pixels (default 3)")
       ->check(range(0.0, 1000.0));
-  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores, or $DCURVES_THREADS; the default);\n"
-                  "the image does not depend on it")
-      ->check(range(0, 1024));
+  add_threads_option(sub, o->threads);
   sub->add_option("--bits", o->bits,
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));

@@ -154,10 +154,8 @@ void add_vectorize(CLI::App& app, int& status) {
   sub->add_flag("--preview", o->preview,
                 "SVG output: render the result and embed it as a PNG preview, so that plain\n"
                 "SVG viewers show the image");
-  sub->add_option("--preview-size", o->preview_size, "Longest side of the preview (default 1024)")
-      ->check(range(16, 16384));
-  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores; the result does not depend on it)")
-      ->check(range(0, 1024));
+  add_preview_size_option(sub, o->preview_size, "The preview (--preview)");
+  add_threads_option(sub, o->threads);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
   add_force_flag(sub, o->force);

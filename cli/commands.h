@@ -24,6 +24,15 @@ void add_force_flag(CLI::App* sub, bool& force);
 // --quality 1–100 (JPEG and WebP outputs; default 90, ImageWriteOptions).
 void add_quality_option(CLI::App* sub, int& quality);
 
+// The command line's limits: one table for every command.
+inline constexpr int kMaxOutputSide = 65536;  // --width, --height of render and animate
+inline constexpr int kMinPreviewSize = 16, kMaxPreviewSize = 16384;  // --preview-size
+inline constexpr int kMaxThreads = 1024;  // --threads
+// --threads 0..kMaxThreads, with the same words in every command.
+void add_threads_option(CLI::App* sub, int& threads);
+// --preview-size kMinPreviewSize..kMaxPreviewSize; `what` says what it sizes.
+void add_preview_size_option(CLI::App* sub, int& size, const std::string& what);
+
 // Checks made before any input is read: the output's folder exists and is
 // writable, the output is not a read-only file (unless force) and is not
 // the same file (device and inode) as one of `inputs`.

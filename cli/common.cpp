@@ -49,8 +49,21 @@ void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "Replace an output file that is read-only (its mode is kept)");
 }
 
+void add_threads_option(CLI::App* sub, int& threads) {
+  sub->add_option("--threads", threads,
+                  "Worker threads (0 = all cores, or $DCURVES_THREADS; the default); the result\n"
+                  "does not depend on it")
+      ->check(range(0, kMaxThreads));
+}
+
+void add_preview_size_option(CLI::App* sub, int& size, const std::string& what) {
+  sub->add_option("--preview-size", size,
+                  what + ": longest side in pixels (default 1024; never larger than the\ncanvas)")
+      ->check(range(kMinPreviewSize, kMaxPreviewSize));
+}
+
 void add_quality_option(CLI::App* sub, int& quality) {
-  sub->add_option("--quality", quality, "JPEG and WebP quality, 1-100 (default 90)")->check(CLI::Range(1, 100));
+  sub->add_option("--quality", quality, "JPEG and WebP quality, 1-100 (default 90)")->check(range(1, 100));
 }
 
 Status check_output(const std::string& output, bool force, const std::vector<std::string>& inputs) {

@@ -97,6 +97,30 @@ TEST(Cli, UnknownCommandsAndOptionsGetASuggestion) {
   EXPECT_EQ(out.find("unknown option"), std::string::npos) << out;
 }
 
+// One table of limits: every command that has --threads, --preview-size,
+// --width or --quality shows the same range in its --help, and a value
+// beyond it is a usage error (status 2) in each.
+TEST(Cli, TheSameLimitsInEveryCommand) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> has = {
+      {"render", {"--threads INT:[0 - 1024]", "--preview-size INT:[16 - 16384]", "--width INT:[1 - 65536]",
+                  "--quality INT:[1 - 100]"}},
+      {"animate", {"--threads INT:[0 - 1024]", "--width INT:[1 - 65536]", "--quality INT:[1 - 100]"}},
+      {"convert", {"--preview-size INT:[16 - 16384]"}},
+      {"vectorize", {"--threads INT:[0 - 1024]", "--preview-size INT:[16 - 16384]"}},
+      {"abstract", {"--threads INT:[0 - 1024]", "--quality INT:[1 - 100]"}}};
+  for (const auto& [cmd, ranges] : has) {
+    std::string help;
+    ASSERT_EQ(run_command(cli() + " " + cmd + " --help", &help), 0) << cmd;
+    for (const std::string& r : ranges) EXPECT_NE(help.find(r), std::string::npos) << cmd << ": " << r << "\n" << help;
+  }
+  std::string out;
+  for (const std::string& args : {std::string(" render x.svg -o x.png --threads 1025"),
+                                  std::string(" vectorize x.png -o x.svg --preview-size 16385"),
+                                  std::string(" convert x.svg y.svg --preview-size 15"),
+                                  std::string(" animate x.svg -o x.png --width 65537")})
+    EXPECT_EQ(run_command(cli() + args, &out), 2) << args << "\n" << out;
+}
+
 TEST(Cli, InfoSummarizes) {
   std::string out;
   ASSERT_EQ(run_command(cli() + " info " + quote(simple_file().string()), &out), 0) << out;
