@@ -54,7 +54,7 @@ void add_render(CLI::App& app, int& status) {
     std::string in, out, viewport, renderer = "multigrid";
     int width = 0, height = 0, threads = 0, bits = 0, quality = ImageWriteOptions{}.quality;
     double scale = 0, tolerance = 0.5, offset = 3;
-    bool no_blur = false, preview = false, verbose = false, update_preview = false, force = false;
+    bool no_blur = false, fast = false, preview = false, verbose = false, update_preview = false, force = false;
     int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
@@ -117,7 +117,10 @@ void add_render(CLI::App& app, int& status) {
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));
   add_quality_option(sub, o->quality);
-  sub->add_flag("--preview", o->preview, "Fast preview: stop the solver after its full-multigrid start and two steps\n(no convergence test; typically within 2/255 of the converged image)");
+  sub->add_flag("--fast", o->fast, "Fast approximation: stop the solver after its full-multigrid start and two\n"
+                "steps (no convergence test; typically within 2/255 of the converged image)");
+  // The old spelling: elsewhere --preview embeds a PNG preview in an SVG.
+  sub->add_flag("--preview", o->preview, "Deprecated spelling of --fast (elsewhere --preview embeds a preview image)");
   sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
                 "and solver statistics to stderr");
   sub->callback([o, &status] {
@@ -131,7 +134,10 @@ void add_render(CLI::App& app, int& status) {
     ro.tolerance = o->tolerance / 255.0;
     ro.offset = o->offset;
     ro.threads = clamp_threads(o->threads, o->verbose, "render");
-    ro.preview = o->preview;
+    if (o->preview)
+      std::fprintf(stderr, "dcurves render: warning: --preview is deprecated here, use --fast (in the other "
+                           "commands --preview embeds a preview image)\n");
+    ro.preview = o->fast || o->preview;
     if (!o->viewport.empty()) {
       std::vector<double> v;
       std::stringstream ss(o->viewport);

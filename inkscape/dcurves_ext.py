@@ -234,7 +234,7 @@ class DiffusionCurves(inkex.EffectExtension):
         pars.add_argument("--dcurves", default="", help="path of the dcurves CLI")
         # render
         pars.add_argument("--fast", type=inkex.Boolean, default=False,
-                          help="fast preview quality (render --preview)")
+                          help="fast approximate quality (render --fast)")
         # vectorize
         pars.add_argument("--min_lifetime", type=float, default=0.0,
                           help="drop curves whose lifetime is below this")
@@ -268,7 +268,7 @@ class DiffusionCurves(inkex.EffectExtension):
             picture = os.path.join(tmp, "preview.png")
             args = ["render", source, "-o", picture]  # canvas size in pixels
             if self.options.fast:
-                args.append("--preview")
+                args.append("--fast")
             run_cli(cli, args)
             with open(picture, "rb") as stream:
                 url = "data:image/png;base64," + base64.b64encode(stream.read()).decode("ascii")

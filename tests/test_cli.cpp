@@ -121,6 +121,20 @@ TEST(Cli, TheSameLimitsInEveryCommand) {
     EXPECT_EQ(run_command(cli() + args, &out), 2) << args << "\n" << out;
 }
 
+// render --fast is the fast approximation; --preview, its old spelling
+// (which means an embedded preview in the other commands), still gives the
+// same image, with a deprecation warning.
+TEST(Cli, RenderFastAndItsDeprecatedSpelling) {
+  const fs::path dir = temp_dir();
+  const std::string in = quote(simple_file().string());
+  std::string fast, old, full;
+  ASSERT_EQ(run_command(cli() + " render " + in + " -o " + quote((dir / "f.png").string()) + " --fast", &fast), 0) << fast;
+  EXPECT_EQ(fast.find("deprecated"), std::string::npos) << fast;
+  ASSERT_EQ(run_command(cli() + " render " + in + " -o " + quote((dir / "p.png").string()) + " --preview", &old), 0) << old;
+  EXPECT_NE(old.find("--preview is deprecated here, use --fast"), std::string::npos) << old;
+  EXPECT_EQ(read_text(dir / "f.png"), read_text(dir / "p.png"));
+}
+
 TEST(Cli, InfoSummarizes) {
   std::string out;
   ASSERT_EQ(run_command(cli() + " info " + quote(simple_file().string()), &out), 0) << out;
