@@ -190,7 +190,7 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
     return make_error(ErrorCode::Argument, "PNG encoder: bad image size");
   level = std::clamp(level, 0, 9);
   // The last band (the tail), half the rows up to ~1.5 MiB of raw bytes,
-  // goes to libdeflate, which is faster than zlib (1.7× at level 1) but can
+  // goes to libdeflate, which is faster than zlib (1.6× at level 1) but can
   // only end a stream: its last block is final. The rows before it are zlib
   // bands, each ending on a sync flush. On 2 threads one deflates the tail
   // while the other does the bands, then helps with what is left.
