@@ -99,13 +99,23 @@ std::string gzip(std::string_view text) {
   if (deflateInit2(&z, 9, Z_DEFLATED, 16 + 15, 9, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
   std::string out(deflateBound(&z, uLong(text.size())), '\0');
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  z.avail_in = uInt(text.size());
   z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = uInt(out.size());
-  const int r = deflate(&z, Z_FINISH);
+  // In pieces of at most 1 GiB (zlib's counts are 32-bit); the output
+  // buffer holds deflateBound, so deflate never runs out of room.
+  std::size_t in_left = text.size(), out_left = out.size();
+  int r = Z_OK;
+  while (r == Z_OK) {
+    const uInt in = uInt(std::min<std::size_t>(in_left, 1u << 30));
+    const uInt room = uInt(std::min<std::size_t>(out_left, 1u << 30));
+    z.avail_in = in;
+    z.avail_out = room;
+    r = deflate(&z, in == in_left ? Z_FINISH : Z_NO_FLUSH);
+    in_left -= in - z.avail_in;
+    out_left -= room - z.avail_out;
+  }
   deflateEnd(&z);
-  if (r != Z_STREAM_END) throw std::logic_error("gzip: deflate did not finish within deflateBound");
-  out.resize(out.size() - z.avail_out);
+  if (r != Z_STREAM_END) throw std::logic_error("gzip: deflate stopped before the end (zlib " + std::to_string(r) + ")");
+  out.resize(out.size() - out_left);
   return out;
 }
 
