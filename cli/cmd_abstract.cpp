@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // abstract: structure-preserving simplification of a photo (thesis ch. 2 §4):
 // detail removal, shape abstraction, line drawing, with local control.
+#include "color_option.h"
 #include "commands.h"
+#include "files.h"
 #include "vision_commands.h"
 
 #include <dcurves/convert/abstract.h>
@@ -19,12 +21,6 @@
 namespace dcurves::cli {
 
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // The control map as W·H weights in [0,1] (Rec. 709 luma of the sRGB
 // values), resampled bilinearly when its size differs from the photo's.
@@ -53,7 +49,7 @@ Result<std::vector<float>> read_mask(const std::string& path, int w, int h) {
 
 void add_abstract(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out, mask, mode = "detail";
+    std::string in, out, mask, mode = "detail", format, background;
     AbstractOptions a;
     LineDrawingOptions l;
     bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false,
@@ -62,11 +58,13 @@ void add_abstract(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("abstract", kAbstractHelp);
-  sub->add_option("input", o->in, "Input photo (any format OpenImageIO reads)")->required();
+  sub->add_option("input", o->in, "Input photo (any format OpenImageIO reads; - for standard input)")->required();
   sub->add_option("-o,--output", o->out,
                   "Output: an image (.png, .jpg, .tif, .exr, ...) for detail and shape, an .svg or .svgz for lines;\n"
-                  "written atomically")
+                  "- for standard output (with --format); written atomically")
       ->required();
+  add_format_option(sub, o->format, "png, jpg, tif, ... for detail and shape; svg or svgz for lines");
+  add_background_option(sub, o->background, "The colour under the photo's transparent pixels (default white)");
   sub->add_option("--mode", o->mode, "detail (default), shape or lines")
       ->check(CLI::IsMember({"detail", "shape", "lines"}));
   sub->add_option("--level", o->a.level,
@@ -108,26 +106,50 @@ void add_abstract(CLI::App& app, int& status) {
   sub->callback([o, sub, &status] {
     const auto t0 = std::chrono::steady_clock::now();
     const bool lines = o->mode == "lines";
-    const std::string ext = lower_extension(o->out);
+    ImageReadOptions ro;
+    if (!o->background.empty()) {
+      auto bg = parse_background(o->background);
+      if (!bg) {
+        status = report("abstract", bg.error());
+        return;
+      }
+      for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
+    }
+    auto in_path = resolve_input(o->in, InputKind::Image);
+    if (!in_path) {
+      status = report("abstract", in_path.error());
+      return;
+    }
+    auto target = resolve_output(o->out, o->format);
+    if (!target) {
+      status = report("abstract", target.error());
+      return;
+    }
+    if (Status st = check_format_agrees(o->out, o->format); !st) {
+      status = report("abstract", st.error());
+      return;
+    }
+    const std::string out = target->path, in = *in_path;
+    const std::string ext = lower_extension(out);
     if (lines && ext != ".svg" && ext != ".svgz") {
       status = report("abstract", make_error(ErrorCode::Argument,
                                              "--mode lines writes an .svg or .svgz, not '" + ext + "'"));
       return;
     }
-    if (Status st = lines ? Status{} : check_image_output(o->out); !st) {
+    if (Status st = lines ? Status{} : check_image_output(out); !st) {
       status = report("abstract", st.error());
       return;
     }
-    std::vector<std::string> inputs{o->in};
+    std::vector<std::string> inputs{in};
     if (!o->mask.empty()) inputs.push_back(o->mask);
-    if (Status st = check_output(o->out, o->force, inputs); !st) {
+    if (Status st = check_output(out, o->force, inputs); !st) {
       status = report("abstract", st.error());
       return;
     }
     const int threads = clamp_threads(o->threads, o->verbose, "abstract");
     FileWriteOptions fo;
     fo.force = o->force;
-    auto photo = read_image(o->in);
+    auto photo = read_image(in, ro);
     if (!photo) {
       status = report("abstract", photo.error());
       return;
@@ -156,7 +178,7 @@ void add_abstract(CLI::App& app, int& status) {
         status = report("abstract", svg.error());
         return;
       }
-      if (Status st = write_document_text(o->out, *svg, fo); !st) {
+      if (Status st = write_document_text(out, *svg, fo); !st) {
         status = report("abstract", st.error());
         return;
       }
@@ -178,7 +200,7 @@ void add_abstract(CLI::App& app, int& status) {
       ImageWriteOptions wo;
       wo.quality = o->quality;
       wo.force = o->force;
-      if (Status ws = write_image(*img, o->out, wo); !ws) {
+      if (Status ws = write_image(*img, out, wo); !ws) {
         status = report("abstract", ws.error());
         return;
       }
@@ -190,6 +212,10 @@ void add_abstract(CLI::App& app, int& status) {
                      photo->width, photo->height, st.edge_pixels, st.chains, st.kept_segments,
                      st.total_segments, a.level, st.gradient_energy, st.seconds_structure * 1e3,
                      st.seconds_field * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3);
+    }
+    if (Status st = finish_output(*target); !st) {
+      status = report("abstract", st.error());
+      return;
     }
     if (o->verbose) {
       const double total =

@@ -3,6 +3,7 @@
 // spec §17 "Animation"). keyframe assembles drawings into one animation file;
 // animate renders its frames, each warm-started from the previous solution.
 #include "commands.h"
+#include "files.h"
 
 #include <dcurves/format/animation.h>
 #include <dcurves/format/io.h>
@@ -70,7 +71,7 @@ std::string join_ids(const std::vector<std::string>& ids) {
 void add_keyframe(CLI::App& app, int& status) {
   struct Opts {
     std::vector<std::string> in;
-    std::string out, times, easing = "linear";
+    std::string out, times, easing = "linear", format;
     bool fade = false, force = false;
   };
   auto o = std::make_shared<Opts>();
@@ -80,8 +81,10 @@ void add_keyframe(CLI::App& app, int& status) {
       "curves are matched by id, and geometry, colours and blur are interpolated between\n"
       "keyframes (thesis ch. 3 §4). All inputs share one canvas; their curve ids must match\n"
       "unless --fade.");
-  sub->add_option("inputs", o->in, "Keyframe drawings, in time order")->required();
-  sub->add_option("-o,--output", o->out, "Output animation (.svg, or .svgz gzipped; format 1.1); written atomically")
+  sub->add_option("inputs", o->in, "Keyframe drawings, in time order (one may be - for standard input)")->required();
+  sub->add_option("-o,--output", o->out,
+                  "Output animation (.svg, or .svgz gzipped; format 1.1; - for standard output\n"
+                  "with --format); written atomically")
       ->required();
   sub->add_option("--times", o->times,
                   "T0,T1,...: keyframe times in seconds, increasing, one per input (default\n"
@@ -92,10 +95,22 @@ void add_keyframe(CLI::App& app, int& status) {
   sub->add_flag("--fade", o->fade,
                 "Allow curves missing from some keyframes: they fade (their two sides converge\n"
                 "to their mean) instead of being an error");
+  add_format_option(sub, o->format, "svg or svgz");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     auto fail = [&status](const Error& e) { status = report("keyframe", e); };
-    if (Status st = check_output(o->out, o->force, o->in); !st) return fail(st.error());
+    if (std::count(o->in.begin(), o->in.end(), "-") > 1)
+      return fail(make_error(ErrorCode::Argument, "standard input (-) is given more than once"));
+    std::vector<std::string> paths;  // what is read: "-" is the spool of stdin
+    for (const std::string& in : o->in) {
+      auto p = resolve_input(in, InputKind::Document);
+      if (!p) return fail(p.error());
+      paths.push_back(*p);
+    }
+    auto target = resolve_output(o->out, o->format);
+    if (!target) return fail(target.error());
+    if (Status st = check_format_agrees(o->out, o->format); !st) return fail(st.error());
+    if (Status st = check_output(target->path, o->force, paths); !st) return fail(st.error());
     auto easing = parse_easing(o->easing);
     if (!easing) return fail(make_error(ErrorCode::Argument, "--easing: " + easing.error().message));
     std::vector<double> times;
@@ -114,7 +129,7 @@ void add_keyframe(CLI::App& app, int& status) {
     std::string problems;  // unmatched ids, all files
     std::set<std::string> first_ids;
     for (std::size_t k = 0; k < o->in.size(); ++k) {
-      auto doc = load_document(o->in[k]);
+      auto doc = load_document(paths[k]);
       if (!doc) return fail(doc.error());
       std::set<std::string> ids;
       for (const Curve& c : doc->curves) ids.insert(c.id);
@@ -154,7 +169,8 @@ void add_keyframe(CLI::App& app, int& status) {
     if (Status st = validate(anim); !st) return fail(st.error());
     FileWriteOptions fo;
     fo.force = o->force;
-    if (Status st = write_document_text(o->out, write_animation(anim), fo); !st) return fail(st.error());
+    if (Status st = write_document_text(target->path, write_animation(anim), fo); !st) return fail(st.error());
+    if (Status st = finish_output(*target); !st) return fail(st.error());
     status = 0;
   });
 }
@@ -217,9 +233,9 @@ std::string lower_ext(const std::string& path) {
 
 void add_animate(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out;
+    std::string in, out, format;
     double fps = 24;
-    int width = 0, threads = 0, quality = ImageWriteOptions{}.quality;
+    int width = 0, height = 0, threads = 0, quality = ImageWriteOptions{}.quality;
     bool cold = false, verbose = false, quiet = false, force = false;
   };
   auto o = std::make_shared<Opts>();
@@ -230,14 +246,19 @@ void add_animate(CLI::App& app, int& status) {
       "numbered from 0. Every frame is a multigrid render warm-started from the previous\n"
       "frame's solution (--cold: without). Output: numbered images (a pattern such as\n"
       "frames/%04d.png; .png, .tif, .tiff or .exr) or a video (.mp4: mp4v, .avi: MJPG).");
-  sub->add_option("input", o->in, "Animation file (.svg or .svgz)")->required();
+  sub->add_option("input", o->in, "Animation file (.svg or .svgz; - for standard input)")->required();
   sub->add_option("-o,--output", o->out,
                   "frames/%04d.png (one image per frame, each written atomically) or OUT.mp4 /\n"
-                  "OUT.avi (written to a temporary file, renamed when complete)")
+                  "OUT.avi (written to a temporary file, renamed when complete); - writes the\n"
+                  "video to standard output (with --format mp4 or avi)")
       ->required();
   sub->add_option("--fps", o->fps, "Frames per second (default 24)")->check(range(1e-3, 1000.0));
-  sub->add_option("--width", o->width, "Output width in pixels; the height keeps the aspect ratio")
-      ->check(range(1, kMaxOutputSide));
+  add_format_option(sub, o->format, "mp4 or avi");
+  sub->add_option("-w,--width", o->width, "Output width in pixels; the height keeps the aspect ratio")
+      ->check(range(1, kMaxOutputSide))
+      ->excludes(sub->add_option("-H,--height", o->height,
+                                 "Output height in pixels; the width keeps the aspect ratio (-H: -h is --help)")
+                     ->check(range(1, kMaxOutputSide)));
   add_threads_option(sub, o->threads);
   sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
   sub->add_flag("-v,--verbose", o->verbose,
@@ -248,27 +269,33 @@ void add_animate(CLI::App& app, int& status) {
   sub->callback([o, &status] {
     auto fail = [&status](const Error& e) { status = report("animate", e); };
     const auto start = std::chrono::steady_clock::now();
+    auto in_path = resolve_input(o->in, InputKind::Document);
+    if (!in_path) return fail(in_path.error());
+    auto target = resolve_output(o->out, o->format);
+    if (!target) return fail(target.error());
+    if (Status st = check_format_agrees(o->out, o->format); !st) return fail(st.error());
+    const std::string out = target->path, in = *in_path;
     // Everything is checked before the first file is created.
-    const bool pattern = o->out.find('%') != std::string::npos;
-    const std::string ext = lower_ext(o->out);
+    const bool pattern = out.find('%') != std::string::npos;
+    const std::string ext = lower_ext(out);
     Pattern pat;
     if (pattern) {
-      auto p = parse_pattern(o->out);
+      auto p = parse_pattern(out);
       if (!p) return fail(p.error());
       pat = *p;
-      if (Status st = check_image_output(o->out); !st)
-        return fail(make_error(ErrorCode::Argument, "-o " + o->out + ": " + st.error().message));
+      if (Status st = check_image_output(out); !st)
+        return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + st.error().message));
     } else if (ext != ".mp4" && ext != ".avi") {
-      return fail(make_error(ErrorCode::Argument, "-o " + o->out +
+      return fail(make_error(ErrorCode::Argument, "-o " + out +
                                                       ": expected a frame pattern such as "
                                                       "frames/%04d.png, or a .mp4 or .avi video"));
     }
-    const fs::path folder = fs::path(pattern ? pat.name(0) : o->out).parent_path();
+    const fs::path folder = fs::path(pattern ? pat.name(0) : out).parent_path();
     if (!folder.empty() && !fs::is_directory(folder))
       return fail(make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist"));
-    if (Status st = check_output(pattern ? pat.name(0) : o->out, o->force, {o->in}); !st)
+    if (Status st = check_output(pattern ? pat.name(0) : out, o->force, {in}); !st)
       return fail(st.error());
-    auto anim = read_animation_file(o->in);
+    auto anim = read_animation_file(in);
     if (!anim) return fail(anim.error());
     const double t0 = anim->keyframes.front().time, t1 = anim->keyframes.back().time;
     const double span = (t1 - t0) * o->fps;
@@ -279,6 +306,7 @@ void add_animate(CLI::App& app, int& status) {
     const int frames = int(std::floor(span + 1e-9)) + 1;
     RenderOptions ro;
     ro.width = o->width;
+    ro.height = o->height;
     ro.threads = clamp_threads(o->threads, o->verbose, "animate");
     auto size = output_size(frame_at(*anim, t0), ro);
     if (!size) return fail(size.error());
@@ -289,7 +317,7 @@ void add_animate(CLI::App& app, int& status) {
       // Its temporary file is an AtomicFile: a kill removes it too.
       FileWriteOptions fo;
       fo.force = o->force;
-      auto v = VideoWriter::open(o->out, o->fps, size->width, size->height, fo);
+      auto v = VideoWriter::open(out, o->fps, size->width, size->height, fo);
       if (!v) return fail(v.error());
       video.emplace(std::move(*v));
     }
@@ -338,6 +366,7 @@ void add_animate(CLI::App& app, int& status) {
         return fail(st.error());
       }
     }
+    if (Status st = finish_output(*target); !st) return fail(st.error());
     if (o->verbose) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr,

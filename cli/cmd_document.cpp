@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // info, validate and convert: the document-level subcommands.
 #include "commands.h"
+#include "files.h"
 
 #include <dcurves/format/animation.h>
 #include <dcurves/format/geometry.h>
@@ -167,82 +168,119 @@ Result<Animation> load_animation(const std::string& path) {
 
 void add_info(CLI::App& app, int& status) {
   struct Opts {
-    std::string file;
+    std::vector<std::string> files;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
-      "info", "Print a summary of a diffusion-curve file: canvas, counts of curves, segments and\n"
-              "stops, tight bounds of the geometry.");
-  sub->add_option("file", o->file, "Input file (.svg or .svgz in our format, or 2008 .xml)")->required();
-  sub->add_flag("--json", o->json, "Print the summary as a JSON object");
+      "info", "Print a summary of diffusion-curve files: canvas, counts of curves, segments and\n"
+              "stops, tight bounds of the geometry. Several files: one summary each (with\n"
+              "--json a JSON array; a file that cannot be read is an object with \"error\").");
+  sub->add_option("file", o->files,
+                  "Input files (.svg or .svgz in our format, or 2008 .xml; - for standard input)")
+      ->required();
+  sub->add_flag("--json", o->json, "Print the summary as a JSON object (an array for several files)");
   sub->callback([o, &status] {
-    auto doc = load_document(o->file);
-    if (!doc && doc.error().code == ErrorCode::Unsupported) {
-      // An animation: summarize each keyframe.
-      auto anim = load_animation(o->file);
-      if (!anim) {
-        status = report("info", anim.error());
-        return;
-      }
-      const std::size_t n = anim->keyframes.size();
-      if (o->json) std::printf("{\n\"file\": %s,\n\"keyframes\": [\n", json_string(o->file).c_str());
-      for (std::size_t k = 0; k < n; ++k) {
-        const Keyframe& kf = anim->keyframes[k];
-        if (o->json) {
-          std::printf("{\"time\": %.17g, \"easing\": %s, \"document\":\n", kf.time,
-                      json_string(format_easing(kf.easing)).c_str());
-        } else {
-          std::printf("%skeyframe:  %zu of %zu, time %g s, easing %s\n", k ? "\n" : "", k + 1, n,
-                      kf.time, format_easing(kf.easing).c_str());
+    const bool many = o->files.size() > 1;
+    if (many && std::count(o->files.begin(), o->files.end(), "-") > 1) {
+      status = report("info", make_error(ErrorCode::Argument, "standard input (-) is given more than once"));
+      return;
+    }
+    if (o->json && many) std::printf("[\n");
+    int failed = 0;
+    for (std::size_t f = 0; f < o->files.size(); ++f) {
+      const std::string& name = o->files[f];
+      if (f > 0) std::printf(o->json ? ",\n" : "\n");
+      Status st = [&]() -> Status {
+        auto path = resolve_input(name, InputKind::Document);
+        if (!path) return path.error();
+        auto doc = load_document(*path);
+        if (!doc && doc.error().code == ErrorCode::Unsupported) {
+          // An animation: summarize each keyframe.
+          auto anim = load_animation(*path);
+          if (!anim) return anim.error();
+          const std::size_t n = anim->keyframes.size();
+          if (o->json) std::printf("{\n\"file\": %s,\n\"keyframes\": [\n", json_string(name).c_str());
+          for (std::size_t k = 0; k < n; ++k) {
+            const Keyframe& kf = anim->keyframes[k];
+            if (o->json) {
+              std::printf("{\"time\": %.17g, \"easing\": %s, \"document\":\n", kf.time,
+                          json_string(format_easing(kf.easing)).c_str());
+            } else {
+              std::printf("%skeyframe:  %zu of %zu, time %g s, easing %s\n", k ? "\n" : "", k + 1, n, kf.time,
+                          format_easing(kf.easing).c_str());
+            }
+            print_info(name, keyframe_document(*anim, k), o->json);
+            if (o->json) std::printf("}%s\n", k + 1 < n ? "," : "");
+          }
+          if (o->json) std::printf("]\n}\n");
+          return Ok{};
         }
-        print_info(o->file, keyframe_document(*anim, k), o->json);
-        if (o->json) std::printf("}%s\n", k + 1 < n ? "," : "");
+        if (!doc) return doc.error();
+        print_info(name, *doc, o->json);
+        return Ok{};
+      }();
+      if (!st) {
+        ++failed;
+        Error e = st.error();
+        if (e.file.empty()) e.file = name;
+        if (o->json && many)
+          std::printf("{\"file\": %s, \"error\": %s}\n", json_string(name).c_str(),
+                      json_string(display_name(e.to_string())).c_str());
+        std::fflush(stdout);
+        report("info", e);
       }
-      if (o->json) std::printf("]\n}\n");
-      status = 0;
-      return;
     }
-    if (!doc) {
-      status = report("info", doc.error());
-      return;
-    }
-    print_info(o->file, *doc, o->json);
-    status = 0;
+    if (o->json && many) std::printf("]\n");
+    if (many && failed)
+      std::fprintf(stderr, "dcurves info: %d of %zu files failed\n", failed, o->files.size());
+    status = failed ? 1 : 0;
   });
 }
 
 void add_validate(CLI::App& app, int& status) {
-  auto file = std::make_shared<std::string>();
+  auto files = std::make_shared<std::vector<std::string>>();
   CLI::App* sub = app.add_subcommand(
-      "validate", "Check a file against the format (spec/format.md) and the input limits.\n"
-                  "Prints the first problem with its file, line and column; exit 1 if invalid.");
-  sub->add_option("file", *file, "Input file (.svg, .svgz or 2008 .xml)")->required();
-  sub->callback([file, &status] {
-    auto anim = load_animation(*file);
-    if (!anim) {
-      status = report("validate", anim.error());
+      "validate", "Check files against the format (spec/format.md) and the input limits.\n"
+                  "Prints the first problem of each file with its file, line and column; exit 1\n"
+                  "if any is invalid.");
+  sub->add_option("file", *files, "Input files (.svg, .svgz or 2008 .xml; - for standard input)")->required();
+  sub->callback([files, &status] {
+    std::vector<BatchJob> jobs;
+    for (const std::string& f : *files) jobs.push_back({f, ""});
+    if (std::count(files->begin(), files->end(), "-") > 1) {
+      status = report("validate", make_error(ErrorCode::Argument, "standard input (-) is given more than once"));
       return;
     }
-    if (anim->keyframes.size() == 1)
-      std::printf("%s: valid, %zu curves\n", file->c_str(), anim->keyframes[0].curves.size());
-    else
-      std::printf("%s: valid animation, %zu keyframes from %g s to %g s\n", file->c_str(),
-                  anim->keyframes.size(), anim->keyframes.front().time, anim->keyframes.back().time);
-    status = 0;
+    status = run_batch("validate", jobs, 1, [](const BatchJob& job) -> Status {
+      auto path = resolve_input(job.input, InputKind::Document);
+      if (!path) return path.error();
+      auto anim = load_animation(*path);
+      if (!anim) return anim.error();
+      if (anim->keyframes.size() == 1)
+        std::printf("%s: valid, %zu curves\n", job.input.c_str(), anim->keyframes[0].curves.size());
+      else
+        std::printf("%s: valid animation, %zu keyframes from %g s to %g s\n", job.input.c_str(),
+                    anim->keyframes.size(), anim->keyframes.front().time, anim->keyframes.back().time);
+      std::fflush(stdout);
+      return Ok{};
+    });
   });
 }
 
 void add_convert(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out, export_blur = "fit";
+    std::vector<std::string> files;
+    std::string out, format, export_blur = "fit";
     bool preview = false, no_preview = false, force = false;
-    int preview_size = 1024;
+    int preview_size = 1024, jobs = 1;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
-      "convert", "Convert between formats, chosen by extension: our SVG (.svg) and the 2008\n"
-                 "prototype XML (.xml). The output is written atomically: on failure no file is left."
+      "convert", "Convert between formats, chosen by extension: our SVG (.svg, .svgz) and the\n"
+                 "2008 prototype XML (.xml). The output is written atomically: on failure no file is\n"
+                 "left. 'convert IN OUT' and 'convert IN... -o OUT' both work; several inputs take\n"
+                 "-o FOLDER/ or a pattern with {name}."
 #ifdef DCURVES_HAVE_mesh
                  "\nMesh exports (the finite-element solve on a triangle mesh, spec §18):\n"
                  "  .pdf       one page, the mesh as a Gouraud-shaded triangle shading (type 4):\n"
@@ -252,14 +290,23 @@ void add_convert(CLI::App& app, int& status) {
                  "  .mesh      the solved mesh as text (dcurves-mesh 1, spec/mesh.md)"
 #endif
       );
-  sub->add_option("input", o->in, "Input file (.svg, .svgz or .xml)")->required();
-  sub->add_option("output", o->out,
+  sub->add_option("files", o->files,
+                  "Input files (.svg, .svgz or .xml; - for standard input), then, without -o,\n"
+                  "the output file")
+      ->required();
+  sub->add_option("-o,--output", o->out,
                   "Output file (.svg, .svgz (gzip) or .xml"
 #ifdef DCURVES_HAVE_mesh
                   "; .pdf, .mesh.svg or .mesh"
 #endif
-                  ")")
-      ->required();
+                  "), a folder (ending in /) or a pattern\n"
+                  "with {name}; - for standard output (with --format)");
+  add_format_option(sub, o->format, "svg (default in a folder), svgz, xml"
+#ifdef DCURVES_HAVE_mesh
+                    ", pdf, mesh"
+#endif
+  );
+  add_jobs_option(sub, o->jobs);
 #ifdef DCURVES_HAVE_mesh
   sub->add_option("--export-blur", o->export_blur,
                   ".pdf and .mesh.svg (which cannot blur): fit (default): vertex colours\n"
@@ -276,112 +323,105 @@ void add_convert(CLI::App& app, int& status) {
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
-    // convert works in place too (convert f.svg f.svg): the input is not refused as output.
-    if (Status st = check_output(o->out, o->force, {}); !st) {
-      status = report("convert", st.error());
-      return;
-    }
-    FileWriteOptions fo;
-    fo.force = o->force;
-#ifdef DCURVES_HAVE_mesh
-    // Mesh exports, by extension (".mesh.svg" before ".svg").
-    std::string lower = o->out;
-    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
-    auto ends = [&](const char* e) { return lower.ends_with(e); };
-    if (ends(".pdf") || ends(".mesh.svg") || ends(".mesh")) {
-      if (o->preview || o->no_preview) {
+    std::vector<std::string> inputs = o->files;
+    std::string spec = o->out;
+    if (spec.empty()) {
+      // The positional form: convert IN OUT.
+      if (inputs.size() != 2) {
         status = report("convert", make_error(ErrorCode::Argument,
-                                              "--preview and --no-preview apply to .svg output only", o->out));
+                                              inputs.size() < 2 ? "give an output: convert IN OUT, or -o OUT"
+                                                                : "several inputs need -o FOLDER/ or -o 'out/{name}.svg'"));
         return;
       }
-      auto doc = load_document(o->in);
-      if (!doc) {
-        status = report("convert", doc.error());
-        return;
-      }
-      auto mesh = build_mesh(*doc);
-      if (!mesh) {
-        status = report("convert", mesh.error());
-        return;
-      }
-      const ExportBlur eb = o->export_blur == "none"     ? ExportBlur::None
-                            : o->export_blur == "sample" ? ExportBlur::Sample
-                                                         : ExportBlur::Fit;
-      Result<std::string> bytes = std::string();
-      if (ends(".pdf")) {
-        PdfOptions po;
-        po.blur = eb;
-        bytes = write_mesh_pdf(*mesh, po);
-      } else if (ends(".mesh.svg")) {
-        MeshSvgOptions so;
-        so.blur = eb;
-        bytes = write_mesh_svg(*mesh, so);
-      } else {
-        bytes = write_mesh_text(*mesh);
-      }
-      if (!bytes) {
-        status = report("convert", bytes.error());
-        return;
-      }
-      if (Status st = write_file_atomic(o->out, *bytes, fo); !st) {
-        status = report("convert", st.error());
-        return;
-      }
-      status = 0;
+      spec = inputs.back();
+      inputs.pop_back();
+    }
+    auto planned = plan_batch(inputs, spec, o->format.empty() ? "svg" : o->format);
+    if (!planned) {
+      status = report("convert", planned.error());
       return;
     }
-#endif
-    const FileFormat fmt = format_from_extension(o->out);
-    if (fmt == FileFormat::Unknown) {
-      status = report("convert", make_error(ErrorCode::Argument,
-                                            "unknown output format: use a .svg, .svgz or .xml name"
+    status = run_batch("convert", *planned, o->jobs, [&](const BatchJob& job) -> Status {
+      auto in_path = resolve_input(job.input, InputKind::Document);
+      if (!in_path) return in_path.error();
+      auto t = resolve_output(job.output, o->format);
+      if (!t) return t.error();
+      if (Status st = check_format_agrees(job.output, o->format); !st) return st;
+      const OutputTarget target = *t;
+      const std::string in = *in_path, out = target.path;
+
+      // convert works in place too (convert f.svg f.svg): the input is not refused as output.
+      if (Status st = check_output(out, o->force, {}); !st) return st.error();
+      FileWriteOptions fo;
+      fo.force = o->force;
 #ifdef DCURVES_HAVE_mesh
-                                            " (or .pdf, .mesh.svg, .mesh)"
+      // Mesh exports, by extension (".mesh.svg" before ".svg").
+      std::string lower = out;
+      for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      auto ends = [&](const char* e) { return lower.ends_with(e); };
+      if (ends(".pdf") || ends(".mesh.svg") || ends(".mesh")) {
+        if (o->preview || o->no_preview) {
+          return make_error(ErrorCode::Argument,
+                            "--preview and --no-preview apply to .svg output only", out);
+        }
+        auto doc = load_document(in);
+        if (!doc) return doc.error();
+        auto mesh = build_mesh(*doc);
+        if (!mesh) return mesh.error();
+        const ExportBlur eb = o->export_blur == "none"     ? ExportBlur::None
+                              : o->export_blur == "sample" ? ExportBlur::Sample
+                                                           : ExportBlur::Fit;
+        Result<std::string> bytes = std::string();
+        if (ends(".pdf")) {
+          PdfOptions po;
+          po.blur = eb;
+          bytes = write_mesh_pdf(*mesh, po);
+        } else if (ends(".mesh.svg")) {
+          MeshSvgOptions so;
+          so.blur = eb;
+          bytes = write_mesh_svg(*mesh, so);
+        } else {
+          bytes = write_mesh_text(*mesh);
+        }
+        if (!bytes) return bytes.error();
+        if (Status st = write_file_atomic(out, *bytes, fo); !st) return st.error();
+        return finish_output(target);
+      }
 #endif
-                                            , o->out));
-      return;
-    }
-    if ((o->preview || o->no_preview) && fmt != FileFormat::Svg) {
-      status = report("convert", make_error(ErrorCode::Argument,
-                                            "--preview and --no-preview apply to .svg output only", o->out));
-      return;
-    }
-    auto doc = load_document(o->in);
-    if (!doc && doc.error().code == ErrorCode::Unsupported && fmt == FileFormat::Svg &&
-        !o->preview) {
-      // An animation: SVG to SVG keeps every keyframe (format 1.1).
-      auto anim = load_animation(o->in);
-      if (!anim) {
-        status = report("convert", anim.error());
-        return;
+      const FileFormat fmt = format_from_extension(out);
+      if (fmt == FileFormat::Unknown) {
+        return make_error(ErrorCode::Argument,
+                          "unknown output format: use a .svg, .svgz or .xml name"
+#ifdef DCURVES_HAVE_mesh
+                          " (or .pdf, .mesh.svg, .mesh)"
+#endif
+                          , out);
       }
-      if (Status st = write_document_text(o->out, write_animation(*anim), fo); !st) {
-        status = report("convert", st.error());
-        return;
+      if ((o->preview || o->no_preview) && fmt != FileFormat::Svg) {
+        return make_error(ErrorCode::Argument,
+                          "--preview and --no-preview apply to .svg output only", out);
       }
-      status = 0;
-      return;
-    }
-    if (!doc) {
-      status = report("convert", doc.error());
-      return;
-    }
-    if (o->no_preview) doc->preview.reset();
+      auto doc = load_document(in);
+      if (!doc && doc.error().code == ErrorCode::Unsupported && fmt == FileFormat::Svg &&
+          !o->preview) {
+        // An animation: SVG to SVG keeps every keyframe (format 1.1).
+        auto anim = load_animation(in);
+        if (!anim) return anim.error();
+        if (Status st = write_document_text(out, write_animation(*anim), fo); !st) return st.error();
+        return finish_output(target);
+      }
+      if (!doc) return doc.error();
+      if (o->no_preview) doc->preview.reset();
 #ifdef DCURVES_HAVE_raster
-    if (o->preview) {
-      auto preview = make_preview(*doc, o->preview_size);
-      if (!preview) {
-        status = report("convert", preview.error());
-        return;
+      if (o->preview) {
+        auto preview = make_preview(*doc, o->preview_size);
+        if (!preview) return preview.error();
+        doc->preview = std::move(*preview);
       }
-      doc->preview = std::move(*preview);
-    }
 #endif
-    if (Status st = save_document(*doc, o->out, fo); !st) {
-      status = report("convert", st.error());
-      return;
-    }
-    status = 0;
+      if (Status st = save_document(*doc, out, fo); !st) return st.error();
+      return finish_output(target);
+    });
   });
 }
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // render: rasterize a diffusion-curve file (thesis ch. 3 §2.2).
+#include "color_option.h"
 #include "commands.h"
+#include "files.h"
 
 #include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
@@ -49,42 +51,141 @@ Status update_preview(const std::string& path, RenderOptions ro, int size, bool 
 
 }  // namespace
 
+namespace {
+
+struct RenderOpts {
+  std::vector<std::string> in;
+  std::string out, viewport, renderer = "multigrid", format, background;
+  int width = 0, height = 0, threads = 0, bits = 0, quality = ImageWriteOptions{}.quality, jobs = 1;
+  double scale = 0, dpi = 0, tolerance = 0.5, offset = 3;
+  bool no_blur = false, fast = false, preview = false, verbose = false, quiet = false, update_preview = false,
+       force = false;
+  int preview_size = 1024;
+};
+
+// One file: `job.input` rendered to `job.output` (and/or its preview
+// updated). `ro` and `wo` are the settings shared by the batch.
+Status render_one(const RenderOpts& o, const BatchJob& job, const RenderOptions& ro, ImageWriteOptions wo,
+                  bool verbose) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto in = resolve_input(job.input, InputKind::Document);
+  if (!in) return in.error();
+  // Outputs are checked before any work (folder, read-only, not the input).
+  if (o.update_preview) {
+    if (job.input == "-")
+      return make_error(ErrorCode::Argument, "--update-preview rewrites its input file; it cannot be -");
+    if (Status st = check_output(*in, o.force, {}); !st) return st;
+  }
+  OutputTarget target;
+  if (!job.output.empty()) {
+    auto t = resolve_output(job.output, o.format);
+    if (!t) return t.error();
+    target = *t;
+    if (Status st = check_format_agrees(job.output, o.format); !st) return st;
+    if (Status st = check_output(target.path, o.force, {*in}); !st) return st;
+  }
+  if (o.update_preview) {
+    if (Status st = update_preview(*in, ro, o.preview_size, o.force); !st) return st;
+    if (job.output.empty()) return Ok{};
+  }
+  // The output format is checked before the input is read and rendered.
+  const std::string ext = lower_extension(target.path);
+  wo.bits = o.bits ? o.bits : (ext == ".exr" ? 16 : ext == ".hdr" ? 32 : 8);
+  if (Status st = check_image_output(target.path, wo); !st) return st;
+  auto doc = load_document(*in);
+  if (!doc) return doc.error();
+  const auto t1 = std::chrono::steady_clock::now();
+  Renderer r;
+  r.warm_start = false;
+  Result<Image> img = Image{};
+#ifdef DCURVES_HAVE_mesh
+  double mesh_ms = 0;
+  std::size_t mesh_triangles = 0;
+  if (o.renderer == "fem") {
+    auto mesh = build_mesh(*doc);
+    if (!mesh) return mesh.error();
+    mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    mesh_triangles = mesh->triangles.size();
+    img = render_mesh(*mesh, ro);
+  } else
+#endif
+    img = r.render(*doc, ro);
+  if (!img) return img.error();
+  const auto t2 = std::chrono::steady_clock::now();
+  if (Status st = write_image(*img, target.path, wo); !st) return st;
+  if (Status st = finish_output(target); !st) return st;
+  if (verbose) {
+    const auto t3 = std::chrono::steady_clock::now();
+    auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const std::string name = display_name(job.input);
+#ifdef DCURVES_HAVE_mesh
+    if (o.renderer == "fem") {
+      std::fprintf(stderr,
+                   "render: %s: %dx%d px, %zu curves; read %.1f ms, mesh build+solve %.1f ms (%zu "
+                   "triangles), rasterize+blur %.1f ms, write %.1f ms\n",
+                   name.c_str(), img->width, img->height, doc->curves.size(), ms(t0, t1), mesh_ms, mesh_triangles,
+                   ms(t1, t2) - mesh_ms, ms(t2, t3));
+      return Ok{};
+    }
+#endif
+    const RenderStats& st = r.stats();
+    std::fprintf(stderr,
+                 "render: %s: %dx%d px, %zu curves; read %.1f ms, render %.1f ms (constraints %.1f, "
+                 "diffusion %.1f, blur %.1f), write %.1f ms\n"
+                 "render: %d cycles, rho %.3f, estimated max error %.3f/255%s; %zu colour-source "
+                 "pixels, %zu samples dropped by the stencil test\n",
+                 name.c_str(), img->width, img->height, doc->curves.size(), ms(t0, t1), ms(t1, t2),
+                 st.seconds_raster * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3, ms(t2, t3), st.cycles,
+                 st.rho, st.error_estimate * 255, st.converged ? "" : " (NOT converged)", st.sources, st.dropped);
+  }
+  return Ok{};
+}
+
+}  // namespace
+
 void add_render(CLI::App& app, int& status) {
-  struct Opts {
-    std::string in, out, viewport, renderer = "multigrid";
-    int width = 0, height = 0, threads = 0, bits = 0, quality = ImageWriteOptions{}.quality;
-    double scale = 0, tolerance = 0.5, offset = 3;
-    bool no_blur = false, fast = false, preview = false, verbose = false, update_preview = false, force = false;
-    int preview_size = 1024;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<RenderOpts>();
   CLI::App* sub = app.add_subcommand(
       "render",
-      "Render a diffusion-curve file (.svg, .svgz or 2008 .xml) to an image: colour sources beside\n"
+      "Render diffusion-curve files (.svg, .svgz or 2008 .xml) to images: colour sources beside\n"
       "each curve, the Poisson diffusion between them, then the curves' blur. The output\n"
-      "format follows the extension: .png (8/16-bit) and .jpg built in; through OpenImageIO\n"
-      ".tif/.tiff (8/16-bit), .exr (half or float, linear values), .webp, .hdr, .ppm, .bmp,\n"
-      ".tga. Default size: the canvas size in pixels.");
-  sub->add_option("input", o->in, "Input file (.svg, .svgz or .xml)")->required();
+      "format follows the extension (or --format): .png (8/16-bit) and .jpg built in; through\n"
+      "OpenImageIO .tif/.tiff (8/16-bit), .exr (half or float, linear values), .webp, .hdr,\n"
+      ".ppm, .bmp, .tga. Default size: the canvas size in pixels (CSS px, 96 per inch).\n"
+      "Several inputs: -o FOLDER/ or -o 'out/{name}.png' (also {dir}, {ext}, {index}).\n"
+      "- is standard input (as an input) or standard output (as -o, with --format).");
+  sub->add_option("input", o->in, "Input files (.svg, .svgz or .xml; - for standard input)")->required();
   sub->add_option("-o,--output", o->out,
-                  "Output image (.png, .jpg, .tif, .exr, ...); written atomically. Required unless\n"
-                  "--update-preview is given");
+                  "Output image (.png, .jpg, .tif, .exr, ...), a folder (ending in /) or a\n"
+                  "pattern with {name}; - for standard output. Written atomically. Required\n"
+                  "unless --update-preview is given");
+  add_format_option(sub, o->format, "png (default in a folder), jpg, webp, tif, exr, ...");
   sub->add_flag("--update-preview", o->update_preview,
                 "Re-render the input .svg's embedded preview image (spec §10) and rewrite the\n"
                 "file in place, keeping everything else in it; safe: a temporary file is\n"
                 "renamed over the original only when everything succeeded");
   add_preview_size_option(sub, o->preview_size, "With --update-preview, the preview");
-  auto* w = sub->add_option("--width", o->width,
+  auto* w = sub->add_option("-w,--width", o->width,
                             "Output width in pixels; the height keeps the aspect ratio")
                 ->check(range(1, kMaxOutputSide));
-  auto* h = sub->add_option("--height", o->height,
-                            "Output height in pixels; the width keeps the aspect ratio")
+  auto* h = sub->add_option("-H,--height", o->height,
+                            "Output height in pixels; the width keeps the aspect ratio (-H: -h is --help)")
                 ->check(range(1, kMaxOutputSide));
-  auto* s = sub->add_option("--scale", o->scale,
-                            "Output pixels per canvas pixel (e.g. 2 doubles the canvas size)")
+  auto* s = sub->add_option("-z,--scale", o->scale,
+                            "Output pixels per canvas pixel (zoom; e.g. 2 doubles the canvas size)")
                 ->check(range(1e-6, 65536.0));
+  auto* d = sub->add_option("-d,--dpi", o->dpi,
+                            "Pixels per inch of the output: a canvas sized in mm, cm, in, pt or pc gets\n"
+                            "its physical size at this resolution (CSS: 96 px per inch, so --dpi 96 is\n"
+                            "the canvas size); stored in the PNG (pHYs), JPEG (JFIF) or TIFF. With -w, -H\n"
+                            "or -z it is only stored")
+                ->check(range(1, 1e6));
   w->excludes(h)->excludes(s);
   h->excludes(s);
+  (void)d;
+  add_background_option(sub, o->background,
+                        "The colour of an image that no curve reaches (a file without curves, or a\n"
+                        "--viewport away from every curve; default black)");
   sub->add_option("--viewport", o->viewport,
                   "X,Y,W,H: render only this rectangle of the canvas (canvas pixels, y down),\n"
                   "at the requested size; boundary values come from a coarse solve of the\n"
@@ -113,6 +214,7 @@ void add_render(CLI::App& app, int& status) {
                   "Distance d of the colour sources from the curve, output pixels (default 3)")
       ->check(range(0.0, 1000.0));
   add_threads_option(sub, o->threads);
+  add_jobs_option(sub, o->jobs);
   sub->add_option("--bits", o->bits,
                   "Bits per channel: PNG/TIFF 8 (default) or 16; EXR 16 (half, default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));
@@ -123,8 +225,8 @@ void add_render(CLI::App& app, int& status) {
   sub->add_flag("--preview", o->preview, "Deprecated spelling of --fast (elsewhere --preview embeds a preview image)");
   sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
                 "and solver statistics to stderr");
+  sub->add_flag("-q,--quiet", o->quiet, "Print nothing but errors (no warnings, no progress)");
   sub->callback([o, &status] {
-    const auto t0 = std::chrono::steady_clock::now();
     RenderOptions ro;
     ro.width = o->width;
     ro.height = o->height;
@@ -134,10 +236,20 @@ void add_render(CLI::App& app, int& status) {
     ro.tolerance = o->tolerance / 255.0;
     ro.offset = o->offset;
     ro.threads = clamp_threads(o->threads, o->verbose, "render");
-    if (o->preview)
+    if (o->preview && !o->quiet)
       std::fprintf(stderr, "dcurves render: warning: --preview is deprecated here, use --fast (in the other "
                            "commands --preview embeds a preview image)\n");
     ro.preview = o->fast || o->preview;
+    // --dpi alone sizes the output: the canvas's CSS px are 1/96 in.
+    if (o->dpi > 0 && !o->width && !o->height && !o->scale) ro.scale = o->dpi / 96.0;
+    if (!o->background.empty()) {
+      auto bg = parse_background(o->background);
+      if (!bg) {
+        status = report("render", bg.error());
+        return;
+      }
+      ro.background = *bg;
+    }
     if (!o->viewport.empty()) {
       std::vector<double> v;
       std::stringstream ss(o->viewport);
@@ -164,98 +276,23 @@ void add_render(CLI::App& app, int& status) {
       status = report("render", make_error(ErrorCode::Argument, "give -o OUTPUT or --update-preview"));
       return;
     }
-    // Outputs are checked before any work (folder, read-only, not the input).
-    if (o->update_preview) {
-      if (Status st = check_output(o->in, o->force, {}); !st) {
-        status = report("render", st.error());
+    std::vector<BatchJob> jobs;
+    if (o->out.empty()) {
+      for (const std::string& in : o->in) jobs.push_back({in, ""});
+    } else {
+      auto planned = plan_batch(o->in, o->out, o->format.empty() ? "png" : o->format);
+      if (!planned) {
+        status = report("render", planned.error());
         return;
       }
+      jobs = std::move(*planned);
     }
-    if (!o->out.empty()) {
-      if (Status st = check_output(o->out, o->force, {o->in}); !st) {
-        status = report("render", st.error());
-        return;
-      }
-    }
-    if (o->update_preview) {
-      if (Status st = update_preview(o->in, ro, o->preview_size, o->force); !st) {
-        status = report("render", st.error());
-        return;
-      }
-      if (o->out.empty()) {
-        status = 0;
-        return;
-      }
-    }
-    // The output format is checked before the input is read and rendered.
     ImageWriteOptions wo;
-    const std::string ext = std::filesystem::path(o->out).extension().string();
-    wo.bits = o->bits ? o->bits : (ext == ".exr" ? 16 : ext == ".hdr" ? 32 : 8);
     wo.quality = o->quality;
     wo.force = o->force;
-    if (Status st = check_image_output(o->out, wo); !st) {
-      status = report("render", st.error());
-      return;
-    }
-    auto doc = load_document(o->in);
-    if (!doc) {
-      status = report("render", doc.error());
-      return;
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    Renderer r;
-    r.warm_start = false;
-    Result<Image> img = Image{};
-#ifdef DCURVES_HAVE_mesh
-    double mesh_ms = 0;
-    std::size_t mesh_triangles = 0;
-    if (o->renderer == "fem") {
-      auto mesh = build_mesh(*doc);
-      if (!mesh) {
-        status = report("render", mesh.error());
-        return;
-      }
-      mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
-      mesh_triangles = mesh->triangles.size();
-      img = render_mesh(*mesh, ro);
-    } else
-#endif
-      img = r.render(*doc, ro);
-    if (!img) {
-      status = report("render", img.error());
-      return;
-    }
-    const auto t2 = std::chrono::steady_clock::now();
-    if (Status st = write_image(*img, o->out, wo); !st) {
-      status = report("render", st.error());
-      return;
-    }
-    if (o->verbose) {
-      const auto t3 = std::chrono::steady_clock::now();
-      auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-#ifdef DCURVES_HAVE_mesh
-      if (o->renderer == "fem") {
-        std::fprintf(stderr,
-                     "render: %dx%d px, %zu curves; read %.1f ms, mesh build+solve %.1f ms (%zu "
-                     "triangles), rasterize+blur %.1f ms, write %.1f ms\n",
-                     img->width, img->height, doc->curves.size(), ms(t0, t1), mesh_ms, mesh_triangles,
-                     ms(t1, t2) - mesh_ms, ms(t2, t3));
-        status = 0;
-        return;
-      }
-#endif
-      const RenderStats& st = r.stats();
-      std::fprintf(stderr,
-                   "render: %dx%d px, %zu curves; read %.1f ms, render %.1f ms (constraints %.1f, "
-                   "diffusion %.1f, blur %.1f), write %.1f ms\n"
-                   "render: %d cycles, rho %.3f, estimated max error %.3f/255%s; %zu colour-source "
-                   "pixels, %zu samples dropped by the stencil test\n",
-                   img->width, img->height, doc->curves.size(), ms(t0, t1), ms(t1, t2),
-                   st.seconds_raster * 1e3, st.seconds_solve * 1e3, st.seconds_blur * 1e3, ms(t2, t3),
-                   st.cycles, st.rho, st.error_estimate * 255, st.converged ? "" : " (NOT converged)",
-                   st.sources, st.dropped);
-    }
-    status = 0;
+    wo.dpi = o->dpi;
+    status = run_batch("render", jobs, o->jobs,
+                       [&](const BatchJob& job) { return render_one(*o, job, ro, wo, o->verbose); });
   });
 }
 

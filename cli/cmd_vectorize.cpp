@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // vectorize: photo → diffusion curves (thesis ch. 3 §3.3);
 // sample-colors: colours and blur from a photo along given curves (§3.2).
+#include "color_option.h"
 #include "commands.h"
+#include "files.h"
 #include "vision_commands.h"
 
 #include <dcurves/format/io.h>
@@ -113,17 +115,23 @@ void add_structure_options(CLI::App* sub, StructureOptions& s) {
 
 void add_vectorize(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out;
+    std::vector<std::string> in;
+    std::string out, format, background;
     VectorizeOptions v;
     bool no_opticurve = false, no_subpixel = false, no_blur = false, preview = false, verbose = false,
          quiet = false, force = false;
-    int preview_size = 1024, threads = 0;
+    int preview_size = 1024, threads = 0, jobs = 1;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("vectorize", kVectorizeHelp);
-  sub->add_option("input", o->in, "Input bitmap")->required();
-  sub->add_option("-o,--output", o->out, "Output document (.svg, .svgz gzipped, or .xml for the 2008 format); written atomically")
+  sub->add_option("input", o->in, "Input bitmaps (- for standard input)")->required();
+  sub->add_option("-o,--output", o->out,
+                  "Output document (.svg, .svgz gzipped, or .xml for the 2008 format), a folder\n"
+                  "(ending in /) or a pattern with {name} for several inputs; - for standard\n"
+                  "output (with --format). Written atomically")
       ->required();
+  add_format_option(sub, o->format, "svg (default in a folder), svgz or xml");
+  add_background_option(sub, o->background, "The colour under the input's transparent pixels (default white)");
   add_structure_options(sub, o->v.structure);
   sub->add_option("--despeckle", o->v.despeckle, "Drop pixel chains shorter than this, pixels (default 5)")
       ->check(range(1, 100000));
@@ -156,84 +164,95 @@ void add_vectorize(CLI::App& app, int& status) {
                 "SVG viewers show the image");
   add_preview_size_option(sub, o->preview_size, "The preview (--preview)");
   add_threads_option(sub, o->threads);
+  add_jobs_option(sub, o->jobs);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
-    if (Status s = check_document_output(o->out); !s) {
-      status = report("vectorize", s.error());
-      return;
-    }
-    if (Status s = check_output(o->out, o->force, {o->in}); !s) {
-      status = report("vectorize", s.error());
-      return;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    auto photo = read_image(o->in);
-    if (!photo) {
-      status = report("vectorize", photo.error());
-      return;
-    }
-    VectorizeOptions v = o->v;
-    v.fit.opticurve = !o->no_opticurve;
-    v.subpixel = !o->no_subpixel;
-    v.blur = !o->no_blur;
-    const int threads = clamp_threads(o->threads, o->verbose, "vectorize");
-    v.structure.threads = threads;
-    v.color_fit.threads = threads;
-    VectorizeStats st;
-    Result<Document> doc = Document{};
-    {
-      Progress bar("vectorize", !o->quiet);
-      doc = vectorize(*photo, v, [&](double f) { bar.update(f); }, &st);
-    }
-    if (!doc) {
-      status = report("vectorize", doc.error());
-      return;
-    }
-    if (o->preview) {
-      if (Status s = embed_preview(*doc, o->preview_size); !s) {
-        status = report("vectorize", s.error());
+    ImageReadOptions ro;
+    if (!o->background.empty()) {
+      auto bg = parse_background(o->background);
+      if (!bg) {
+        status = report("vectorize", bg.error());
         return;
       }
+      for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
     }
-    FileWriteOptions fo;
-    fo.force = o->force;
-    if (Status s = save_document(*doc, o->out, fo); !s) {
-      status = report("vectorize", s.error());
+    auto planned = plan_batch(o->in, o->out, o->format.empty() ? "svg" : o->format);
+    if (!planned) {
+      status = report("vectorize", planned.error());
       return;
     }
-    if (o->verbose) {
-      const double total =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr,
-                   "vectorize: %dx%d px; %zu edge pixels, %zu chains (%zu shorter than %d px and "
-                   "%zu below lifetime %g dropped); %zu curves, %zu control points\n"
-                   "vectorize: structure %.0f ms, chains %.0f ms, fit+attributes %.0f ms, colour fit "
-                   "%.0f ms (%d steps, RMS %.4f -> %.4f); total %.2f s\n",
-                   photo->width, photo->height, st.edge_pixels, st.chains, st.dropped_short,
-                   v.despeckle, st.dropped_lifetime, v.min_lifetime, st.curves, st.control_points,
-                   st.seconds_structure * 1e3, st.seconds_chains * 1e3, st.seconds_attributes * 1e3,
-                   st.seconds_color_fit * 1e3, st.color_fit.iterations, st.color_fit.rms_before,
-                   st.color_fit.rms_after, total);
-    }
-    status = 0;
+    const int threads = clamp_threads(o->threads, o->verbose, "vectorize");
+    status = run_batch("vectorize", *planned, o->jobs, [&](const BatchJob& job) -> Status {
+      auto in = resolve_input(job.input, InputKind::Image);
+      if (!in) return in.error();
+      auto target = resolve_output(job.output, o->format);
+      if (!target) return target.error();
+      if (Status s = check_format_agrees(job.output, o->format); !s) return s;
+      if (Status s = check_document_output(target->path); !s) return s;
+      if (Status s = check_output(target->path, o->force, {*in}); !s) return s;
+      const auto t0 = std::chrono::steady_clock::now();
+      auto photo = read_image(*in, ro);
+      if (!photo) return photo.error();
+      VectorizeOptions v = o->v;
+      v.fit.opticurve = !o->no_opticurve;
+      v.subpixel = !o->no_subpixel;
+      v.blur = !o->no_blur;
+      v.structure.threads = threads;
+      v.color_fit.threads = threads;
+      VectorizeStats st;
+      Result<Document> doc = Document{};
+      {
+        Progress bar("vectorize", !o->quiet && planned->size() == 1);
+        doc = vectorize(*photo, v, [&](double f) { bar.update(f); }, &st);
+      }
+      if (!doc) return doc.error();
+      if (o->preview)
+        if (Status s = embed_preview(*doc, o->preview_size); !s) return s;
+      FileWriteOptions fo;
+      fo.force = o->force;
+      if (Status s = save_document(*doc, target->path, fo); !s) return s;
+      if (Status s = finish_output(*target); !s) return s;
+      if (o->verbose) {
+        const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr,
+                     "vectorize: %s: %dx%d px; %zu edge pixels, %zu chains (%zu shorter than %d px and "
+                     "%zu below lifetime %g dropped); %zu curves, %zu control points\n"
+                     "vectorize: structure %.0f ms, chains %.0f ms, fit+attributes %.0f ms, colour fit "
+                     "%.0f ms (%d steps, RMS %.4f -> %.4f); total %.2f s\n",
+                     display_name(job.input).c_str(), photo->width, photo->height, st.edge_pixels, st.chains,
+                     st.dropped_short, v.despeckle, st.dropped_lifetime, v.min_lifetime, st.curves,
+                     st.control_points, st.seconds_structure * 1e3, st.seconds_chains * 1e3,
+                     st.seconds_attributes * 1e3, st.seconds_color_fit * 1e3, st.color_fit.iterations,
+                     st.color_fit.rms_before, st.color_fit.rms_after, total);
+      }
+      return Ok{};
+    });
   });
 }
 
 void add_sample_colors(CLI::App& app, int& status) {
   struct Opts {
-    std::string curves, photo, out;
+    std::string curves, photo, out, format, background;
     SampleColorsOptions s;
     bool keep_blur = false, preview = false, quiet = false, force = false;
     double sigma = 1.0;
+    int preview_size = 1024;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("sample-colors", kSampleColorsHelp);
-  sub->add_option("curves", o->curves, "Diffusion-curve file whose geometry is kept (.svg, .svgz or .xml)")
+  sub->add_option("curves", o->curves,
+                  "Diffusion-curve file whose geometry is kept (.svg, .svgz or .xml; - for standard input)")
       ->required();
-  sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads)")->required();
-  sub->add_option("-o,--output", o->out, "Output document (.svg, .svgz or .xml); written atomically")->required();
+  sub->add_option("photo", o->photo, "Bitmap to sample (any format OpenImageIO reads; - for standard input)")
+      ->required();
+  sub->add_option("-o,--output", o->out,
+                  "Output document (.svg, .svgz or .xml; - for standard output with --format);\n"
+                  "written atomically")
+      ->required();
+  add_format_option(sub, o->format, "svg, svgz or xml");
+  add_background_option(sub, o->background, "The colour under the photo's transparent pixels (default white)");
   add_sample_options(sub, o->s.sample);
   add_color_fit_options(sub, o->s.color_fit);
   add_structure_options(sub, o->s.structure);
@@ -244,52 +263,50 @@ void add_sample_colors(CLI::App& app, int& status) {
                   "used for the sampling distance, pixels (default 1)")
       ->check(range(0.0, 1000.0));
   sub->add_flag("--preview", o->preview, "SVG output: embed a rendered PNG preview");
+  add_preview_size_option(sub, o->preview_size, "The preview (--preview)");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
-    if (Status s = check_document_output(o->out); !s) {
-      status = report("sample-colors", s.error());
-      return;
-    }
-    if (Status s = check_output(o->out, o->force, {o->curves, o->photo}); !s) {
-      status = report("sample-colors", s.error());
-      return;
-    }
-    auto doc = load_document(o->curves);
-    if (!doc) {
-      status = report("sample-colors", doc.error());
-      return;
-    }
-    auto photo = read_image(o->photo);
-    if (!photo) {
-      status = report("sample-colors", photo.error());
-      return;
-    }
-    SampleColorsOptions so = o->s;
-    so.measure_blur = !o->keep_blur;
-    so.sample.fixed_sigma = o->sigma;
-    Result<Document> out = Document{};
-    {
-      Progress bar("sample-colors", !o->quiet);
-      out = sample_colors(*doc, *photo, so, [&](double f) { bar.update(f); });
-    }
-    if (!out) {
-      status = report("sample-colors", out.error());
-      return;
-    }
-    if (o->preview) {
-      if (Status s = embed_preview(*out, 1024); !s) {
-        status = report("sample-colors", s.error());
-        return;
+    auto run = [&]() -> Status {
+      ImageReadOptions ro;
+      if (!o->background.empty()) {
+        auto bg = parse_background(o->background);
+        if (!bg) return bg.error();
+        for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
       }
-    }
-    FileWriteOptions fo;
-    fo.force = o->force;
-    if (Status s = save_document(*out, o->out, fo); !s) {
-      status = report("sample-colors", s.error());
-      return;
-    }
-    status = 0;
+      if (o->curves == "-" && o->photo == "-")
+        return make_error(ErrorCode::Argument, "only one of the curves and the photo can be - (standard input)");
+      auto curves = resolve_input(o->curves, InputKind::Document);
+      if (!curves) return curves.error();
+      auto photo_path = resolve_input(o->photo, InputKind::Image);
+      if (!photo_path) return photo_path.error();
+      auto target = resolve_output(o->out, o->format);
+      if (!target) return target.error();
+      if (Status s = check_format_agrees(o->out, o->format); !s) return s;
+      if (Status s = check_document_output(target->path); !s) return s;
+      if (Status s = check_output(target->path, o->force, {*curves, *photo_path}); !s) return s;
+      auto doc = load_document(*curves);
+      if (!doc) return doc.error();
+      auto photo = read_image(*photo_path, ro);
+      if (!photo) return photo.error();
+      SampleColorsOptions so = o->s;
+      so.measure_blur = !o->keep_blur;
+      so.sample.fixed_sigma = o->sigma;
+      Result<Document> out = Document{};
+      {
+        Progress bar("sample-colors", !o->quiet);
+        out = sample_colors(*doc, *photo, so, [&](double f) { bar.update(f); });
+      }
+      if (!out) return out.error();
+      if (o->preview)
+        if (Status s = embed_preview(*out, o->preview_size); !s) return s;
+      FileWriteOptions fo;
+      fo.force = o->force;
+      if (Status s = save_document(*out, target->path, fo); !s) return s;
+      return finish_output(*target);
+    };
+    Status s = run();
+    status = s ? 0 : report("sample-colors", s.error());
   });
 }
 

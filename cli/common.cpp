@@ -2,6 +2,7 @@
 // What every command shares (error reports, the progress line, the embedded
 // preview); compiled into the dcurves executable and the vision plugin.
 #include "commands.h"
+#include "files.h"
 
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
@@ -28,7 +29,7 @@
 namespace dcurves::cli {
 
 int report(const char* command, const Error& e) {
-  std::fprintf(stderr, "dcurves %s: %s\n", command, e.to_string().c_str());
+  std::fprintf(stderr, "dcurves %s: %s\n", command, display_name(e.to_string()).c_str());
   return 1;
 }
 

@@ -17,12 +17,12 @@ namespace dcurves::image_detail {
 // Consumes encoded bytes; an error stops the encoder.
 using Sink = std::function<Status(const void* data, std::size_t size)>;
 
-Status png_encode(const Image& img, int bits, int level, const Sink& sink);
+Status png_encode(const Image& img, int bits, int level, const Sink& sink, double dpi = 0);
 std::string png_library_versions();   // "libspng 0.7.3, zlib 1.2.13, libdeflate 1.14"
 std::string jpeg_library_version();   // "libjpeg-turbo 2.1.5"
 Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,
                          const std::string& what);
-Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality);
+Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality, double dpi = 0);
 Result<Image> jpeg_decode(const std::uint8_t* data, std::size_t size, const ImageReadOptions& o,
                           const std::string& what, std::string& warning);
 
@@ -71,15 +71,15 @@ inline float linear_to_srgb(float v) {
   return std::copysign(e, v);
 }
 // One pixel of n channels (1: grey, 2: grey+alpha, 3: RGB, 4: RGBA) in [0,1]
-// to RGB: grey replicated, alpha composited over white in the encoded values
+// to RGB: grey replicated, alpha composited over `bg` in the encoded values
 // (what viewers show), non-finite values to 0, clamped to [0,1].
-inline void store_rgb(const float* s, int n, float* out) {
+inline void store_rgb(const float* s, int n, float* out, const float* bg) {
   float rgb[3];
   if (n <= 2) rgb[0] = rgb[1] = rgb[2] = s[0];
   else rgb[0] = s[0], rgb[1] = s[1], rgb[2] = s[2];
   if (n == 2 || n == 4) {
     const float a = std::clamp(s[n - 1], 0.0f, 1.0f);
-    for (float& v : rgb) v = v * a + (1 - a);
+    for (int c = 0; c < 3; ++c) rgb[c] = rgb[c] * a + bg[c] * (1 - a);
   }
   for (int c = 0; c < 3; ++c) out[c] = std::isfinite(rgb[c]) ? std::clamp(rgb[c], 0.0f, 1.0f) : 0.0f;
 }

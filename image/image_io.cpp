@@ -137,10 +137,10 @@ Status write_image(const Image& img, const std::string& path, const ImageWriteOp
   };
   if (codec == ImageCodec::Png) {
     Status s = png_encode(img, o.bits, o.png_level,
-                          [&](const void* d, std::size_t n) { return file->write(d, n); });
+                          [&](const void* d, std::size_t n) { return file->write(d, n); }, o.dpi);
     if (!s) return fail(s.error());
   } else if (codec == ImageCodec::Jpeg) {
-    auto bytes = jpeg_encode(img, o.quality);
+    auto bytes = jpeg_encode(img, o.quality, o.dpi);
     if (!bytes) return fail(bytes.error());
     if (Status s = file->write(bytes->data(), bytes->size()); !s) return fail(s.error());
   } else {

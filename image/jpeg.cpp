@@ -5,6 +5,7 @@
 // that is an error unless ImageReadOptions::allow_truncated.
 #include "codecs.h"
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -106,7 +107,7 @@ Result<Image> jpeg_decode(const std::uint8_t* data, std::size_t size, const Imag
   return img;
 }
 
-Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality) {
+Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality, double dpi) {
   jpeg_compress_struct cinfo{};
   ErrorMgr err{};
   std::vector<std::uint8_t> row(std::size_t(img.width) * 3);
@@ -130,6 +131,11 @@ Result<std::vector<std::uint8_t>> jpeg_encode(const Image& img, int quality) {
   jpeg_set_defaults(&cinfo);
   jpeg_set_quality(&cinfo, std::clamp(quality, 1, 100), TRUE);
   cinfo.optimize_coding = TRUE;
+  if (dpi > 0) {
+    // JFIF density in dots per inch.
+    cinfo.density_unit = 1;
+    cinfo.X_density = cinfo.Y_density = UINT16(std::min(dpi + 0.5, 65535.0));
+  }
   jpeg_start_compress(&cinfo, TRUE);
   while (cinfo.next_scanline < cinfo.image_height) {
     const float* p = img.pixel(int(cinfo.next_scanline), 0);

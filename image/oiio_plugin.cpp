@@ -37,7 +37,7 @@ Result<Image> read_with(OIIO::ImageInput& in, const std::string& what, const Ima
     for (int c = 0; c < nch; ++c) s[c] = raw[p * nch + c];
     if (linear)
       for (int c = 0; c < (nch <= 2 ? 1 : 3); ++c) s[c] = linear_to_srgb(s[c]);
-    store_rgb(s, nch, &img.rgb[3 * p]);
+    store_rgb(s, nch, &img.rgb[3 * p], o.background);
   }
   return img;
 }
@@ -85,6 +85,11 @@ Status plugin_write(const Image& img, const std::string& file, const std::string
     spec.attribute("compression", "zip:2");
     spec.attribute("oiio:ColorSpace", "sRGB");
     spec.attribute("CompressionQuality", o.quality);
+  }
+  if (o.dpi > 0) {
+    spec.attribute("ResolutionUnit", "in");
+    spec.attribute("XResolution", float(o.dpi));
+    spec.attribute("YResolution", float(o.dpi));
   }
   auto out = OIIO::ImageOutput::create(file);
   if (!out) return make_error(ErrorCode::Io, "no image writer for '" + ext + "': " + OIIO::geterror());

@@ -11,6 +11,7 @@
 #include <spng.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -183,7 +184,7 @@ struct CompressorFree {
 
 }  // namespace
 
-Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
+Status png_encode(const Image& img, int bits, int level, const Sink& sink, double dpi) {
   const std::size_t W = std::size_t(img.width), H = std::size_t(img.height);
   const std::size_t bps = bits == 16 ? 2 : 1, row = W * 3 * bps;  // bytes per row, no filter byte
   if (W == 0 || H == 0 || W > 0x7fffffff || H > 0x7fffffff || img.rgb.size() != W * H * 3)
@@ -306,7 +307,7 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
 
   // The whole file is gathered and handed to the sink at once: one write
   // instead of two per band (the bands are small at level 1).
-  std::size_t total = 8 + 25 + 13 + 12 + 2 + 4;  // signature, IHDR, sRGB, IEND, zlib head and tail
+  std::size_t total = 8 + 25 + 13 + 21 + 12 + 2 + 4;  // signature, IHDR, sRGB, pHYs, IEND, zlib head and tail
   for (const Band& bd : band) total += 12 + bd.size;
   std::vector<std::uint8_t> file;
   file.reserve(total);
@@ -326,6 +327,15 @@ Status png_encode(const Image& img, int bits, int level, const Sink& sink) {
   (void)put_chunk(gather, "IHDR", ihdr, 13);
   const std::uint8_t srgb = 0;  // rendering intent: perceptual
   (void)put_chunk(gather, "sRGB", &srgb, 1);
+  if (dpi > 0) {
+    // pHYs: pixels per metre on both axes, unit 1 (metre).
+    const double ppm = std::min(dpi / 0.0254 + 0.5, 2147483647.0);
+    std::uint8_t phys[9];
+    put32(phys, std::uint32_t(ppm));
+    put32(phys + 4, std::uint32_t(ppm));
+    phys[8] = 1;
+    (void)put_chunk(gather, "pHYs", phys, 9);
+  }
   uLong adler = band[0].adler;
   for (std::size_t b = 1; b < bands; ++b) adler = adler32_combine(adler, band[b].adler, z_off_t(band[b].raw));
   std::uint8_t ztail[4];
@@ -389,12 +399,12 @@ Result<Image> png_decode(const std::uint8_t* data, std::size_t size, const Image
     const auto* p = reinterpret_cast<const std::uint16_t*>(buf.data());
     for (std::size_t k = 0; k < npx; ++k) {
       for (int c = 0; c < 4; ++c) s[c] = p[4 * k + c] / 65535.0f;
-      store_rgb(s, 4, &img.rgb[3 * k]);
+      store_rgb(s, 4, &img.rgb[3 * k], o.background);
     }
   } else {
     for (std::size_t k = 0; k < npx; ++k) {
       for (int c = 0; c < 4; ++c) s[c] = buf[4 * k + c] / 255.0f;
-      store_rgb(s, 4, &img.rgb[3 * k]);
+      store_rgb(s, 4, &img.rgb[3 * k], o.background);
     }
   }
   return img;

@@ -80,8 +80,10 @@ Result<OutputSize> output_size(const Document& doc, const RenderOptions& o) {
     H = o.height;
     W = std::max(1.0, std::round(o.height * r.w / r.h));
   } else if (o.scale > 0) {
-    W = std::max(1.0, std::round(r.w * o.scale));
-    H = std::max(1.0, std::round(r.h * o.scale));
+    // Rounded up, as the canvas size below (and rsvg-convert's -z, -d):
+    // scale 1 is the default size.
+    W = std::max(1.0, std::ceil(r.w * o.scale - 1e-9));
+    H = std::max(1.0, std::ceil(r.h * o.scale - 1e-9));
   } else {
     W = std::max(1.0, std::ceil(r.w - 1e-9));
     H = std::max(1.0, std::ceil(r.h - 1e-9));
@@ -172,6 +174,15 @@ struct Renderer::Impl {
                             " outside the " + std::to_string(GW) + "x" + std::to_string(GH) +
                             " px image); use an offset of at least 1 px, well below the image size");
     *have_blur = bg && rr.max_sigma >= kBlurMin;
+    if (!ring && rr.sources == 0) {
+      // No curve on the grid (an empty file, or every curve outside the
+      // image): no source and no jump, so the solution is a constant; it is
+      // the background.
+      for (int c = 0; c < 3; ++c) std::fill(g.u[c].begin(), g.u[c].end(), float(o.background[c]));
+      *have_blur = false;
+      stats.converged = true;
+      return Ok{};
+    }
 
     t0 = Clock::now();
     if (o.solver == Solver::Direct) {

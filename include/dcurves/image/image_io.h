@@ -33,6 +33,11 @@ struct ImageWriteOptions {
   // goes to libdeflate at the same level (image/png.cpp).
   int png_level = 1;
   bool force = false;      // replace a read-only file (FileWriteOptions::force)
+  // Resolution stored in the file, pixels per inch (0: none stored). PNG:
+  // a pHYs chunk in pixels per metre (rounded); JPEG: the JFIF density in
+  // dots per inch (rounded); TIFF and the other plugin formats: their
+  // resolution attributes where the format has them.
+  double dpi = 0;
 };
 
 // Reading bitmaps (the vectorizer's and filters' input), which may be
@@ -44,6 +49,9 @@ struct ImageReadOptions {
   // set, a JPEG keeps its decoded rows (the rest grey, libjpeg's rule) and
   // the warning goes to `warning` of read_image_with_warning().
   bool allow_truncated = false;
+  // The colour under transparent pixels: alpha is composited over it, in
+  // the encoded (sRGB) values, as viewers show a picture on a page.
+  float background[3] = {1, 1, 1};
 };
 
 // Where a format is handled, by extension (".png", lower case).
@@ -69,7 +77,8 @@ DCURVES_API Status write_image(const Image& image, const std::string& path,
                                const ImageWriteOptions& options = {});
 
 // Reads the first subimage into sRGB-encoded float RGB in [0,1]: grey is
-// replicated, alpha is composited over white, channels beyond the fourth are
+// replicated, alpha is composited over options.background (white),
+// channels beyond the fourth are
 // ignored; float files whose colour space is linear (EXR, HDR) are encoded
 // with the sRGB OETF. Errors: Io (missing or unreadable file, decoder
 // failure, truncated data), Limit (a side or the pixel count beyond the

@@ -34,6 +34,8 @@ struct RenderOptions {
   // Output size. At most one of width, height, scale is used (first non-zero
   // in that order); the other side keeps the aspect of the rendered rectangle.
   // All zero: the canvas's pixel size (or the viewport's size in canvas px).
+  // Sizes from scale and from the canvas are rounded up (ceil), those from
+  // the aspect ratio to the nearest.
   int width = 0;
   int height = 0;
   double scale = 0;                 // output px per canvas px
@@ -55,6 +57,10 @@ struct RenderOptions {
   int threads = 0;     // 0: all cores, or $DCURVES_THREADS (dcurves/core/parallel.h);
                        // the image does not depend on it
   bool preview = false;  // full-multigrid start + 2 steps, no convergence test
+  // The colour of an image that no curve reaches (a file without curves, or
+  // every curve outside the rendered rectangle): with no colour source the
+  // diffusion is a constant, this one. sRGB-encoded, in [0,1].
+  Rgb background{0, 0, 0};
 };
 
 // What one render did (for tests, benchmarks and --verbose output).
