@@ -26,3 +26,44 @@ foreach(p oiio videoio)
     add_dependencies(dcurves_cli dcurves_plugin_${p})
   endif()
 endforeach()
+
+# dcurves_docgen (cli/docgen.cpp, not installed) writes the man pages and the
+# bash, zsh and fish completions from the same add_* definitions as the
+# executable and the plugin, at build time, into build/share/ (the install
+# layout); `cmake --install` copies them (component "doc").
+set(DCURVES_MANUAL_DATE "2026-12-17")  # the manual's date: set with the version
+add_executable(dcurves_docgen docgen.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
+target_compile_definitions(dcurves_docgen PRIVATE DCURVES_VERSION="${PROJECT_VERSION}" DCURVES_HAVE_raster)
+set_source_files_properties(docgen.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DCURVES_MANUAL_DATE=\"${DCURVES_MANUAL_DATE}\";DCURVES_DESCRIPTION=\"${PROJECT_DESCRIPTION}\"")
+target_link_libraries(dcurves_docgen PRIVATE dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
+if(TARGET dcurves_mesh)
+  target_link_libraries(dcurves_docgen PRIVATE dcurves::mesh)
+  target_compile_definitions(dcurves_docgen PRIVATE DCURVES_HAVE_mesh)
+endif()
+if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
+  target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp)
+  target_link_libraries(dcurves_docgen PRIVATE dcurves::vectorize dcurves::convert dcurves::structure)
+  set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_DOCGEN_VISION)
+endif()
+set(DCURVES_DOCS_DIR ${PROJECT_BINARY_DIR}/share)
+set(DCURVES_COMPLETIONS
+  ${DCURVES_DOCS_DIR}/bash-completion/completions/dcurves
+  ${DCURVES_DOCS_DIR}/zsh/site-functions/_dcurves
+  ${DCURVES_DOCS_DIR}/fish/vendor_completions.d/dcurves.fish)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/docs.stamp
+  COMMAND dcurves_docgen ${DCURVES_DOCS_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/docs.stamp
+  BYPRODUCTS ${DCURVES_COMPLETIONS}
+  DEPENDS dcurves_docgen
+  COMMENT "Generating the man pages and shell completions"
+  VERBATIM)
+add_custom_target(dcurves_docs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/docs.stamp)
+install(DIRECTORY ${DCURVES_DOCS_DIR}/man/man1/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT doc
+  FILES_MATCHING PATTERN "dcurves*.1")
+install(FILES ${DCURVES_DOCS_DIR}/bash-completion/completions/dcurves
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT doc)
+install(FILES ${DCURVES_DOCS_DIR}/zsh/site-functions/_dcurves
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/zsh/site-functions COMPONENT doc)
+install(FILES ${DCURVES_DOCS_DIR}/fish/vendor_completions.d/dcurves.fish
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/fish/vendor_completions.d COMPONENT doc)

@@ -3,6 +3,7 @@
 // The commands built on OpenCV run in the vision plugin (vision_commands.h),
 // so every other command starts without loading OpenCV or OpenImageIO.
 #include "commands.h"
+#include "examples.h"
 #include "vision_commands.h"
 
 #include <dcurves/core/plugin.h>
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
     dcurves::cli::add_animate(app, status);
     // Listed here, run by the plugin (main() hands them over before parsing).
     for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
+    dcurves::cli::add_examples(app);
     return dcurves::cli::parse_and_run(app, argc, argv, status);
   });
 }

@@ -4,6 +4,7 @@
 #include <dcurves/core/plugin.h>
 
 #include "commands.h"
+#include "examples.h"
 #include "vision_commands.h"
 
 #include <dcurves/vectorize/vision_plugin.h>
@@ -20,6 +21,7 @@ extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int ar
     dcurves::cli::add_vectorize(app, status);
     dcurves::cli::add_sample_colors(app, status);
     dcurves::cli::add_abstract(app, status);
+    dcurves::cli::add_examples(app);
     return dcurves::cli::parse_and_run(app, argc, argv, status);
   });
 }

@@ -81,3 +81,14 @@ if(TARGET dcurves_capi)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600)
 endif()
+
+# The generated manual and completions (cli/docgen.cpp): built before the
+# test; the vision commands' pages exist only where the plugin is built.
+if(TARGET test_cli_docs)
+  add_dependencies(test_cli_docs dcurves_docs)
+  target_compile_definitions(test_cli_docs PRIVATE DCURVES_CMAKE="${CMAKE_COMMAND}"
+    DCURVES_INSTALL_MANDIR="${CMAKE_INSTALL_MANDIR}" DCURVES_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
+  if(TARGET dcurves_plugin_vision)
+    target_compile_definitions(test_cli_docs PRIVATE DCURVES_DOCS_VISION)
+  endif()
+endif()

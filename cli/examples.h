@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The examples of each command: the last section of its --help (add_examples)
+// and the EXAMPLES of its man page (dcurves_docgen). One table for both.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace dcurves::cli {
+
+struct Example {
+  const char* command;  // the subcommand; "" for the top-level `dcurves --help`
+  const char* line;     // a shell command line
+  const char* what;     // what it does, one short line
+};
+
+inline constexpr Example kExamples[] = {
+    {"", "dcurves render in.svg -o out.png", "Render at the canvas size"},
+    {"", "dcurves vectorize photo.jpg -o photo.svg", "A photo to diffusion curves"},
+    {"", "dcurves convert old.xml new.svg", "2008 prototype XML to our SVG"},
+    {"", "dcurves info --json a.svg", "Canvas, counts and bounds as JSON"},
+
+    {"info", "dcurves info drawing.svg", "Canvas, curves, segments, stops, bounds"},
+    {"info", "dcurves info --json a.svg", "The same as a JSON object"},
+    {"info", "dcurves info anim.svg", "An animation: one summary per keyframe"},
+
+    {"validate", "dcurves validate drawing.svg", "The first problem, with line and column"},
+    {"validate", "dcurves validate old.xml && echo ok", "Exit status 0 when valid, 1 when not"},
+
+    {"convert", "dcurves convert old.xml new.svg", "2008 prototype XML to our SVG"},
+    {"convert", "dcurves convert drawing.svg small.svgz", "Gzipped SVG"},
+    {"convert", "dcurves convert --preview a.svg b.svg", "Embed a PNG preview for plain SVG viewers"},
+    {"convert", "dcurves convert --no-preview a.svg b.svg", "Drop the embedded preview"},
+#ifdef DCURVES_HAVE_mesh
+    {"convert", "dcurves convert drawing.svg drawing.pdf", "Gouraud-shaded triangle mesh, one PDF page"},
+#endif
+
+    {"keyframe", "dcurves keyframe a.svg b.svg c.svg -o anim.svg", "Keyframes at 0, 1 and 2 s"},
+    {"keyframe", "dcurves keyframe --times 0,2.5 a.svg b.svg -o anim.svg", "Keyframes at 0 and 2.5 s"},
+    {"keyframe", "dcurves keyframe --easing hold a.svg b.svg -o steps.svg", "Each keyframe held, no motion"},
+    {"keyframe", "dcurves keyframe --fade a.svg b.svg -o anim.svgz", "Curves missing from one fade"},
+
+    {"render", "dcurves render in.svg -o out.png", "Render at the canvas size"},
+    {"render", "dcurves render -w 2048 in.svg -o big.png", "2048 px wide, the aspect ratio kept"},
+    {"render", "dcurves render --scale 2 --bits 16 in.svg -o out.png", "Twice the canvas size, 16-bit PNG"},
+    {"render", "dcurves render --bits 32 in.svg -o out.exr", "Float EXR, linear values"},
+    {"render", "dcurves render -w 1024 --viewport 0,0,64,64 in.svg -o z.png", "A 64 px corner, enlarged"},
+    {"render", "dcurves render samples/*.svg -o out/", "Many files: out/NAME.png each"},
+    {"render", "dcurves render --jobs 4 samples/*.svg -o 'out/{name}.jpg'", "Four at a time, named by a pattern"},
+    {"render", "cat in.svg | dcurves render - --format png -o - > out.png", "From stdin to stdout"},
+    {"render", "dcurves render in.svg --update-preview", "Refresh the embedded preview in place"},
+
+    {"animate", "dcurves animate anim.svg -o frames/%04d.png", "One PNG per frame, 24 frames a second"},
+    {"animate", "dcurves animate --fps 30 --width 1280 anim.svg -o clip.mp4", "A video, 1280 px wide"},
+    {"animate", "dcurves animate --cold -v anim.svg -o frames/%04d.png", "Without warm starts, with timings"},
+
+    {"vectorize", "dcurves vectorize photo.jpg -o photo.svg", "Full detail"},
+    {"vectorize", "dcurves vectorize --min-lifetime 8 photo.jpg -o simple.svg", "Drop short-lived (detail) curves"},
+    {"vectorize", "dcurves vectorize --preview photo.jpg -o photo.svg", "Embed a preview for plain SVG viewers"},
+    {"vectorize", "dcurves vectorize -v --threads 4 photo.jpg -o photo.svg", "Stage times on stderr, 4 threads"},
+
+    {"sample-colors", "dcurves sample-colors t.svg photo.jpg -o out.svg", "t.svg's curves, the photo's colours"},
+    {"sample-colors", "dcurves sample-colors --keep-blur t.svg photo.jpg -o out.svg", "The same, t.svg's blur kept"},
+
+    {"abstract", "dcurves abstract --level 10 photo.jpg -o simple.png", "Keep edges living 10 scales or more"},
+    {"abstract", "dcurves abstract --mode shape photo.jpg -o shapes.png", "Round big shapes, keep fine ones"},
+    {"abstract", "dcurves abstract --mode lines photo.jpg -o lines.svg", "A line drawing"},
+    {"abstract", "dcurves abstract --mask m.png --level 10 photo.jpg -o a.png", "Detail kept where m.png is white"},
+};
+
+// The examples of `command` ("" for the top level), in table order.
+inline std::vector<Example> examples_of(const std::string& command) {
+  std::vector<Example> out;
+  for (const Example& e : kExamples)
+    if (command == e.command) out.push_back(e);
+  return out;
+}
+
+// "Examples:\n  LINE   # WHAT\n..." (no final newline), or "" when none.
+// WHAT is a shell comment, so that a line can be pasted as it is.
+inline std::string examples_text(const std::string& command) {
+  const std::vector<Example> ex = examples_of(command);
+  if (ex.empty()) return {};
+  constexpr std::size_t kMaxColumn = 60;  // longer lines put WHAT on the next line
+  std::size_t column = 0;
+  for (const Example& e : ex) column = std::max(column, std::min(std::strlen(e.line), kMaxColumn));
+  std::string s = "Examples:";
+  for (const Example& e : ex) {
+    const std::size_t n = std::strlen(e.line);
+    s += "\n  " + std::string(e.line);
+    if (n > column) s += "\n  ", s.append(column, ' ');
+    else s.append(column - n, ' ');
+    s += "   # " + std::string(e.what);
+  }
+  return s;
+}
+
+// Ends the help of `app` (after its own footer) and of each subcommand with
+// its examples. Call once the subcommands are added.
+inline void add_examples(CLI::App& app) {
+  if (const std::string top = examples_text(""); !top.empty())
+    app.footer(app.get_footer().empty() ? top : app.get_footer() + "\n\n" + top);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    sub->footer(examples_text(sub->get_name()));
+}
+
+}  // namespace dcurves::cli
