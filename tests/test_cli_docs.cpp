@@ -128,7 +128,8 @@ TEST(CliDocs, EveryHelpEndsWithExamples) {
 }
 
 // The options the examples use exist; those of the stdin/stdout and batch
-// work going on in parallel (#20) are allowed until it lands.
+// work going on in parallel (#20) are allowed until it lands (then empty
+// `pending`).
 TEST(CliDocs, ExamplesUseRealOptions) {
   const std::set<std::string> pending = {"--format", "--jobs", "-w", "-H", "-z", "--dpi", "--background", "-q"};
   std::vector<std::string> all = commands();
