@@ -27,12 +27,15 @@ inline constexpr Example kExamples[] = {
     {"info", "dcurves info drawing.svg", "Canvas, curves, segments, stops, bounds"},
     {"info", "dcurves info --json a.svg", "The same as a JSON object"},
     {"info", "dcurves info anim.svg", "An animation: one summary per keyframe"},
+    {"info", "dcurves info --json *.svg > all.json", "Several files: one JSON array"},
 
     {"validate", "dcurves validate drawing.svg", "The first problem, with line and column"},
     {"validate", "dcurves validate old.xml && echo ok", "Exit status 0 when valid, 1 when not"},
+    {"validate", "dcurves validate drawings/*.svg", "Each file; status 1 if any is invalid"},
 
     {"convert", "dcurves convert old.xml new.svg", "2008 prototype XML to our SVG"},
-    {"convert", "dcurves convert drawing.svg small.svgz", "Gzipped SVG"},
+    {"convert", "dcurves convert drawing.svg -o small.svgz", "Gzipped SVG (-o, or a second name)"},
+    {"convert", "dcurves convert old/*.xml -o new/", "Many files: new/NAME.svg each"},
     {"convert", "dcurves convert --preview a.svg b.svg", "Embed a PNG preview for plain SVG viewers"},
     {"convert", "dcurves convert --no-preview a.svg b.svg", "Drop the embedded preview"},
 #ifdef DCURVES_HAVE_mesh
@@ -46,7 +49,9 @@ inline constexpr Example kExamples[] = {
 
     {"render", "dcurves render in.svg -o out.png", "Render at the canvas size"},
     {"render", "dcurves render -w 2048 in.svg -o big.png", "2048 px wide, the aspect ratio kept"},
-    {"render", "dcurves render --scale 2 --bits 16 in.svg -o out.png", "Twice the canvas size, 16-bit PNG"},
+    {"render", "dcurves render -z 2 --bits 16 in.svg -o out.png", "Twice the canvas size, 16-bit PNG"},
+    {"render", "dcurves render -d 300 in.svg -o print.png", "300 dpi: a canvas in mm at its print size"},
+    {"render", "dcurves render -b white empty.svg -o blank.png", "The colour where no curve reaches"},
     {"render", "dcurves render --bits 32 in.svg -o out.exr", "Float EXR, linear values"},
     {"render", "dcurves render -w 1024 --viewport 0,0,64,64 in.svg -o z.png", "A 64 px corner, enlarged"},
     {"render", "dcurves render samples/*.svg -o out/", "Many files: out/NAME.png each"},
@@ -55,13 +60,15 @@ inline constexpr Example kExamples[] = {
     {"render", "dcurves render in.svg --update-preview", "Refresh the embedded preview in place"},
 
     {"animate", "dcurves animate anim.svg -o frames/%04d.png", "One PNG per frame, 24 frames a second"},
-    {"animate", "dcurves animate --fps 30 --width 1280 anim.svg -o clip.mp4", "A video, 1280 px wide"},
+    {"animate", "dcurves animate --fps 30 -w 1280 anim.svg -o clip.mp4", "A video, 1280 px wide"},
     {"animate", "dcurves animate --cold -v anim.svg -o frames/%04d.png", "Without warm starts, with timings"},
 
     {"vectorize", "dcurves vectorize photo.jpg -o photo.svg", "Full detail"},
     {"vectorize", "dcurves vectorize --min-lifetime 8 photo.jpg -o simple.svg", "Drop short-lived (detail) curves"},
     {"vectorize", "dcurves vectorize --preview photo.jpg -o photo.svg", "Embed a preview for plain SVG viewers"},
     {"vectorize", "dcurves vectorize -v --threads 4 photo.jpg -o photo.svg", "Stage times on stderr, 4 threads"},
+    {"vectorize", "dcurves vectorize -b black logo.png -o logo.svg", "Transparent pixels seen as black"},
+    {"vectorize", "dcurves vectorize -j 2 photos/*.jpg -o svg/", "Many photos, two at a time"},
 
     {"sample-colors", "dcurves sample-colors t.svg photo.jpg -o out.svg", "t.svg's curves, the photo's colours"},
     {"sample-colors", "dcurves sample-colors --keep-blur t.svg photo.jpg -o out.svg", "The same, t.svg's blur kept"},

@@ -127,11 +127,8 @@ TEST(CliDocs, EveryHelpEndsWithExamples) {
   }
 }
 
-// The options the examples use exist; those of the stdin/stdout and batch
-// work going on in parallel (#20) are allowed until it lands (then empty
-// `pending`).
+// The options the examples use exist.
 TEST(CliDocs, ExamplesUseRealOptions) {
-  const std::set<std::string> pending = {"--format", "--jobs", "-w", "-H", "-z", "--dpi", "--background", "-q"};
   std::vector<std::string> all = commands();
   all.insert(all.begin(), "");
   for (const std::string& c : all) {
@@ -150,7 +147,7 @@ TEST(CliDocs, ExamplesUseRealOptions) {
         if (w == "|" || w == "&&" || w == ">" || w == ";") cmd.clear(), after_dcurves = false;
         else if (w == "dcurves") after_dcurves = true;
         else if (after_dcurves && cmd.empty()) cmd = w;
-        else if (!cmd.empty() && w.size() > 1 && w[0] == '-' && !pending.contains(w)) {
+        else if (!cmd.empty() && w.size() > 1 && w[0] == '-') {
           const std::vector<std::string> known = help_options(help(cmd));
           EXPECT_NE(std::find(known.begin(), known.end(), w), known.end())
               << "dcurves " << c << " --help: example `" << l << "` uses " << w << ", not an option of " << cmd;
