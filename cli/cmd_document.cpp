@@ -239,32 +239,65 @@ void add_info(CLI::App& app, int& status) {
 }
 
 void add_validate(CLI::App& app, int& status) {
-  auto files = std::make_shared<std::vector<std::string>>();
+  struct Opts {
+    std::vector<std::string> files;
+    bool json = false, quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
       "validate", "Check files against the format (spec/format.md) and the input limits.\n"
                   "Prints the first problem of each file with its file, line and column; exit 1\n"
                   "if any is invalid.");
-  sub->add_option("file", *files, "Input files (.svg, .svgz or 2008 .xml; - for standard input)")->required();
-  sub->callback([files, &status] {
-    std::vector<BatchJob> jobs;
-    for (const std::string& f : *files) jobs.push_back({f, ""});
-    if (std::count(files->begin(), files->end(), "-") > 1) {
+  sub->add_option("file", o->files, "Input files (.svg, .svgz or 2008 .xml; - for standard input)")->required();
+  sub->add_flag("--json", o->json,
+                "One JSON object per file on stdout ({\"file\", \"valid\", \"curves\", \"keyframes\"}, or\n"
+                "{\"file\", \"valid\": false, \"error\", \"line\", \"column\"}); an array for several files");
+  sub->add_flag("-q,--quiet", o->quiet, "Print nothing: the exit status says whether every file is valid");
+  sub->callback([o, &status] {
+    if (std::count(o->files.begin(), o->files.end(), "-") > 1) {
       status = report("validate", make_error(ErrorCode::Argument, "standard input (-) is given more than once"));
       return;
     }
-    status = run_batch("validate", jobs, 1, [](const BatchJob& job) -> Status {
-      auto path = resolve_input(job.input, InputKind::Document);
-      if (!path) return path.error();
-      auto anim = load_animation(*path);
-      if (!anim) return anim.error();
-      if (anim->keyframes.size() == 1)
-        std::printf("%s: valid, %zu curves\n", job.input.c_str(), anim->keyframes[0].curves.size());
+    const bool many = o->files.size() > 1;
+    if (o->json && many) std::printf("[\n");
+    int failed = 0;
+    for (std::size_t f = 0; f < o->files.size(); ++f) {
+      const std::string& name = o->files[f];
+      Result<Animation> anim = [&]() -> Result<Animation> {
+        auto path = resolve_input(name, InputKind::Document);
+        if (!path) return path.error();
+        return load_animation(*path);
+      }();
+      const char* sep = o->json && many && f + 1 < o->files.size() ? "," : "";
+      if (!anim) {
+        ++failed;
+        Error e = anim.error();
+        if (e.file.empty()) e.file = name;
+        if (o->json)
+          std::printf("{\"file\": %s, \"valid\": false, \"error\": %s, \"line\": %d, \"column\": %d}%s\n",
+                      json_string(name).c_str(), json_string(display_name(e.message)).c_str(), e.line, e.column, sep);
+        else if (!o->quiet)
+          report("validate", e);
+        continue;
+      }
+      std::size_t curves = 0;
+      for (const Keyframe& k : anim->keyframes) curves = std::max(curves, k.curves.size());
+      if (o->json)
+        std::printf("{\"file\": %s, \"valid\": true, \"curves\": %zu, \"keyframes\": %zu}%s\n", json_string(name).c_str(),
+                    curves, anim->keyframes.size(), sep);
+      else if (o->quiet)
+        ;
+      else if (anim->keyframes.size() == 1)
+        std::printf("%s: valid, %zu curves\n", name.c_str(), anim->keyframes[0].curves.size());
       else
-        std::printf("%s: valid animation, %zu keyframes from %g s to %g s\n", job.input.c_str(),
-                    anim->keyframes.size(), anim->keyframes.front().time, anim->keyframes.back().time);
+        std::printf("%s: valid animation, %zu keyframes from %g s to %g s\n", name.c_str(), anim->keyframes.size(),
+                    anim->keyframes.front().time, anim->keyframes.back().time);
       std::fflush(stdout);
-      return Ok{};
-    });
+    }
+    if (o->json && many) std::printf("]\n");
+    if (many && failed && !o->quiet && !o->json)
+      std::fprintf(stderr, "dcurves validate: %d of %zu files failed\n", failed, o->files.size());
+    status = failed ? 1 : 0;
   });
 }
 

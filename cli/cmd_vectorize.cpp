@@ -238,7 +238,7 @@ void add_sample_colors(CLI::App& app, int& status) {
     SampleColorsOptions s;
     bool keep_blur = false, preview = false, quiet = false, force = false;
     double sigma = 1.0;
-    int preview_size = 1024;
+    int preview_size = 1024, threads = 0;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("sample-colors", kSampleColorsHelp);
@@ -264,6 +264,7 @@ void add_sample_colors(CLI::App& app, int& status) {
       ->check(range(0.0, 1000.0));
   sub->add_flag("--preview", o->preview, "SVG output: embed a rendered PNG preview");
   add_preview_size_option(sub, o->preview_size, "The preview (--preview)");
+  add_threads_option(sub, o->threads);
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
@@ -292,6 +293,7 @@ void add_sample_colors(CLI::App& app, int& status) {
       SampleColorsOptions so = o->s;
       so.measure_blur = !o->keep_blur;
       so.sample.fixed_sigma = o->sigma;
+      so.structure.threads = so.color_fit.threads = clamp_threads(o->threads, false, "sample-colors");
       Result<Document> out = Document{};
       {
         Progress bar("sample-colors", !o->quiet);

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,7 +28,8 @@ void add_quality_option(CLI::App* sub, int& quality);
 // The command line's limits: one table for every command.
 inline constexpr int kMaxOutputSide = 65536;  // --width, --height of render and animate
 inline constexpr int kMinPreviewSize = 16, kMaxPreviewSize = 16384;  // --preview-size
-inline constexpr int kMaxThreads = 1024;  // --threads
+inline constexpr int kMaxThreads = 1024;  // --threads, --jobs
+inline constexpr std::size_t kMaxStdinBytes = std::size_t(1) << 30;  // `-` as an input: 1 GiB
 // --threads 0..kMaxThreads, with the same words in every command.
 void add_threads_option(CLI::App* sub, int& threads);
 // --preview-size kMinPreviewSize..kMaxPreviewSize; `what` says what it sizes.

@@ -27,8 +27,6 @@
 
 namespace dcurves::cli {
 
-inline constexpr std::size_t kMaxStdinBytes = std::size_t(1) << 30;  // 1 GiB
-
 // What a command reads, to name a spooled standard input.
 enum class InputKind { Document, Image };
 
