@@ -16,6 +16,7 @@ dcurves_add_module(format
   animation.cpp
   base64.cpp
   orzan2008.cpp
+  witness.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(dcurves_format PUBLIC dcurves::core glm::glm PRIVATE pugixml::pugixml ZLIB::ZLIB)

@@ -138,7 +138,8 @@ Status write_document_text(const std::string& path, std::string_view text, const
   return write_file_atomic(path, text, o);
 }
 
-Result<Document> load_document(const std::string& path, const Limits& limits) {
+Result<Document> load_document(const std::string& path, const Limits& limits,
+                               std::vector<ReadWarning>* warnings) {
   auto text = read_document_text(path, limits.max_file_bytes);
   if (!text) return text.error();
   FileFormat fmt = format_from_extension(path);
@@ -158,6 +159,7 @@ Result<Document> load_document(const std::string& path, const Limits& limits) {
   SvgReadOptions o;
   o.limits = limits;
   o.source_name = path;
+  o.warnings = warnings;
   return read_svg(*text, o);
 }
 

@@ -20,6 +20,7 @@
 #include "svg_color.h"
 #include "svg_path.h"
 #include "svg_transform.h"
+#include "witness.h"
 #include "xml_util.h"
 
 #include <pugixml.hpp>
@@ -203,7 +204,7 @@ class Reader {
         if (!allowed(n == root, svg ? local : std::string_view(), name)) {
           static constexpr std::string_view kKnown[] = {"version", "space", "id",     "left",
                                                         "right",   "blur",  "lifetime", "layer",
-                                                        "role",    "keyframe", "easing"};
+                                                        "role",    "keyframe", "easing", "witness"};
           bool known = std::find(std::begin(kKnown), std::end(kKnown), name) != std::end(kKnown);
           return err(n, ErrorCode::Invalid,
                      known ? "attribute " + std::string(a.name()) + " is not allowed on <" +
@@ -225,7 +226,8 @@ class Reader {
   // name when it is in the SVG namespace, else empty).
   static bool allowed(bool is_root, std::string_view svg_local, std::string_view attr) {
     if (attr == "version" || attr == "space") return is_root;
-    if (attr == "id" || attr == "left" || attr == "right" || attr == "blur" || attr == "lifetime")
+    if (attr == "id" || attr == "left" || attr == "right" || attr == "blur" || attr == "lifetime" ||
+        attr == "witness")
       return svg_local == "path";
     if (attr == "layer" || attr == "keyframe" || attr == "easing") return svg_local == "g";
     if (attr == "role") return svg_local == "image";
@@ -537,6 +539,9 @@ class Reader {
       id = "c" + std::to_string(curves_out.size());
     }
 
+    if (pugi::xml_attribute w = ext_attr(n, "witness"))
+      if (auto st = check_witness(n, w, *pieces, m, id, proto); !st) return st;
+
     std::vector<Curve> curves = split(std::move(*pieces), proto, id);
     for (Curve& c : curves) {
       auto [it, fresh] = ids.emplace(c.id, map_.locate(n.offset_debug() - 1));
@@ -551,6 +556,68 @@ class Reader {
       curves_out.push_back(std::move(c));
     }
     return Ok{};
+  }
+
+  // Spec §5.6: the witness of d as written (the path's user space, where §6
+  // defines the sides, so transforms are undone) against the stored one. A
+  // mirror or reverse baked into d behind our back is undone on the sides
+  // and stops of `proto` (the whole path's), with a warning.
+  Status check_witness(const pugi::xml_node& n, const pugi::xml_attribute& w,
+                       const std::vector<detail::PathPiece>& pieces, const Affine& m,
+                       const std::string& id, Curve& proto) {
+    auto stored = detail::parse_witness(w.value());
+    if (!stored) return attr_err(n, w, stored.error());
+    const double det = m.det();
+    const Affine inv{m.d / det, -m.b / det, -m.c / det, m.a / det, 0, 0};
+    const Vec2 t = inv.apply({m.e, m.f});
+    const Affine back{inv.a, inv.b, inv.c, inv.d, -t.x, -t.y};
+    detail::WitnessSum sum;
+    for (const detail::PathPiece& p : pieces) {
+      if (m == Affine{}) {
+        sum.add(p.points);
+        continue;
+      }
+      std::vector<Vec2> user = p.points;
+      for (Vec2& q : user) q = back.apply(q);
+      sum.add(user);
+    }
+    const char* what = nullptr;
+    switch (detail::compare_witness(*stored, sum.result())) {
+      case detail::WitnessVerdict::Mirrored:
+        std::swap(proto.left, proto.right);
+        what = "its geometry was mirrored (d rewritten by an editor) without swapping dcv:left "
+               "and dcv:right: the sides were swapped back";
+        break;
+      case detail::WitnessVerdict::Reversed:
+        std::swap(proto.left, proto.right);
+        reverse_stops(proto);
+        what = "its drawing direction was reversed (d rewritten by an editor) without swapping "
+               "the sides and reversing the stops: sides swapped, stop positions s -> 1 - s";
+        break;
+      case detail::WitnessVerdict::MirroredReversed:
+        reverse_stops(proto);
+        what = "its geometry was mirrored and reversed (d rewritten by an editor): stop positions "
+               "s -> 1 - s, sides kept";
+        break;
+      default: break;  // unchanged, edited or undecidable: nothing to undo
+    }
+    if (what && opt_.warnings) {
+      auto [line, column] = map_.locate(n.offset_debug() - 1);
+      opt_.warnings->push_back({opt_.source_name, line, column,
+                                "curve '" + id + "': " + what + " (dcv:witness, spec §5.6)"});
+    }
+    return Ok{};
+  }
+
+  // Spec §11 rule 3: positions s -> 1 - s, the lists reversed.
+  static void reverse_stops(Curve& c) {
+    auto flip = [](auto& stops) {
+      std::reverse(stops.begin(), stops.end());
+      for (auto& st : stops) st.pos = 1 - st.pos;
+    };
+    flip(c.left);
+    flip(c.right);
+    flip(c.blur);
   }
 
   // One curve per subpath. With several, stop positions are fractions of the
@@ -687,6 +754,19 @@ class Reader {
 };
 
 }  // namespace
+
+std::string ReadWarning::to_string() const {
+  std::string s;
+  if (!file.empty()) {
+    s += file;
+    if (line > 0) {
+      s += ":" + std::to_string(line);
+      if (column > 0) s += ":" + std::to_string(column);
+    }
+    s += ": ";
+  }
+  return s + "warning: " + message;
+}
 
 Result<Document> read_svg(std::string_view text, const SvgReadOptions& opt) {
   return Reader(text, opt).run();

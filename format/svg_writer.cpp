@@ -9,8 +9,10 @@
 #include "base64.h"
 #include "number.h"
 #include "svg_color.h"
+#include "witness.h"
 
 #include <string>
+#include <vector>
 
 namespace dcurves {
 
@@ -61,6 +63,19 @@ std::string path_data(const Curve& c, int precision) {
   }
   if (c.closed) d += " Z";
   return d;
+}
+
+// dcv:witness of the geometry as written in d (spec §5.6), so that a rounded
+// file reads back to the same witness and rewrites to the same bytes.
+std::string witness_text(const Curve& c, int precision) {
+  if (precision < 0) return detail::format_witness(detail::witness_of(c.points));
+  std::vector<Vec2> pts = c.points;
+  for (Vec2& p : pts)
+    for (double* v : {&p.x, &p.y}) {
+      std::size_t pos = 0;
+      if (!detail::parse_number(detail::format_number(*v, precision), pos, *v)) *v = 0;
+    }
+  return detail::format_witness(detail::witness_of(pts));
 }
 
 std::string color_stops(const std::vector<ColorStop>& stops, int precision) {
@@ -120,6 +135,7 @@ void append_curves(std::string& out, const std::vector<Curve>& curves, const Svg
     attr(out, "dcv:right", color_stops(c.right, ap));
     if (!c.blur.empty()) attr(out, "dcv:blur", blur_stops(c.blur, ap));
     if (c.lifetime) attr(out, "dcv:lifetime", number(*c.lifetime, ap));
+    if (opt.witness) attr(out, "dcv:witness", witness_text(c, cp));
     if (opt.fallback_strokes) {
       attr(out, "stroke", detail::hex_color((c.left_color(0.5) + c.right_color(0.5)) * 0.5));
       attr(out, "stroke-width", number(opt.fallback_stroke_width, cp));
@@ -133,7 +149,7 @@ void append_curves(std::string& out, const std::vector<Curve>& curves, const Svg
 std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
   const std::string w = number(doc.canvas.width, detail::kExact);
   const std::string h = number(doc.canvas.height, detail::kExact);
-  std::string out = root_start(doc.canvas, doc.space, kFormatVersion);
+  std::string out = root_start(doc.canvas, doc.space, opt.witness ? kWitnessFormatVersion : kFormatVersion);
   {  // ~20 bytes per number: one allocation instead of ~20 doublings
     std::size_t guess = out.size() + 256;
     for (const Curve& c : doc.curves)
@@ -164,7 +180,8 @@ std::string write_svg(const Document& doc, const SvgWriteOptions& opt) {
 // One <g dcv:keyframe> per keyframe; all but the first display="none", so
 // plain viewers show the first keyframe (spec §17 "Animation").
 std::string write_animation(const Animation& anim, const SvgWriteOptions& opt) {
-  std::string out = root_start(anim.canvas, anim.space, kAnimationFormatVersion);
+  std::string out =
+      root_start(anim.canvas, anim.space, opt.witness ? kWitnessFormatVersion : kAnimationFormatVersion);
   for (std::size_t k = 0; k < anim.keyframes.size(); ++k) {
     const Keyframe& kf = anim.keyframes[k];
     out += "  <g";

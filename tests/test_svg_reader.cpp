@@ -1,13 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The dcurves SVG reader (include/dcurves/format/svg.h): root attributes,
 // namespaces, curves, ids, subpath splitting, previews, limits and errors.
+#include <dcurves/format/animation.h>
 #include <dcurves/format/svg.h>
+#include <dcurves/raster/render.h>
+
+#include "number.h"
+#include "witness.h"
 
 #include "testing.h"
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <functional>
 
 namespace dcurves {
 namespace {
@@ -544,6 +551,392 @@ TEST(SvgReader, ReadFile) {
   auto missing = read_svg_file((dir / "none.svg").string());
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, ErrorCode::Io);
+}
+
+
+// ---- The orientation witness dcv:witness (spec §5.6) ----------------------
+
+// Four curves on a 200 x 100 canvas: a bent arc (a and b both decided), an S
+// (a = 0, b decides), a closed ring (b = 0, a decides) and a straight line
+// (undecidable). Colours differ along the arc so that a reverse shows.
+Document witness_doc() {
+  Document d;
+  d.canvas = {200, 100};
+  Curve arc;
+  arc.id = "arc";
+  arc.points = {{20, 80}, {30, 20}, {100, 30}, {140, 70}};
+  arc.left = {{0, {1, 0, 0}}, {1, {1, 1, 0}}};
+  arc.right = {{0, {0, 0, 1}}, {0.3, {0, 0.5, 1}}};
+  arc.blur = {{0, 0}, {1, 2}};
+  Curve s;
+  s.id = "s";
+  s.points = {{150, 90}, {150, 40}, {190, 60}, {190, 10}};
+  s.left = {{0, {1, 0.5, 0}}};
+  s.right = {{0, {0, 0.5, 0.5}}};
+  Curve ring;
+  ring.id = "ring";
+  ring.points = {{60, 50}, {60, 35}, {90, 35}, {90, 50}, {90, 65}, {60, 65}, {60, 50}};
+  ring.closed = true;
+  ring.left = {{0, {1, 1, 1}}};
+  ring.right = {{0, {0.2, 0.2, 0.2}}};
+  Curve line;
+  line.id = "line";
+  line.points = {{10, 10}, {40, 10}, {70, 10}, {100, 10}};
+  line.left = {{0, {0, 1, 0}}};
+  line.right = {{0, {1, 0, 1}}};
+  d.curves = {arc, s, ring, line};
+  return d;
+}
+
+// Rewrites every point "x,y" of the d attributes of our writer's output
+// (absolute "M x,y C x,y ... [Z]") as an editor that bakes a transform into
+// d would: dcv:left and dcv:right stay as they are. `only`: one curve's id.
+std::string map_d(std::string text, const std::function<Vec2(Vec2)>& f, const std::string& only = "") {
+  std::size_t at = 0;
+  while ((at = text.find(" d=\"", at)) != std::string::npos) {
+    const std::size_t b = at + 4, e = text.find('"', b);
+    const std::size_t tag = text.rfind('<', at);
+    if (!only.empty() && text.substr(tag, at - tag).find("dcv:id=\"" + only + "\"") == std::string::npos) {
+      at = e;
+      continue;
+    }
+    std::string out, tok;
+    std::string d = text.substr(b, e - b) + " ";
+    for (char c : d) {
+      if (c != ' ') {
+        tok += c;
+        continue;
+      }
+      if (!out.empty()) out += ' ';
+      const std::size_t comma = tok.find(',');
+      if (comma == std::string::npos) {
+        out += tok;
+      } else {
+        Vec2 p;
+        std::from_chars(tok.data(), tok.data() + comma, p.x);
+        std::from_chars(tok.data() + comma + 1, tok.data() + tok.size(), p.y);
+        p = f(p);
+        out += detail::format_shortest(p.x) + "," + detail::format_shortest(p.y);
+      }
+      tok.clear();
+    }
+    text.replace(b, e - b, out);
+    at = b + out.size();
+  }
+  return text;
+}
+
+// Path ▸ Reverse on one curve's d: the points in the opposite order.
+std::string reverse_d(std::string text, const std::string& id) {
+  const std::size_t tag = text.find("dcv:id=\"" + id + "\"");
+  const std::size_t b = text.find(" d=\"", tag) + 4, e = text.find('"', b);
+  std::vector<std::string> pts;
+  std::string d = text.substr(b, e - b), tok;
+  const bool closed = d.ends_with(" Z");
+  for (char c : d + " ")
+    if (c == ' ') {
+      if (tok.find(',') != std::string::npos) pts.push_back(tok);
+      tok.clear();
+    } else {
+      tok += c;
+    }
+  std::string out = "M " + pts.back() + " C";
+  for (std::size_t i = pts.size() - 1; i-- > 0;) out += " " + pts[i];
+  if (closed) out += " Z";
+  text.replace(b, e - b, out);
+  return text;
+}
+
+Document read_warned(const std::string& text, std::vector<ReadWarning>& warnings) {
+  SvgReadOptions opt;
+  opt.warnings = &warnings;
+  auto r = read_svg(text, opt);
+  EXPECT_TRUE(r.ok()) << r.error().to_string();
+  return r.ok() ? *r : Document{};
+}
+
+std::vector<std::string> warned_ids(const std::vector<ReadWarning>& warnings) {
+  std::vector<std::string> ids;
+  for (const ReadWarning& w : warnings) {
+    EXPECT_NE(w.message.find("spec §5.6"), std::string::npos) << w.message;
+    EXPECT_GT(w.line, 0);
+    const std::size_t b = w.message.find('\'') + 1;
+    ids.push_back(w.message.substr(b, w.message.find('\'', b) - b));
+  }
+  return ids;
+}
+
+template <class Stops>
+Stops reversed(Stops v) {
+  std::reverse(v.begin(), v.end());
+  for (auto& s : v) s.pos = 1 - s.pos;
+  return v;
+}
+
+TEST(SvgWitness, ValuesAndInvariances) {
+  const Document d = witness_doc();
+  const detail::Witness arc = detail::witness_of(d.curves[0].points);
+  const detail::Witness s = detail::witness_of(d.curves[1].points);
+  const detail::Witness ring = detail::witness_of(d.curves[2].points);
+  const detail::Witness line = detail::witness_of(d.curves[3].points);
+  EXPECT_GT(std::fabs(arc.a), 0.05);
+  EXPECT_GT(std::fabs(arc.b), 1e-3);
+  EXPECT_NEAR(s.a, 0, 1e-12);  // point-symmetric: no area between S and chord
+  EXPECT_GT(std::fabs(s.b), 1e-3);
+  EXPECT_GT(std::fabs(ring.a), 0.05);
+  EXPECT_EQ(ring.b, 0);  // closed: no chord frame
+  EXPECT_NEAR(line.a, 0, 1e-15);
+  EXPECT_NEAR(line.b, 0, 1e-15);
+  // Rotation, translation and uniform scale keep both; a mirror negates
+  // both; a reverse negates a only.
+  auto mapped = [&](auto f) {
+    std::vector<Vec2> p = d.curves[0].points;
+    for (Vec2& q : p) q = f(q);
+    return detail::witness_of(p);
+  };
+  const double c = std::cos(0.7), sn = std::sin(0.7);
+  const detail::Witness rot = mapped([&](Vec2 q) { return Vec2(3 * (c * q.x - sn * q.y) + 5, 3 * (sn * q.x + c * q.y) - 7); });
+  EXPECT_NEAR(rot.a, arc.a, 1e-12);
+  EXPECT_NEAR(rot.b, arc.b, 1e-12);
+  const detail::Witness mir = mapped([](Vec2 q) { return Vec2(200 - q.x, q.y); });
+  EXPECT_NEAR(mir.a, -arc.a, 1e-12);
+  EXPECT_NEAR(mir.b, -arc.b, 1e-12);
+  std::vector<Vec2> rev(d.curves[0].points.rbegin(), d.curves[0].points.rend());
+  EXPECT_NEAR(detail::witness_of(rev).a, -arc.a, 1e-12);
+  EXPECT_NEAR(detail::witness_of(rev).b, arc.b, 1e-12);
+  using V = detail::WitnessVerdict;
+  EXPECT_EQ(detail::compare_witness(arc, arc), V::Unchanged);
+  EXPECT_EQ(detail::compare_witness(arc, mir), V::Mirrored);
+  EXPECT_EQ(detail::compare_witness(arc, detail::witness_of(rev)), V::Reversed);
+  EXPECT_EQ(detail::compare_witness(arc, {arc.a, -arc.b}), V::MirroredReversed);
+  EXPECT_EQ(detail::compare_witness(arc, {-arc.a * 1.2, -arc.b}), V::Edited);
+  EXPECT_EQ(detail::compare_witness(line, line), V::Undecidable);
+  EXPECT_EQ(detail::compare_witness({0, 0}, {5e-4, -5e-4}), V::Undecidable);
+  EXPECT_EQ(detail::compare_witness(s, {0, -s.b}), V::Mirrored);
+  EXPECT_EQ(detail::compare_witness(ring, {-ring.a, 0}), V::Mirrored);
+}
+
+TEST(SvgWitness, OwnOutputReadsBackUnchanged) {
+  const Document d = witness_doc();
+  const std::string text = write_svg(d);
+  EXPECT_NE(text.find("dcv:version=\"1.2\""), std::string::npos);
+  EXPECT_NE(text.find("dcv:witness=\"0 0\""), std::string::npos) << text;  // the line
+  std::vector<ReadWarning> w;
+  EXPECT_EQ(read_warned(text, w), d);
+  EXPECT_TRUE(w.empty());
+}
+
+// Inkscape's object-flip-horizontal on paths: x -> W - x in every d, sides
+// untouched. The reader swaps the sides back on every curve it can decide.
+TEST(SvgWitness, MirroredDSwapsSidesBack) {
+  const Document d = witness_doc();
+  const std::string text = map_d(write_svg(d), [](Vec2 p) { return Vec2(200 - p.x, p.y); });
+  std::vector<ReadWarning> w;
+  const Document m = read_warned(text, w);
+  ASSERT_EQ(m.curves.size(), 4u);
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(d.curves[i].id);
+    EXPECT_EQ(m.curves[i].left, d.curves[i].right);
+    EXPECT_EQ(m.curves[i].right, d.curves[i].left);
+    EXPECT_EQ(m.curves[i].blur, d.curves[i].blur);  // a mirror keeps positions
+    EXPECT_EQ(m.curves[i].points.front(), Vec2(200 - d.curves[i].points.front().x, d.curves[i].points.front().y));
+  }
+  EXPECT_EQ(warned_ids(w), (std::vector<std::string>{"arc", "s", "ring"}));
+  EXPECT_NE(w[0].message.find("mirrored"), std::string::npos) << w[0].message;
+  EXPECT_EQ(w[0].to_string().find("<memory>:"), 0u) << w[0].to_string();
+  EXPECT_NE(w[0].to_string().find(": warning: curve 'arc'"), std::string::npos) << w[0].to_string();
+}
+
+// The independent check: the picture of the mirrored file is the original
+// picture flipped left to right; without the repair it is not.
+TEST(SvgWitness, MirroredRenderIsTheFlippedOriginal) {
+  Document d = witness_doc();
+  d.curves.pop_back();  // the undecidable line stays inside out by design
+  const std::string text = map_d(write_svg(d), [](Vec2 p) { return Vec2(200 - p.x, p.y); });
+  std::vector<ReadWarning> w;
+  const Document m = read_warned(text, w);
+  SvgWriteOptions old;
+  old.witness = false;
+  auto unrepaired = read_svg(map_d(write_svg(d, old), [](Vec2 p) { return Vec2(200 - p.x, p.y); }));
+  ASSERT_TRUE(unrepaired.ok());
+  auto a = render(d), b = render(m), c = render(*unrepaired);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  auto mean_diff = [&](const Image& x) {
+    double sum = 0;
+    for (int i = 0; i < a->height; ++i)
+      for (int j = 0; j < a->width; ++j)
+        for (int k = 0; k < 3; ++k) sum += std::fabs(a->pixel(i, a->width - 1 - j)[k] - x.pixel(i, j)[k]);
+    return sum / (3.0 * a->width * a->height);
+  };
+  EXPECT_LT(mean_diff(*b), 0.01);
+  EXPECT_GT(mean_diff(*c), 0.05);  // inside out: the check can tell
+}
+
+// Rotations (90 and 180 degrees about a point) and a uniform scale baked
+// into d keep the orientation: nothing is swapped.
+TEST(SvgWitness, RotatedDKeepsSides) {
+  const Document d = witness_doc();
+  const std::function<Vec2(Vec2)> maps[] = {
+      [](Vec2 p) { return Vec2(100 - (p.y - 50), 50 + (p.x - 100)); },  // 90° about (100, 50)
+      [](Vec2 p) { return Vec2(200 - p.x, 100 - p.y); },                // 180° about (100, 50)
+      [](Vec2 p) { return Vec2(0.5 * p.x + 3, 0.5 * p.y + 1); },        // uniform scale
+  };
+  for (const auto& f : maps) {
+    std::vector<ReadWarning> w;
+    const Document r = read_warned(map_d(write_svg(d), f), w);
+    ASSERT_EQ(r.curves.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(r.curves[i].left, d.curves[i].left) << d.curves[i].id;
+      EXPECT_EQ(r.curves[i].right, d.curves[i].right) << d.curves[i].id;
+    }
+    EXPECT_TRUE(w.empty());
+  }
+}
+
+// A mirror stored as a transform (Inkscape's flip of a group) leaves d and
+// its witness alone: swapped once, by spec §5.3 rule 2. A mirror in d under a
+// mirroring transform is two mirrors: no swap at all.
+TEST(SvgWitness, MirrorTransformIsNotSwappedTwice) {
+  const Document d = witness_doc();
+  const std::string group = "<g fill=\"none\"";
+  std::string text = write_svg(d);
+  ASSERT_NE(text.find(group), std::string::npos);
+  const std::string flipped = std::string(text).replace(text.find(group), group.size(),
+                                                        "<g transform=\"matrix(-1,0,0,1,200,0)\" fill=\"none\"");
+  std::vector<ReadWarning> w;
+  const Document t = read_warned(flipped, w);
+  EXPECT_TRUE(w.empty());
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(t.curves[i].left, d.curves[i].right) << d.curves[i].id;
+    EXPECT_EQ(t.curves[i].right, d.curves[i].left) << d.curves[i].id;
+  }
+  const Document both = read_warned(map_d(flipped, [](Vec2 p) { return Vec2(200 - p.x, p.y); }), w);
+  EXPECT_EQ(warned_ids(w), (std::vector<std::string>{"arc", "s", "ring"}));
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(both.curves[i].left, d.curves[i].left) << d.curves[i].id;
+    EXPECT_EQ(both.curves[i].right, d.curves[i].right) << d.curves[i].id;
+    for (std::size_t k = 0; k < d.curves[i].points.size(); ++k) {
+      EXPECT_NEAR(both.curves[i].points[k].x, d.curves[i].points[k].x, 1e-12);
+      EXPECT_NEAR(both.curves[i].points[k].y, d.curves[i].points[k].y, 1e-12);
+    }
+  }
+}
+
+// A node moved by hand: the magnitudes change, the witness is stale and
+// nothing is swapped, even when the edit also mirrors.
+TEST(SvgWitness, EditedCurveIsNotSwapped) {
+  const Document d = witness_doc();
+  auto move_node = [](Vec2 p) { return p == Vec2(100, 30) ? Vec2(100, 5) : p; };
+  std::vector<ReadWarning> w;
+  Document r = read_warned(map_d(write_svg(d), move_node, "arc"), w);
+  EXPECT_EQ(r.curves[0].left, d.curves[0].left);
+  EXPECT_TRUE(w.empty());
+  r = read_warned(map_d(map_d(write_svg(d), move_node, "arc"), [](Vec2 p) { return Vec2(200 - p.x, p.y); }), w);
+  EXPECT_EQ(r.curves[0].left, d.curves[0].left);  // edited: cannot tell any more
+  EXPECT_EQ(warned_ids(w), (std::vector<std::string>{"s", "ring"}));
+}
+
+// A straight curve has no orientation to witness (a = b = 0): its mirror
+// is not detected (spec §5.6 rule 3).
+TEST(SvgWitness, StraightCurveCannotBeTold) {
+  const Document d = witness_doc();
+  std::vector<ReadWarning> w;
+  const Document r = read_warned(map_d(write_svg(d), [](Vec2 p) { return Vec2(200 - p.x, p.y); }, "line"), w);
+  EXPECT_EQ(r.curves[3].left, d.curves[3].left);
+  EXPECT_EQ(r.curves[3].right, d.curves[3].right);
+  EXPECT_TRUE(w.empty());
+}
+
+// Path ▸ Reverse: sides swapped and positions reversed, which is the same
+// picture; the arc tells a reverse from a mirror by b.
+TEST(SvgWitness, ReversedDIsUndone) {
+  const Document d = witness_doc();
+  std::vector<ReadWarning> w;
+  const Document r = read_warned(reverse_d(write_svg(d), "arc"), w);
+  const Curve& c = r.curves[0];
+  EXPECT_EQ(c.points.front(), d.curves[0].points.back());
+  EXPECT_EQ(c.left, reversed(d.curves[0].right));
+  EXPECT_EQ(c.right, reversed(d.curves[0].left));
+  EXPECT_EQ(c.blur, reversed(d.curves[0].blur));
+  for (double s : {0.0, 0.2, 0.5, 0.9}) {
+    const Rgb diff = c.left_color(1 - s) - d.curves[0].right_color(s);
+    EXPECT_LT(std::fabs(diff.x) + std::fabs(diff.y) + std::fabs(diff.z), 1e-12) << s;
+    EXPECT_NEAR(c.blur_sigma(1 - s), d.curves[0].blur_sigma(s), 1e-12);
+  }
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].message.find("reversed"), std::string::npos) << w[0].message;
+  // Reversed and mirrored: positions reversed, sides kept.
+  const Document rm = read_warned(
+      map_d(reverse_d(write_svg(d), "arc"), [](Vec2 p) { return Vec2(200 - p.x, p.y); }, "arc"), w);
+  EXPECT_EQ(rm.curves[0].left, reversed(d.curves[0].left));
+  EXPECT_EQ(rm.curves[0].right, reversed(d.curves[0].right));
+}
+
+// Files without dcv:witness (older files, hand-written samples) read as
+// before: a baked mirror there is not detected, and no warning is given.
+TEST(SvgWitness, FilesWithoutWitnessAreUnchanged) {
+  const Document d = witness_doc();
+  SvgWriteOptions old;
+  old.witness = false;
+  const std::string text = write_svg(d, old);
+  EXPECT_EQ(text.find("witness"), std::string::npos);
+  EXPECT_NE(text.find("dcv:version=\"1.0\""), std::string::npos);
+  std::vector<ReadWarning> w;
+  const Document r = read_warned(map_d(text, [](Vec2 p) { return Vec2(200 - p.x, p.y); }), w);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(r.curves[i].left, d.curves[i].left);
+  EXPECT_TRUE(w.empty());
+  for (const auto& e : std::filesystem::directory_iterator(testing::source_dir() / "samples")) {
+    if (e.path().extension() != ".svg") continue;
+    SvgReadOptions opt;
+    opt.warnings = &w;
+    auto plain = read_svg_file(e.path().string());
+    auto warned = read_svg_file(e.path().string(), opt);
+    if (!plain.ok()) continue;  // an animation sample
+    ASSERT_TRUE(warned.ok()) << e.path();
+    EXPECT_EQ(*warned, *plain) << e.path();
+  }
+  EXPECT_TRUE(w.empty());
+}
+
+// Malformed values are errors located like every attribute's (spec §5.6
+// rule 5); the witness is allowed on <path> only.
+TEST(SvgWitness, MalformedValuesAreErrors) {
+  expect_error(body_doc(curve("dcv:witness='0.1'")), ErrorCode::Parse, 2, 1,
+               "attribute dcv:witness: expected two numbers (a b) at character 3");
+  expect_error(body_doc(curve("dcv:witness='0.1 0.2 0.3'")), ErrorCode::Parse, 2, 1,
+               "attribute dcv:witness: unexpected text after two numbers at character 8");
+  expect_error(body_doc(curve("dcv:witness='0.1 x'")), ErrorCode::Parse, 2, 1, "~expected two numbers");
+  expect_error(body_doc(curve("dcv:witness=''")), ErrorCode::Parse, 2, 1, "~expected two numbers");
+  expect_error(body_doc(curve("dcv:witness='2 0'")), ErrorCode::Invalid, 2, 1,
+               "attribute dcv:witness: values must be in [-1, 1], not 2");
+  expect_error(body_doc(curve("dcv:witness='0 1e999'")), ErrorCode::Parse, 2, 1, "~expected two numbers");
+  expect_error(body_doc("<g dcv:witness='0 0'>" + curve() + "</g>"), ErrorCode::Invalid, 2, 1,
+               "~dcv:witness is not allowed on <g>");
+  // Whitespace and a comma are fine; the line's witness is 0 0.
+  std::vector<ReadWarning> w;
+  EXPECT_EQ(read_warned(body_doc(curve("dcv:witness=' 0 , -0 '")), w).curves.size(), 1u);
+  EXPECT_TRUE(w.empty());
+}
+
+// Animations carry witnesses in every keyframe and are repaired alike.
+TEST(SvgWitness, AnimationKeyframes) {
+  Animation a;
+  a.canvas = {200, 100};
+  Document d = witness_doc();
+  a.keyframes.push_back(Keyframe{0, Easing{}, d.curves});
+  a.keyframes.push_back(Keyframe{1, Easing{}, d.curves});
+  const std::string text = write_animation(a);
+  EXPECT_NE(text.find("dcv:version=\"1.2\""), std::string::npos);
+  std::vector<ReadWarning> w;
+  SvgReadOptions opt;
+  opt.warnings = &w;
+  auto r = read_animation(map_d(text, [](Vec2 p) { return Vec2(200 - p.x, p.y); }), opt);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  EXPECT_EQ(w.size(), 6u);
+  for (const Keyframe& k : r->keyframes) EXPECT_EQ(k.curves[0].left, d.curves[0].right);
+  SvgWriteOptions old;
+  old.witness = false;
+  EXPECT_NE(write_animation(a, old).find("dcv:version=\"1.1\""), std::string::npos);
 }
 
 }  // namespace

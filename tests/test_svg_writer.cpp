@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -46,24 +47,27 @@ TEST(SvgWriter, ExactLayout) {
   const std::string want =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
-      "xmlns:dcv=\"urn:dcurves:diffusion-curves\" dcv:version=\"1.0\" dcv:space=\"srgb\" "
+      "xmlns:dcv=\"urn:dcurves:diffusion-curves\" dcv:version=\"1.2\" dcv:space=\"srgb\" "
       "width=\"512\" height=\"256.5\" viewBox=\"0 0 512 256.5\">\n"
       "  <image dcv:role=\"preview\" x=\"0\" y=\"0\" width=\"512\" height=\"256.5\" "
       "preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,YWJj\"/>\n"
       "  <g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n"
       "    <path dcv:id=\"c0\" d=\"M 10,20 C 30,40 50,60 10,20 Z\" dcv:left=\"0 #ff0000;1 #00ff00\" "
-      "dcv:right=\"0 #0000ff\" dcv:blur=\"0 0;1 2.5\" dcv:lifetime=\"13\" stroke=\"#404080\" "
+      "dcv:right=\"0 #0000ff\" dcv:blur=\"0 0;1 2.5\" dcv:lifetime=\"13\" dcv:witness=\"0 0\" "
+      "stroke=\"#404080\" "
       "stroke-width=\"1\"/>\n"
       "    <path dcv:id=\"c1\" d=\"M 0.1235,-1 C 1,1 2,2 3,3 4,4 5,5 6,6.0001\" "
       "dcv:left=\"0 color(srgb 0.5 0.25 0.333333)\" dcv:right=\"0.25 #000000;0.75 #ffffff\" "
-      "stroke=\"#80606a\" stroke-width=\"1\"/>\n"
+      "dcv:witness=\"-0.029829 -0.0021\" stroke=\"#80606a\" stroke-width=\"1\"/>\n"
       "  </g>\n"
       "</svg>\n";
   EXPECT_EQ(write_svg(d, rounded), want);
-  // By default every number is exact: only the awkward ones change.
+  // By default every number is exact: only the awkward ones change, and the
+  // witness, of the geometry as written (spec §5.6).
   std::string exact = want;
   for (auto [from, to] : {std::pair<std::string, std::string>{"M 0.1235,-1", "M 0.123456,-1"},
-                          {"6,6.0001", "6.00004,6.00006"}, {"0.333333)", "0.3333333333333333)"}}) {
+                          {"6,6.0001", "6.00004,6.00006"}, {"0.333333)", "0.3333333333333333)"},
+                          {"-0.029829 -0.0021", "-0.02983 -0.0021"}}) {
     ASSERT_NE(exact.find(from), std::string::npos) << from;
     exact.replace(exact.find(from), from.size(), to);
   }
@@ -152,6 +156,31 @@ TEST(SvgWriter, Options) {
   s = write_svg(d, opt);
   EXPECT_NE(s.find("data:image/jpeg;base64,AQID"), std::string::npos);
   EXPECT_NE(s.find("stroke-width=\"2.5\""), std::string::npos);
+}
+
+// dcv:witness (spec §5.6): on by default, labelled 1.2; off writes the
+// 1.0 file of before. Rounded output is a fixed point with witnesses too.
+TEST(SvgWriter, WitnessOption) {
+  Document d = sample();
+  SvgWriteOptions off;
+  off.witness = false;
+  const std::string plain = write_svg(d, off);
+  EXPECT_EQ(plain.find("witness"), std::string::npos);
+  EXPECT_NE(plain.find("dcv:version=\"1.0\""), std::string::npos);
+  std::string with = write_svg(d);
+  EXPECT_NE(with.find("dcv:version=\"1.2\""), std::string::npos);
+  for (const char* w : {" dcv:witness=\"0 0\"", " dcv:witness=\"-0.02983 -0.0021\""}) {
+    ASSERT_NE(with.find(w), std::string::npos) << with;
+    with.erase(with.find(w), std::strlen(w));
+  }
+  with.replace(with.find("\"1.2\""), 5, "\"1.0\"");
+  EXPECT_EQ(with, plain);  // nothing else differs
+  SvgWriteOptions rounded;
+  rounded.coord_precision = 1;
+  const std::string once = write_svg(d, rounded);
+  auto back = read_svg(once);
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_EQ(write_svg(*back, rounded), once);
 }
 
 TEST(SvgWriter, SpaceAndOptionalAttributes) {

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace dcurves {
 
@@ -45,9 +46,13 @@ DCURVES_API std::string format_library_versions();
 DCURVES_API Status write_document_text(const std::string& path, std::string_view text,
                                        const FileWriteOptions& options = {});
 
+struct ReadWarning;  // <dcurves/format/svg.h>
+
 // Reads a document in either format (by extension; content sniffed when the
-// extension is unknown).
-DCURVES_API Result<Document> load_document(const std::string& path, const Limits& limits = {});
+// extension is unknown). The SVG reader's warnings (spec §5.6) are appended
+// to `warnings` when it is set.
+DCURVES_API Result<Document> load_document(const std::string& path, const Limits& limits = {},
+                                           std::vector<ReadWarning>* warnings = nullptr);
 DCURVES_API Status save_document(const Document& doc, const std::string& path,
                                  const FileWriteOptions& options = {});
 

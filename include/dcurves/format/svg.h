@@ -10,6 +10,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace dcurves {
 
@@ -17,11 +18,27 @@ namespace dcurves {
 // this URI, never by prefix. The writer binds it to the prefix "dcv".
 inline constexpr const char* kNamespaceUri = "urn:dcurves:diffusion-curves";
 inline constexpr const char* kFormatVersion = "1.0";
+// The version of files with dcv:witness (spec §5.6): 1.1 plus the witness.
+// Our writer labels a file with the lowest version whose vocabulary it uses.
+inline constexpr const char* kWitnessFormatVersion = "1.2";
+
+// Something the reader repaired or could not check, with its location:
+// the file is valid (spec §5.6: a mirror baked into d by another editor).
+struct DCURVES_API ReadWarning {
+  std::string file;  // empty when not from a file
+  int line = 0;      // 1-based; 0 = unknown
+  int column = 0;    // 1-based; 0 = unknown
+  std::string message;
+  // "file:line:column: warning: message" (the parts that are known).
+  std::string to_string() const;
+};
 
 struct SvgReadOptions {
   Limits limits{};
   // Error messages name this file; set by read_svg_file().
   std::string source_name = "<memory>";
+  // When set, the reader appends its warnings here (default: none kept).
+  std::vector<ReadWarning>* warnings = nullptr;
 };
 
 DCURVES_API Result<Document> read_svg(std::string_view text, const SvgReadOptions& opt = {});
@@ -43,6 +60,11 @@ struct SvgWriteOptions {
   double fallback_stroke_width = 1.0;  // canvas pixels
   // Embed doc.preview (if any) as an <image> under the strokes.
   bool embed_preview = true;
+  // Write dcv:witness on every path (spec §5.6), so that a later reader
+  // can undo a mirror or reverse that another editor baked into d; the file
+  // is then labelled kWitnessFormatVersion. Off: a 1.0 file (1.1 for an
+  // animation) that older readers accept.
+  bool witness = true;
 };
 
 // Deterministic: the same Document and options always give the same bytes,
