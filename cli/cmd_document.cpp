@@ -152,8 +152,12 @@ void print_info(const std::string& path, const Document& doc, bool json) {
 
 // A file as an animation: our SVG may hold keyframes (spec §17); every other
 // input is one keyframe at time 0.
-Result<Animation> load_animation(const std::string& path) {
-  if (format_from_extension(path) == FileFormat::Svg) return read_animation_file(path);
+Result<Animation> load_animation(const std::string& path, std::vector<ReadWarning>* warnings = nullptr) {
+  if (format_from_extension(path) == FileFormat::Svg) {
+    SvgReadOptions so;
+    so.warnings = warnings;  // spec §5.6
+    return read_animation_file(path, so);
+  }
   auto doc = load_document(path);
   if (!doc) return doc.error();
   Animation a;
@@ -219,11 +223,13 @@ void add_validate(CLI::App& app, int& status) {
                   "Prints the first problem with its file, line and column; exit 1 if invalid.");
   sub->add_option("file", *file, "Input file (.svg, .svgz or 2008 .xml)")->required();
   sub->callback([file, &status] {
-    auto anim = load_animation(*file);
+    std::vector<ReadWarning> warnings;
+    auto anim = load_animation(*file, &warnings);
     if (!anim) {
       status = report("validate", anim.error());
       return;
     }
+    for (const ReadWarning& w : warnings) std::printf("%s\n", w.to_string().c_str());  // spec §5.6
     if (anim->keyframes.size() == 1)
       std::printf("%s: valid, %zu curves\n", file->c_str(), anim->keyframes[0].curves.size());
     else

@@ -197,11 +197,13 @@ void add_render(CLI::App& app, int& status) {
       status = report("render", st.error());
       return;
     }
-    auto doc = load_document(o->in);
+    std::vector<ReadWarning> warnings;
+    auto doc = load_document(o->in, {}, &warnings);
     if (!doc) {
       status = report("render", doc.error());
       return;
     }
+    for (const ReadWarning& w : warnings) std::fprintf(stderr, "dcurves render: %s\n", w.to_string().c_str());
     const auto t1 = std::chrono::steady_clock::now();
     Renderer r;
     r.warm_start = false;

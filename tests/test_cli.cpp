@@ -172,6 +172,42 @@ TEST(Cli, ValidateMissingFile) {
   EXPECT_NE(out.find("/no/such/file.svg: error: cannot open"), std::string::npos) << out;
 }
 
+// spec §5.6: Inkscape's flip of the path itself (docs/VIEWERS.md, "Hazards")
+// rewrites d and keeps dcv:left/dcv:right. validate warns on stdout and
+// exits 0; render warns on stderr and draws the repaired sides.
+TEST(Cli, ValidateAndRenderReportABakedMirror) {
+  const fs::path dir = temp_dir(), ours = dir / "two-sides.svg", flipped = dir / "flipped.svg";
+  const std::string sample = quote((source_dir() / "samples" / "two-sides.svg").string());
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " convert " + sample + " " + quote(ours.string()), &out), 0) << out;
+  std::string text = read_text(ours);
+  const std::string d = "M 48,232 C 48,96 208,160 208,24";  // what Inkscape wrote after the flip:
+  ASSERT_NE(text.find(d), std::string::npos) << text;
+  text.replace(text.find(d), d.size(), "M 208,232 C 208,96 48,160 48,24");
+  write_text(flipped, text);
+  ASSERT_EQ(run_command(cli() + " validate " + quote(ours.string()), &out), 0) << out;
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+  ASSERT_EQ(run_command(cli() + " validate " + quote(flipped.string()), &out), 0) << out;
+  EXPECT_NE(out.find(flipped.string() + ":4:5: warning: curve 's-curve': its geometry was mirrored"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("valid, 1 curves"), std::string::npos) << out;
+  // Only stderr is captured here: the warning goes there, once.
+  const std::string png = quote((dir / "f.png").string());
+  ASSERT_EQ(run_command("{ " + cli() + " render " + quote(flipped.string()) + " -o " + png +
+                            " --width 64 2>&1 >/dev/null; }", &out), 0)
+      << out;
+  const std::size_t at = out.find("dcurves render: " + flipped.string() + ":4:5: warning: curve 's-curve'");
+  EXPECT_NE(at, std::string::npos) << out;
+  EXPECT_EQ(out.find("warning: curve", out.find('\n', at)), std::string::npos) << out;
+  // Repaired: the warm side follows the mirrored region, so the resolved
+  // left is the original's right.
+  auto doc = load_document(flipped.string());
+  ASSERT_TRUE(doc.ok());
+  auto orig = load_document(ours.string());
+  ASSERT_TRUE(orig.ok());
+  EXPECT_EQ(doc->curves[0].left, orig->curves[0].right);
+}
+
 TEST(Cli, ConvertSvgToXmlAndBack) {
   fs::path dir = temp_dir();
   fs::path in = simple_file();
