@@ -41,7 +41,7 @@ int run_vision(int argc, char** argv) {
 std::string version_text() {
   std::string v = std::string("dcurves ") + DCURVES_VERSION + "\n";
   v += std::string("format: dcurves SVG ") + dcurves::kFormatVersion + " (animations " + dcurves::kAnimationFormatVersion +
-       "; .svg, .svgz), read and written; the 2008 prototype XML (.xml)\n";
+       ", with dcv:witness " + dcurves::kWitnessFormatVersion + "; .svg, .svgz), read and written; the 2008 prototype XML (.xml)\n";
   // Each library once (zlib serves both modules).
   std::vector<std::string> seen;
   std::string libs;

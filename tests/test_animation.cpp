@@ -268,7 +268,11 @@ TEST(AnimationIo, RoundTrip) {
     ASSERT_EQ(back->keyframes[k].curves.size(), an.keyframes[k].curves.size());
   }
   EXPECT_EQ(back->canvas, an.canvas);
-  EXPECT_NE(once.find("dcv:version=\"1.1\""), std::string::npos);
+  // 1.2: the paths carry dcv:witness (spec §5.6); without it, 1.1.
+  EXPECT_NE(once.find("dcv:version=\"1.2\""), std::string::npos);
+  SvgWriteOptions no_witness;
+  no_witness.witness = false;
+  EXPECT_NE(write_animation(an, no_witness).find("dcv:version=\"1.1\""), std::string::npos);
   EXPECT_NE(once.find("<g dcv:keyframe=\"0\" dcv:easing=\"cubic-bezier(0.25 0.1 0.25 1)\" fill=\"none\""),
             std::string::npos)
       << once;

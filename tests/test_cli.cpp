@@ -61,7 +61,7 @@ TEST(Cli, VersionNamesFormatLibrariesAndPlugins) {
   ASSERT_EQ(run_command(cli() + " -V", &V), 0) << V;
   EXPECT_EQ(v, V);
   EXPECT_EQ(v.rfind("dcurves ", 0), 0u) << v;
-  EXPECT_NE(v.find("dcurves SVG 1.0 (animations 1.1"), std::string::npos) << v;
+  EXPECT_NE(v.find("dcurves SVG 1.0 (animations 1.1, with dcv:witness 1.2;"), std::string::npos) << v;
   for (const char* p : {"oiio:", "videoio:", "vision:"}) EXPECT_NE(v.find(p), std::string::npos) << p << "\n" << v;
   if (!have_program("pkg-config")) GTEST_SKIP() << "pkg-config is not installed";
   for (const auto& [pc, name] : {std::pair{"spng", "libspng"}, {"zlib", "zlib"}, {"libdeflate", "libdeflate"},

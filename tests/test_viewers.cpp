@@ -490,6 +490,7 @@ struct InkscapeEdit {
   std::string args;                    // inkscape arguments besides in/out
   std::function<Vec2(Vec2)> map;       // the edit's effect on canvas points
   bool mirror = false;                 // the edit mirrors: sides swap
+  bool ours = false;                   // give Inkscape the sample as our writer writes it
 };
 
 std::vector<InkscapeEdit> inkscape_edits() {
@@ -516,6 +517,12 @@ std::vector<InkscapeEdit> inkscape_edits() {
       {"flip_two_sides", "two-sides",
        "--actions='select-all:all;object-flip-horizontal' --export-type=svg",
        [](Vec2 p) { return Vec2(256 - p.x, p.y); }, true},
+      // A flip of the path itself bakes the mirror into `d` and keeps our
+      // sides (docs/VIEWERS.md "Hazards"); our writer's dcv:witness lets the
+      // reader swap them back (spec §5.6).
+      {"flip_two_sides_path", "two-sides",
+       "--actions='select-by-element:path;object-flip-horizontal' --export-type=svg",
+       [](Vec2 p) { return Vec2(256 - p.x, p.y); }, true, true},
   };
 }
 
@@ -539,6 +546,11 @@ TEST_P(InkscapeRoundTrip, KeepsOurData) {
   fs::path in = sample_path(edit.sample);
   Document before = read_or_fail(in);
   ASSERT_FALSE(before.curves.empty());
+  if (edit.ours) {
+    // Beside the test's folder: temp_dir() empties that on every call.
+    in = dt::temp_dir().parent_path() / (edit.name + "-ours.svg");
+    dt::write_text(in, write_svg(before));
+  }
   fs::path out = dt::temp_dir() / "inkscape.svg";
   ASSERT_NO_FATAL_FAILURE(run_inkscape(in, out, edit.args));
   Result<Document> r = read_svg_file(out.string());
