@@ -20,6 +20,14 @@ constexpr double kNodes[5] = {0.04691007703066800, 0.23076534494715845, 0.5,
 constexpr double kWeights[5] = {0.11846344252809454, 0.23931433524968324, 0.28444444444444444,
                                 0.23931433524968324, 0.11846344252809454};
 
+// 8-point Gauss-Legendre on [0, 1], for the arc length.
+constexpr double kNodes8[8] = {0.019855071751231856, 0.10166676129318664, 0.2372337950418355,
+                               0.4082826787521751,   0.5917173212478249,  0.7627662049581645,
+                               0.8983332387068134,   0.9801449282487681};
+constexpr double kWeights8[8] = {0.05061426814518813, 0.11119051722668724, 0.15685332293894363,
+                                 0.18134189168918100, 0.18134189168918100, 0.15685332293894363,
+                                 0.11119051722668724, 0.05061426814518813};
+
 double cross(const Vec2& p, const Vec2& q) { return p.x * q.y - p.y * q.x; }
 double dot(const Vec2& p, const Vec2& q) { return p.x * q.x + p.y * q.y; }
 
@@ -29,9 +37,17 @@ void WitnessSum::add(const std::vector<Vec2>& pts) {
   if (pts.size() < 4) return;
   const Vec2 p0 = pts.front();
   const std::size_t n = (pts.size() - 1) / 3;
+  // Length by a fixed 8-point rule, not bezier_length()'s adaptive one: the
+  // witness needs 1e-3, reading must stay cheap (one pass per curve), and
+  // the same points give the same bits either way.
   double len = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    len += bezier_length({pts[3 * i], pts[3 * i + 1], pts[3 * i + 2], pts[3 * i + 3]});
+  for (std::size_t i = 0; i < n; ++i) {
+    const Cubic seg = {pts[3 * i], pts[3 * i + 1], pts[3 * i + 2], pts[3 * i + 3]};
+    for (int k = 0; k < 8; ++k) {
+      const Vec2 dq = bezier_derivative(seg, kNodes8[k]);
+      len += kWeights8[k] * std::sqrt(dot(dq, dq));
+    }
+  }
   const Vec2 chord = pts[3 * n] - p0;
   const double c = std::hypot(chord.x, chord.y);
   const bool frame = len > 0 && c >= kWitnessMinChord * len;
