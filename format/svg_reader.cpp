@@ -6,7 +6,8 @@
 //  3. a vocabulary pass over every element: unknown elements or attributes
 //     of our namespace (found by URI, never by prefix) are errors;
 //  4. the tree walk: <g>/<a>/<switch> compose transforms, <path> elements
-//     with dcv:left and dcv:right become curves (resolved to canvas pixels),
+//     with dcv:left and dcv:right become curves (resolved to canvas pixels;
+//     a dcv:witness undoes a mirror or reverse baked into d, spec §5.6),
 //     an <image dcv:role="preview"> becomes the preview, a
 //     <g dcv:keyframe="TIME"> starts a keyframe (format 1.1, spec §17);
 //  5. validate() on the result.

@@ -2,6 +2,7 @@
 // The dcurves SVG reader (include/dcurves/format/svg.h): root attributes,
 // namespaces, curves, ids, subpath splitting, previews, limits and errors.
 #include <dcurves/format/animation.h>
+#include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
 #include <dcurves/raster/render.h>
 
@@ -896,6 +897,43 @@ TEST(SvgWitness, FilesWithoutWitnessAreUnchanged) {
     EXPECT_EQ(*warned, *plain) << e.path();
   }
   EXPECT_TRUE(w.empty());
+}
+
+// Real curves (the 2008 peer files, converted): read as they come, no
+// warning; written by our writer and mirrored in d, every curve the witness
+// can decide is swapped back and none is taken for an edit or a reverse.
+TEST(SvgWitness, PeerFilesNoFalseAlarms) {
+  const auto dir = testing::peer_samples_dir();
+  if (dir.empty()) GTEST_SKIP() << "../shared/peer-samples/orzan2008 not found";
+  for (const char* name : {"fish.xml", "zephyr.xml", "lady_bug.xml"}) {
+    SCOPED_TRACE(name);
+    std::vector<ReadWarning> w;
+    auto doc = load_document((dir / name).string(), {}, &w);
+    ASSERT_TRUE(doc.ok()) << doc.error().to_string();
+    EXPECT_TRUE(w.empty());
+    const std::string text = write_svg(*doc);
+    EXPECT_EQ(read_warned(text, w), *doc);
+    EXPECT_TRUE(w.empty());
+    const Document m = read_warned(map_d(text, [&](Vec2 p) { return Vec2(doc->canvas.width - p.x, p.y); }), w);
+    std::size_t decidable = 0;
+    for (std::size_t i = 0; i < doc->curves.size(); ++i) {
+      const detail::Witness wi = detail::witness_of(doc->curves[i].points);
+      const bool told = std::max(std::fabs(wi.a), std::fabs(wi.b)) >= 1e-3;
+      decidable += told;
+      EXPECT_EQ(m.curves[i].left, told ? doc->curves[i].right : doc->curves[i].left) << doc->curves[i].id;
+    }
+    EXPECT_EQ(w.size(), decidable);
+    for (const ReadWarning& x : w) EXPECT_NE(x.message.find("mirrored (d"), std::string::npos) << x.message;
+    // Measured: a real curve is either clearly decidable or straight to
+    // 1e-6 (fish: 594 of 1220 decidable, the rest straight lines; zephyr
+    // and lady_bug: all): no curve sits near the threshold.
+    std::size_t straight = 0;
+    for (const Curve& c : doc->curves) {
+      const detail::Witness wi = detail::witness_of(c.points);
+      straight += std::max(std::fabs(wi.a), std::fabs(wi.b)) < 1e-6;
+    }
+    EXPECT_EQ(decidable + straight, doc->curves.size());
+  }
 }
 
 // Malformed values are errors located like every attribute's (spec §5.6
