@@ -22,7 +22,7 @@ inline constexpr const char* kFormatVersion = "1.0";
 // Our writer labels a file with the lowest version whose vocabulary it uses.
 inline constexpr const char* kWitnessFormatVersion = "1.2";
 
-// Something the reader repaired or could not check, with its location:
+// Something the reader repaired, with its location:
 // the file is valid (spec §5.6: a mirror baked into d by another editor).
 struct DCURVES_API ReadWarning {
   std::string file;  // empty when not from a file
