@@ -153,8 +153,12 @@ void print_info(const std::string& path, const Document& doc, bool json) {
 
 // A file as an animation: our SVG may hold keyframes (spec §17); every other
 // input is one keyframe at time 0.
-Result<Animation> load_animation(const std::string& path) {
-  if (format_from_extension(path) == FileFormat::Svg) return read_animation_file(path);
+Result<Animation> load_animation(const std::string& path, std::vector<ReadWarning>* warnings = nullptr) {
+  if (format_from_extension(path) == FileFormat::Svg) {
+    SvgReadOptions so;
+    so.warnings = warnings;  // spec §5.6
+    return read_animation_file(path, so);
+  }
   auto doc = load_document(path);
   if (!doc) return doc.error();
   Animation a;
@@ -250,8 +254,8 @@ void add_validate(CLI::App& app, int& status) {
                   "if any is invalid.");
   sub->add_option("file", o->files, "Input files (.svg, .svgz or 2008 .xml; - for standard input)")->required();
   sub->add_flag("--json", o->json,
-                "One JSON object per file on stdout ({\"file\", \"valid\", \"curves\", \"keyframes\"}, or\n"
-                "{\"file\", \"valid\": false, \"error\", \"line\", \"column\"}); an array for several files");
+                "One JSON object per file on stdout (an array for several files): file, valid,\n"
+                "curves, keyframes, warnings; or file, valid (false), error, line, column");
   sub->add_flag("-q,--quiet", o->quiet, "Print nothing: the exit status says whether every file is valid");
   sub->callback([o, &status] {
     if (std::count(o->files.begin(), o->files.end(), "-") > 1) {
@@ -263,10 +267,11 @@ void add_validate(CLI::App& app, int& status) {
     int failed = 0;
     for (std::size_t f = 0; f < o->files.size(); ++f) {
       const std::string& name = o->files[f];
+      std::vector<ReadWarning> warnings;  // a repaired mirror (spec §5.6)
       Result<Animation> anim = [&]() -> Result<Animation> {
         auto path = resolve_input(name, InputKind::Document);
         if (!path) return path.error();
-        return load_animation(*path);
+        return load_animation(*path, &warnings);
       }();
       const char* sep = o->json && many && f + 1 < o->files.size() ? "," : "";
       if (!anim) {
@@ -282,9 +287,14 @@ void add_validate(CLI::App& app, int& status) {
       }
       std::size_t curves = 0;
       for (const Keyframe& k : anim->keyframes) curves = std::max(curves, k.curves.size());
+      std::string warned;
+      for (const ReadWarning& w : warnings) {
+        warned += (warned.empty() ? "" : ", ") + json_string(display_name(w.to_string()));
+        if (!o->json && !o->quiet) std::printf("%s\n", display_name(w.to_string()).c_str());
+      }
       if (o->json)
-        std::printf("{\"file\": %s, \"valid\": true, \"curves\": %zu, \"keyframes\": %zu}%s\n", json_string(name).c_str(),
-                    curves, anim->keyframes.size(), sep);
+        std::printf("{\"file\": %s, \"valid\": true, \"curves\": %zu, \"keyframes\": %zu, \"warnings\": [%s]}%s\n",
+                    json_string(name).c_str(), curves, anim->keyframes.size(), warned.c_str(), sep);
       else if (o->quiet)
         ;
       else if (anim->keyframes.size() == 1)

@@ -92,8 +92,12 @@ Status render_one(const RenderOpts& o, const BatchJob& job, const RenderOptions&
   const std::string ext = lower_extension(target.path);
   wo.bits = o.bits ? o.bits : (ext == ".exr" ? 16 : ext == ".hdr" ? 32 : 8);
   if (Status st = check_image_output(target.path, wo); !st) return st;
-  auto doc = load_document(*in);
+  std::vector<ReadWarning> warnings;  // a repaired mirror (spec §5.6)
+  auto doc = load_document(*in, {}, &warnings);
   if (!doc) return doc.error();
+  if (!o.quiet)
+    for (const ReadWarning& w : warnings)
+      std::fprintf(stderr, "dcurves render: %s\n", display_name(w.to_string()).c_str());
   const auto t1 = std::chrono::steady_clock::now();
   Renderer r;
   r.warm_start = false;
