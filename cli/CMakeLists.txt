@@ -2,7 +2,7 @@
 # The dcurves command-line tool, built at build/dcurves. The commands built on
 # OpenCV (vectorize, sample-colors, abstract) are in the vision plugin
 # (dcurves-vision.so), loaded only when one of them runs.
-set(DCURVES_CLI_COMMON common.cpp)
+set(DCURVES_CLI_COMMON common.cpp progress.cpp)
 add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
 set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -59,6 +59,7 @@ void add_abstract(CLI::App& app, int& status) {
     bool no_reblur = false, no_contrast = false, histogram = false, verbose = false, quiet = false,
          force = false;
     int threads = 0, quality = ImageWriteOptions{}.quality;
+    ProgressMode progress = ProgressMode::Auto;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("abstract", kAbstractHelp);
@@ -103,6 +104,7 @@ void add_abstract(CLI::App& app, int& status) {
   add_threads_option(sub, o->threads);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_quality_option(sub, o->quality);
   add_force_flag(sub, o->force);
   sub->callback([o, sub, &status] {
@@ -141,8 +143,9 @@ void add_abstract(CLI::App& app, int& status) {
       }
       mask = std::move(*m);
     }
-    Progress bar("abstract", !o->quiet);
-    auto progress = [&](double f) { bar.update(f); };
+    ProgressReporter bar("abstract", o->progress, o->verbose, o->quiet);
+    bar.stage("abstract");
+    auto progress = bar.fraction_fn();
     if (lines) {
       LineDrawingOptions l = o->l;
       l.level = o->a.level;
@@ -151,7 +154,7 @@ void add_abstract(CLI::App& app, int& status) {
       l.threads = threads;
       if (sub->count("--despeckle")) l.despeckle = o->a.despeckle;
       auto svg = line_drawing(*photo, l, progress);
-      bar.done();
+      bar.finish();
       if (!svg) {
         status = report("abstract", svg.error());
         return;
@@ -170,7 +173,7 @@ void add_abstract(CLI::App& app, int& status) {
       a.threads = threads;
       AbstractStats st;
       auto img = abstract_image(*photo, a, progress, &st);
-      bar.done();
+      bar.finish();
       if (!img) {
         status = report("abstract", img.error());
         return;

@@ -221,6 +221,7 @@ void add_animate(CLI::App& app, int& status) {
     double fps = 24;
     int width = 0, threads = 0, quality = ImageWriteOptions{}.quality;
     bool cold = false, verbose = false, quiet = false, force = false;
+    ProgressMode progress = ProgressMode::Auto;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -242,7 +243,8 @@ void add_animate(CLI::App& app, int& status) {
   sub->add_flag("--cold", o->cold, "Solve every frame from scratch (no warm start), for comparison");
   sub->add_flag("-v,--verbose", o->verbose,
                 "Print the frame count, total multigrid cycles and times to stderr");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_quality_option(sub, o->quality);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
@@ -300,7 +302,9 @@ void add_animate(CLI::App& app, int& status) {
 
     Renderer r;
     r.warm_start = !o->cold;
-    Progress progress("animate", !o->quiet);
+    ProgressReporter progress("animate", o->progress, o->verbose, o->quiet);
+    progress.group("frame", frames, "frame");
+    ro.progress = progress.render_fn();
     long cycles = 0, blur_cycles = 0;
     double solve_s = 0, render_s = 0;
     for (int k = 0; k < frames; ++k) {
@@ -328,9 +332,9 @@ void add_animate(CLI::App& app, int& status) {
         cleanup();
         return fail(st.error());
       }
-      progress.update(double(k + 1) / frames);
+      progress.group_update(k + 1);
     }
-    progress.done();
+    progress.finish();
     if (video) {
       // Checks that the file holds every frame, then renames it into place.
       if (Status st = video->close(); !st) {

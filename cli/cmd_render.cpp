@@ -56,6 +56,8 @@ void add_render(CLI::App& app, int& status) {
     double scale = 0, tolerance = 0.5, offset = 3;
     bool no_blur = false, fast = false, preview = false, verbose = false, update_preview = false, force = false;
     int preview_size = 1024;
+    ProgressMode progress = ProgressMode::Auto;
+    bool quiet = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -123,6 +125,8 @@ void add_render(CLI::App& app, int& status) {
   sub->add_flag("--preview", o->preview, "Deprecated spelling of --fast (elsewhere --preview embeds a preview image)");
   sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
                 "and solver statistics to stderr");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   sub->callback([o, &status] {
     const auto t0 = std::chrono::steady_clock::now();
     RenderOptions ro;
@@ -203,6 +207,8 @@ void add_render(CLI::App& app, int& status) {
       return;
     }
     const auto t1 = std::chrono::steady_clock::now();
+    ProgressReporter progress("render", o->progress, o->verbose, o->quiet);
+    ro.progress = progress.render_fn();
     Renderer r;
     r.warm_start = false;
     Result<Image> img = Image{};
@@ -221,6 +227,7 @@ void add_render(CLI::App& app, int& status) {
     } else
 #endif
       img = r.render(*doc, ro);
+    progress.finish();
     if (!img) {
       status = report("render", img.error());
       return;

@@ -117,6 +117,7 @@ void add_vectorize(CLI::App& app, int& status) {
     VectorizeOptions v;
     bool no_opticurve = false, no_subpixel = false, no_blur = false, preview = false, verbose = false,
          quiet = false, force = false;
+    ProgressMode progress = ProgressMode::Auto;
     int preview_size = 1024, threads = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -158,6 +159,7 @@ void add_vectorize(CLI::App& app, int& status) {
   add_threads_option(sub, o->threads);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     if (Status s = check_document_output(o->out); !s) {
@@ -184,8 +186,9 @@ void add_vectorize(CLI::App& app, int& status) {
     VectorizeStats st;
     Result<Document> doc = Document{};
     {
-      Progress bar("vectorize", !o->quiet);
-      doc = vectorize(*photo, v, [&](double f) { bar.update(f); }, &st);
+      ProgressReporter bar("vectorize", o->progress, o->verbose, o->quiet);
+      bar.stage("vectorize");
+      doc = vectorize(*photo, v, bar.fraction_fn(), &st);
     }
     if (!doc) {
       status = report("vectorize", doc.error());
@@ -226,6 +229,7 @@ void add_sample_colors(CLI::App& app, int& status) {
     std::string curves, photo, out;
     SampleColorsOptions s;
     bool keep_blur = false, preview = false, quiet = false, force = false;
+    ProgressMode progress = ProgressMode::Auto;
     double sigma = 1.0;
   };
   auto o = std::make_shared<Opts>();
@@ -245,6 +249,7 @@ void add_sample_colors(CLI::App& app, int& status) {
       ->check(range(0.0, 1000.0));
   sub->add_flag("--preview", o->preview, "SVG output: embed a rendered PNG preview");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     if (Status s = check_document_output(o->out); !s) {
@@ -270,8 +275,9 @@ void add_sample_colors(CLI::App& app, int& status) {
     so.sample.fixed_sigma = o->sigma;
     Result<Document> out = Document{};
     {
-      Progress bar("sample-colors", !o->quiet);
-      out = sample_colors(*doc, *photo, so, [&](double f) { bar.update(f); });
+      ProgressReporter bar("sample-colors", o->progress, false, o->quiet);
+      bar.stage("sample-colors");
+      out = sample_colors(*doc, *photo, so, bar.fraction_fn());
     }
     if (!out) {
       status = report("sample-colors", out.error());

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "progress.h"
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -92,20 +94,5 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 
 // Prints "dcurves <command>: <error>" to stderr; returns exit status 1.
 int report(const char* command, const Error& e);
-
-// A one-line progress display on stderr for long steps, drawn only when
-// stderr is a terminal (and not under --quiet). Thread-compatible, not safe.
-class Progress {
- public:
-  Progress(std::string label, bool enabled);
-  ~Progress();
-  void update(double fraction);  // 0..1
-  void done();
-
- private:
-  std::string label_;
-  bool enabled_;
-  int last_ = -1;
-};
 
 }  // namespace dcurves::cli

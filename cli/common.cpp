@@ -28,6 +28,7 @@
 namespace dcurves::cli {
 
 int report(const char* command, const Error& e) {
+  progress_abandon_active();  // the progress line cleared first
   std::fprintf(stderr, "dcurves %s: %s\n", command, e.to_string().c_str());
   return 1;
 }
@@ -233,32 +234,6 @@ int run_guarded(const std::function<int()>& body) {
       std::fprintf(stderr, "dcurves: internal error: %s\n", what);
     return 1;
   }
-}
-
-Progress::Progress(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled && ::isatty(STDERR_FILENO)) {}
-
-Progress::~Progress() { done(); }
-
-void Progress::update(double fraction) {
-  if (!enabled_) return;
-  int pct = static_cast<int>(fraction * 100 + 0.5);
-  if (pct < 0) pct = 0;
-  if (pct > 100) pct = 100;
-  if (pct == last_) return;
-  last_ = pct;
-  const int width = 30;
-  int fill = pct * width / 100;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), fill,
-               "##############################", width - fill, "", pct);
-  std::fflush(stderr);
-}
-
-void Progress::done() {
-  if (!enabled_ || last_ < 0) return;
-  std::fprintf(stderr, "\r%*s\r", static_cast<int>(label_.size()) + 40, "");
-  std::fflush(stderr);
-  last_ = -1;
 }
 
 Result<Preview> make_preview(const Document& doc, int size, RenderOptions ro) {

@@ -69,6 +69,7 @@
 #include <dcurves/export.h>
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 // A second build of the kernels for AVX2 + FMA, chosen at run time
@@ -137,6 +138,12 @@ class DCURVES_TEST_API Multigrid {
   // Studies: > 0 stops by the rule's exit (x += z_k) after exactly this
   // many steps, whatever the estimate.
   int study_steps = 0;
+  // Progress (the render's "diffusion" stage; may be empty): called after
+  // each estimate of the stopping rule — the start's (steps 0) and each CG
+  // step's — with the channel, the steps taken and the estimate. Called
+  // from the thread solving that channel, so several channels may call it
+  // at once; it only observes (the solution does not depend on it).
+  std::function<void(int channel, int steps, double estimate)> on_estimate;
   int isa() const { return isa_; }
   // Tests: another instruction set (clamped to what the CPU runs).
   void set_isa(int isa) { isa_ = isa <= 0 ? 0 : best_isa(); }

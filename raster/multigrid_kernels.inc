@@ -744,6 +744,7 @@ SolveReport Multigrid::solve_channel<DCURVES_MG_ISA>(Work& w, int ch, double tol
       // kZetaBound·max |z_k| of the solution (k = 0 too: the start, full
       // multigrid or the previous frame, may already be close enough).
       rep.error_estimate = kZetaBound * zeta;
+      if (on_estimate) on_estimate(ch, rep.cycles, rep.error_estimate);
       if (study_steps > 0 ? rep.cycles == study_steps
                           : rep.cycles >= kMinSteps && rep.error_estimate < tolerance) {
         parallel_rows(H, row_grain(W), par, [&](int i) {

@@ -15,6 +15,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 
 namespace dcurves {
@@ -100,6 +101,13 @@ struct Renderer::Impl {
   std::vector<float> prev[3];
   int prevW = 0, prevH = 0;
   int checkedW = 0, checkedH = 0;  // size of the last memory check that passed
+  std::mutex progress_mutex;       // serializes the calls of RenderOptions::progress
+
+  void report(const RenderOptions& o, const char* stage, double fraction) {
+    if (!o.progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    o.progress(stage, fraction);
+  }
 
   // Values on the Dirichlet ring of a window solve (§2.2.4): a coarse
   // solution of the whole canvas, sampled bilinearly.
@@ -126,7 +134,10 @@ struct Renderer::Impl {
   // Result in mg.fine().u and, when blurred, mgb.fine().u[0] (grid px).
   Status solve_grid(const Document& doc, const Frame& fr, int GW, int GH,
                     const Coarse* ring, const RenderOptions& o, bool want_blur,
-                    bool allow_warm, bool* have_blur) {
+                    bool allow_warm, bool* have_blur, bool coarse_pass = false) {
+    const char* const stage_raster = coarse_pass ? "coarse constraints" : "constraints";
+    const char* const stage_solve = coarse_pass ? "coarse diffusion" : "diffusion";
+    report(o, stage_raster, 0);
     Grid& g = mg.fine();
     g.resize(GW, GH, 3);
     Grid* bg = nullptr;
@@ -159,6 +170,7 @@ struct Renderer::Impl {
     stats.sources = rr.sources;
     stats.dropped = rr.dropped;
     stats.seconds_raster += since(t0);
+    report(o, stage_raster, 1);
     // Curves on the grid but not one colour source (an offset below half a
     // pixel puts every source on a curve pixel, one beyond the image puts
     // them all outside): the result would be black, so it is refused. A
@@ -174,6 +186,7 @@ struct Renderer::Impl {
     *have_blur = bg && rr.max_sigma >= kBlurMin;
 
     t0 = Clock::now();
+    report(o, stage_solve, 0);
     if (o.solver == Solver::Direct) {
       Status s = raster::solve_direct(g);
       if (!s) return s;
@@ -188,6 +201,36 @@ struct Renderer::Impl {
         });
       }
       mg.build(!warm);
+      // Progress (RenderOptions::progress): per colour channel 0.2 after the
+      // start, then the estimate's share of the way to the tolerance in log
+      // scale; the mean of the channels, sent when it grew by 1 %.
+      struct {
+        double e0[3] = {-1, -1, -1}, f[3] = {0, 0, 0}, sent = 0;
+      } pr;
+      struct Unhook {
+        raster::Multigrid& m;
+        ~Unhook() { m.on_estimate = nullptr; }
+      } unhook{mg};
+      if (o.progress) {
+        const int C = std::min(g.channels, 3);
+        mg.on_estimate = [this, &o, &pr, C, stage_solve](int ch, int steps, double e) {
+          if (ch < 0 || ch >= C) return;
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          double f = 0.2;
+          if (pr.e0[ch] < 0) pr.e0[ch] = e;
+          else if (o.preview) f = 0.2 + 0.4 * steps;
+          else if (e <= o.tolerance || pr.e0[ch] <= o.tolerance) f = 1;
+          else if (e < pr.e0[ch]) f = 0.2 + 0.8 * std::log(pr.e0[ch] / e) / std::log(pr.e0[ch] / o.tolerance);
+          pr.f[ch] = std::max(pr.f[ch], std::clamp(f, 0.0, 1.0));
+          double mean = 0;
+          for (int c = 0; c < C; ++c) mean += pr.f[c];
+          mean /= C;
+          if (mean >= pr.sent + 0.01) {
+            pr.sent = mean;
+            o.progress(stage_solve, std::min(mean, 0.999));
+          }
+        };
+      }
       raster::SolveReport rep;
       if (*have_blur) {
         // The blur map's 1 channel is solved beside the 3 colour channels
@@ -219,6 +262,7 @@ struct Renderer::Impl {
       stats.seconds_blur_map += since(t0);
       stats.seconds_blur += since(t0);
     }
+    report(o, stage_solve, 1);
     return Ok{};
   }
 
@@ -278,7 +322,7 @@ struct Renderer::Impl {
       cf.sx = csz->width / doc.canvas.width;
       cf.sy = csz->height / doc.canvas.height;
       bool cb = false;
-      Status s = solve_grid(doc, cf, csz->width, csz->height, nullptr, co, want_blur, false, &cb);
+      Status s = solve_grid(doc, cf, csz->width, csz->height, nullptr, co, want_blur, false, &cb, true);
       if (!s) return s.error();
       coarse.W = csz->width;
       coarse.H = csz->height;
@@ -315,6 +359,7 @@ struct Renderer::Impl {
     }
     raster::antialias(g, scratch);
     if (have_blur) {
+      report(o, "blur", 0);
       auto t0 = Clock::now();
       // The solves are done: their right-hand sides and coefficients serve
       // as the blur's full-size level buffers.
@@ -324,6 +369,7 @@ struct Renderer::Impl {
                               g.a.data(),    bg.b[0].data(), bg.a.data()};
       raster::variable_blur(GW, GH, planes, bg.u[0].data(), work, blur_scratch);
       stats.seconds_blur += since(t0);
+      report(o, "blur", 1);
     }
     Image img;
     img.width = W;

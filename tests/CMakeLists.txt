@@ -56,6 +56,13 @@ foreach(t test_vectorize test_structure test_abstract test_vectorize_parts)
     target_link_libraries(${t} PRIVATE opencv_core opencv_imgproc)
   endif()
 endforeach()
+# The progress display's formatter is compiled into its test; the pseudo-
+# terminal test needs forkpty() (libutil).
+if(TARGET test_progress)
+  target_sources(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli/progress.cpp)
+  target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  target_link_libraries(test_progress PRIVATE CLI11::CLI11 util)
+endif()
 # The animate CLI test reads its videos back with OpenCV.
 if(TARGET test_animate_cli)
   target_link_libraries(test_animate_cli PRIVATE opencv_core opencv_videoio)

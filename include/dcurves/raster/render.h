@@ -13,6 +13,7 @@
 #include <dcurves/core/result.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -55,6 +56,22 @@ struct RenderOptions {
   int threads = 0;     // 0: all cores, or $DCURVES_THREADS (dcurves/core/parallel.h);
                        // the image does not depend on it
   bool preview = false;  // full-multigrid start + 2 steps, no convergence test
+  // Progress (may be empty): (stage, fraction of that stage done, 0..1).
+  // Stages, in order: "constraints" (rasterizing the curves), "diffusion"
+  // (the solve), "blur" (only when the image is blurred); with a viewport
+  // the coarse solve of the whole canvas comes first as "coarse
+  // constraints" and "coarse diffusion". Each stage is reported at 0 when
+  // it begins and at 1 when it ends; fractions never decrease within a
+  // stage. Diffusion in between (multigrid): per colour channel, 0.2 after
+  // the full-multigrid start, then 0.2 + 0.8·log(e0/e)/log(e0/tolerance)
+  // for the stopping rule's estimate e after each step (e0: the start's
+  // estimate; --fast: 0.2 + 0.4 per step), the mean of the three channels;
+  // reported when it grew by at least 1 %. The direct solver and the blur
+  // report only 0 and 1. Threads: called on the calling thread or on the
+  // renderer's worker threads, one call at a time (the renderer
+  // serializes them), a few dozen times per render; it must be cheap and
+  // must not throw. The image does not depend on it.
+  std::function<void(const char* stage, double fraction)> progress;
 };
 
 // What one render did (for tests, benchmarks and --verbose output).
