@@ -109,9 +109,7 @@ std::string format_progress_line(const ProgressView& v, int width, bool with_bar
   if (v.total > 0) {
     suffix = " " + std::to_string(v.done) + "/" + std::to_string(v.total);
     if (f < 0) f = double(v.done) / double(v.total);
-  } else if (v.stage.empty() && v.group_total > 0) {
-    f = double(v.group_done) / double(v.group_total);  // a group's own line: its bar
-  } else if (f >= 0) {
+  } else if (f >= 0 && !v.stage.empty()) {
     suffix = " " + std::to_string(int(std::floor(std::clamp(f, 0.0, 1.0) * 100))) + "%";
   }
   if (v.stage.empty() && !suffix.empty()) suffix.erase(0, 1);
@@ -121,9 +119,13 @@ std::string format_progress_line(const ProgressView& v, int width, bool with_bar
   const std::string times = eta.empty() ? elapsed : elapsed + ", " + eta;
   auto fits = [max](const std::string& s) { return int(s.size()) <= max; };
 
-  // 1. Everything, the bar taking the room left (up to kMaxBarCells cells).
+  // 1. Everything, the bar taking the room left (up to kMaxBarCells cells);
+  // inside a group the bar is the group's (the text has the stage's).
+  if (v.group_total > 0) f = double(v.group_done) / double(v.group_total);
   if (with_bar && f >= 0) {
-    const int room = max - int(core.size()) - int(times.size()) - 2;
+    // Room kept for the times at their usual longest ("12.3s, 45.6s left"),
+    // so the bar does not change length when the time left appears.
+    const int room = max - int(core.size()) - std::max(int(times.size()), 17) - 2;
     if (room >= kMinBar) {
       const int cells = std::min(room - 2, kMaxBarCells);
       const int fill = int(std::floor(std::clamp(f, 0.0, 1.0) * cells));
@@ -167,10 +169,29 @@ ProgressReporter::ProgressReporter(std::string command, ProgressMode mode, bool 
   else if (::isatty(STDERR_FILENO)) kind_ = Kind::Terminal;
   else if (verbose) kind_ = Kind::Plain;
   if (kind_ != Kind::None) g_active.store(this);
+  if (kind_ == Kind::Terminal || kind_ == Kind::Plain) {
+    ticker_ = std::thread([this] {
+      std::unique_lock<std::mutex> lock(mu_);
+      while (!stop_) {
+        tick_.wait_for(lock, std::chrono::milliseconds(500));
+        if (!stop_) emit(false);
+      }
+    });
+  }
+}
+
+void ProgressReporter::stop_ticker() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  tick_.notify_all();
+  if (ticker_.joinable() && ticker_.get_id() != std::this_thread::get_id()) ticker_.join();
 }
 
 ProgressReporter::~ProgressReporter() {
   if (!abandoned_) finish();
+  stop_ticker();
   ProgressReporter* self = this;
   g_active.compare_exchange_strong(self, nullptr);
 }
@@ -348,6 +369,7 @@ void ProgressReporter::end_group() {
 }
 
 void ProgressReporter::finish() {
+  stop_ticker();
   {
     std::lock_guard<std::mutex> lock(mu_);
     end_stage();
@@ -358,6 +380,7 @@ void ProgressReporter::finish() {
 }
 
 void ProgressReporter::abandon() {
+  stop_ticker();
   std::lock_guard<std::mutex> lock(mu_);
   clear_line();
   abandoned_ = true;

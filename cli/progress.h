@@ -24,15 +24,19 @@
 //  - --progress=none or -q: nothing (an explicit --progress=json wins over -q).
 // Time left: elapsed·(1 - f)/f once the fraction f > 2 % and 0.5 s passed.
 // Thread-safe: every member may be called from any thread (the renderers
-// report from their workers); one thread draws at a time.
+// report from their workers); one thread draws at a time. On a terminal
+// (and for -v's plain lines) a ticker thread redraws twice a second, so the
+// elapsed time moves during a stage that reports nothing (the blur).
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <mutex>
 #include <string>
+#include <thread>
 
 namespace dcurves::cli {
 
@@ -118,6 +122,7 @@ class ProgressReporter {
   void emit_group(bool force);    // under mu_: --progress=json's group lines
   void end_stage();                // under mu_
   void clear_line();               // under mu_
+  void stop_ticker();              // not under mu_
 
   std::string command_;
   Kind kind_ = Kind::None;
@@ -126,6 +131,9 @@ class ProgressReporter {
   Clock::time_point last_emit_{}, last_group_emit_{};
   bool drawn_ = false;
   bool abandoned_ = false;
+  std::thread ticker_;
+  std::condition_variable tick_;
+  bool stop_ = false;
 };
 
 // Clears the line of the active terminal reporter, if any (report() calls
