@@ -22,6 +22,12 @@ namespace dcurves::raster {
 // Buffers kept between calls (the decimated levels).
 struct BlurScratch {
   std::vector<float> coarse[2][3];
+  // Progress (may be null): called on the calling thread after each level
+  // of the pyramid with (progress_context, levels built / levels). A plain
+  // function pointer: the AVX2 build of the kernels instantiates no
+  // std::function code (blur_avx2.cpp).
+  void (*progress)(void* context, double fraction) = nullptr;
+  void* progress_context = nullptr;
 };
 
 // planes: 3 float planes W x H, blurred in place; sigma: W x H, output px

@@ -322,6 +322,7 @@ void variable_blur_isa(int W, int H, float* const planes[3], const float* sigma,
     const float vp = k < K ? float(var[k + 1]) : std::numeric_limits<float>::max();
     accumulate(sharp.c, W, H, sigma, cur, vm, vp, vtop, k == 1, rmin.data(), rmax.data());
     prev = cur;
+    if (sc.progress) sc.progress(sc.progress_context, double(k) / K);
   }
 }
 

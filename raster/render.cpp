@@ -367,7 +367,20 @@ struct Renderer::Impl {
       float* const planes[3] = {g.u[0].data(), g.u[1].data(), g.u[2].data()};
       float* const work[6] = {g.b[0].data(), g.b[1].data(), g.b[2].data(),
                               g.a.data(),    bg.b[0].data(), bg.a.data()};
+      struct BlurProgress {
+        Impl* self;
+        const RenderOptions* o;
+      } bp{this, &o};
+      if (o.progress) {
+        blur_scratch.progress = [](void* c, double f) {
+          auto* p = static_cast<BlurProgress*>(c);
+          p->self->report(*p->o, "blur", std::min(f, 0.999));
+        };
+        blur_scratch.progress_context = &bp;
+      }
       raster::variable_blur(GW, GH, planes, bg.u[0].data(), work, blur_scratch);
+      blur_scratch.progress = nullptr;
+      blur_scratch.progress_context = nullptr;
       stats.seconds_blur += since(t0);
       report(o, "blur", 1);
     }

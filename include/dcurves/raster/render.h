@@ -66,11 +66,12 @@ struct RenderOptions {
   // the full-multigrid start, then 0.2 + 0.8·log(e0/e)/log(e0/tolerance)
   // for the stopping rule's estimate e after each step (e0: the start's
   // estimate; --fast: 0.2 + 0.4 per step), the mean of the three channels;
-  // reported when it grew by at least 1 %. The direct solver and the blur
-  // report only 0 and 1. Threads: called on the calling thread or on the
-  // renderer's worker threads, one call at a time (the renderer
-  // serializes them), a few dozen times per render; it must be cheap and
-  // must not throw. The image does not depend on it.
+  // reported when it grew by at least 1 %. Blur: pyramid levels built /
+  // levels (about 10-20; the first ones, at full size, take longest). The
+  // direct solver's diffusion reports only 0 and 1. Threads: called on the
+  // calling thread or on the renderer's worker threads, one call at a time
+  // (the renderer serializes them), a few dozen times per render; it must
+  // be cheap and must not throw. The image does not depend on it.
   std::function<void(const char* stage, double fraction)> progress;
 };
 
