@@ -14,6 +14,7 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +62,7 @@ struct RenderOpts {
   bool no_blur = false, fast = false, preview = false, verbose = false, quiet = false, update_preview = false,
        force = false;
   int preview_size = 1024;
+  ProgressMode progress = ProgressMode::Auto;
 };
 
 // One file: `job.input` rendered to `job.output` (and/or its preview
@@ -230,6 +232,7 @@ void add_render(CLI::App& app, int& status) {
   sub->add_flag("-v,--verbose", o->verbose, "Print the timing breakdown (read, constraints, diffusion, blur, write)\n"
                 "and solver statistics to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "Print nothing but errors (no warnings, no progress)");
+  add_progress_option(sub, o->progress);
   sub->callback([o, &status] {
     RenderOptions ro;
     ro.width = o->width;
@@ -295,8 +298,19 @@ void add_render(CLI::App& app, int& status) {
     wo.quality = o->quality;
     wo.force = o->force;
     wo.dpi = o->dpi;
-    status = run_batch("render", jobs, o->jobs,
-                       [&](const BatchJob& job) { return render_one(*o, job, ro, wo, o->verbose); });
+    // One display for the batch: "file 2/5: diffusion 40%"; with --jobs > 1
+    // the file count alone (the renders run side by side).
+    ProgressReporter progress("render", o->progress, o->verbose, o->quiet);
+    const bool many = jobs.size() > 1;
+    if (many) progress.group("file", static_cast<long long>(jobs.size()), "file");
+    if (!many || o->jobs <= 1) ro.progress = progress.render_fn();
+    std::atomic<long long> done{0};
+    status = run_batch("render", jobs, o->jobs, [&](const BatchJob& job) {
+      Status st = render_one(*o, job, ro, wo, o->verbose);
+      if (many) progress.group_update(++done);
+      return st;
+    });
+    progress.finish();
   });
 }
 

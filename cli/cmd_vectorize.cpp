@@ -12,6 +12,7 @@
 #include <dcurves/vectorize/vectorize.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -121,6 +122,7 @@ void add_vectorize(CLI::App& app, int& status) {
     bool no_opticurve = false, no_subpixel = false, no_blur = false, preview = false, verbose = false,
          quiet = false, force = false;
     int preview_size = 1024, threads = 0, jobs = 1;
+    ProgressMode progress = ProgressMode::Auto;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("vectorize", kVectorizeHelp);
@@ -167,6 +169,7 @@ void add_vectorize(CLI::App& app, int& status) {
   add_jobs_option(sub, o->jobs);
   sub->add_flag("-v,--verbose", o->verbose, "Print counts and the time of each stage to stderr");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     ImageReadOptions ro;
@@ -184,7 +187,19 @@ void add_vectorize(CLI::App& app, int& status) {
       return;
     }
     const int threads = clamp_threads(o->threads, o->verbose, "vectorize");
+    // One display for the batch: "file 2/5: vectorize 40%"; with --jobs > 1
+    // the file count alone.
+    ProgressReporter bar("vectorize", o->progress, o->verbose, o->quiet);
+    const bool many = planned->size() > 1, staged = !many || o->jobs <= 1;
+    if (many) bar.group("file", static_cast<long long>(planned->size()), "file");
+    std::atomic<long long> done{0};
     status = run_batch("vectorize", *planned, o->jobs, [&](const BatchJob& job) -> Status {
+      struct Count {
+        ProgressReporter& bar;
+        std::atomic<long long>& done;
+        bool on;
+        ~Count() { if (on) bar.group_update(++done); }
+      } count{bar, done, many};
       auto in = resolve_input(job.input, InputKind::Image);
       if (!in) return in.error();
       auto target = resolve_output(job.output, o->format);
@@ -203,10 +218,8 @@ void add_vectorize(CLI::App& app, int& status) {
       v.color_fit.threads = threads;
       VectorizeStats st;
       Result<Document> doc = Document{};
-      {
-        Progress bar("vectorize", !o->quiet && planned->size() == 1);
-        doc = vectorize(*photo, v, [&](double f) { bar.update(f); }, &st);
-      }
+      if (staged) bar.stage("vectorize");
+      doc = vectorize(*photo, v, staged ? bar.fraction_fn() : ProgressFn{}, &st);
       if (!doc) return doc.error();
       if (o->preview)
         if (Status s = embed_preview(*doc, o->preview_size); !s) return s;
@@ -229,6 +242,7 @@ void add_vectorize(CLI::App& app, int& status) {
       }
       return Ok{};
     });
+    bar.finish();
   });
 }
 
@@ -237,6 +251,7 @@ void add_sample_colors(CLI::App& app, int& status) {
     std::string curves, photo, out, format, background;
     SampleColorsOptions s;
     bool keep_blur = false, preview = false, quiet = false, force = false;
+    ProgressMode progress = ProgressMode::Auto;
     double sigma = 1.0;
     int preview_size = 1024, threads = 0;
   };
@@ -266,6 +281,7 @@ void add_sample_colors(CLI::App& app, int& status) {
   add_preview_size_option(sub, o->preview_size, "The preview (--preview)");
   add_threads_option(sub, o->threads);
   sub->add_flag("-q,--quiet", o->quiet, "No progress display");
+  add_progress_option(sub, o->progress);
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     auto run = [&]() -> Status {
@@ -296,8 +312,9 @@ void add_sample_colors(CLI::App& app, int& status) {
       so.structure.threads = so.color_fit.threads = clamp_threads(o->threads, false, "sample-colors");
       Result<Document> out = Document{};
       {
-        Progress bar("sample-colors", !o->quiet);
-        out = sample_colors(*doc, *photo, so, [&](double f) { bar.update(f); });
+        ProgressReporter bar("sample-colors", o->progress, false, o->quiet);
+        bar.stage("sample-colors");
+        out = sample_colors(*doc, *photo, so, bar.fraction_fn());
       }
       if (!out) return out.error();
       if (o->preview)
