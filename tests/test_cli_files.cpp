@@ -392,3 +392,23 @@ TEST(CliFiles, VectorizeThroughPipes) {
   EXPECT_EQ(bytes(dir / "pipe.svg"), bytes(dir / "file.svg"));
   EXPECT_FALSE(bytes(dir / "pipe.svg").empty());
 }
+
+// A batch's progress counts files: with --progress=json the last "file"
+// line says 2 of 2, with one job or two (parsed by Python's json module).
+TEST(CliFiles, BatchProgressCountsFiles) {
+  const fs::path dir = temp_dir();
+  write_text(dir / "a.svg", kSimple);
+  write_text(dir / "b.svg", kOther);
+  const std::string py =
+      "import json,sys; ls=[json.loads(l) for l in open(sys.argv[1]) if l.strip()]; "
+      "f=[l for l in ls if l['stage']=='file']; "
+      "assert f and f[-1]['done']==2 and f[-1]['total']==2 and f[-1]['fraction']==1, ls; print('ok')";
+  for (const char* jobs : {"1", "2"}) {
+    std::string out;
+    ASSERT_EQ(run_command("(" + cli() + " render -j " + jobs + " " + quote((dir / "a.svg").string()) + " " +
+                              quote((dir / "b.svg").string()) + " -o " + quote((dir / "out").string() + "/") +
+                              " --progress=json 2> " + quote((dir / "p.json").string()) + ")", &out), 0) << out;
+    ASSERT_EQ(run_command("/usr/bin/python3 -c " + quote(py) + " " + quote((dir / "p.json").string()), &out), 0)
+        << jobs << ": " << out << read_text(dir / "p.json");
+  }
+}
