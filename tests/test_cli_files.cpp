@@ -412,3 +412,21 @@ TEST(CliFiles, BatchProgressCountsFiles) {
         << jobs << ": " << out << read_text(dir / "p.json");
   }
 }
+
+// keyframe and animate through pipes: a keyframe from stdin, the animation
+// to stdout (the same bytes as to a file), and its video to stdout.
+TEST(CliFiles, KeyframeAndAnimateThroughPipes) {
+  const fs::path dir = temp_dir();
+  write_text(dir / "a.svg", kSimple);
+  const std::string a = quote((dir / "a.svg").string());
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " keyframe " + a + " " + a + " -o " + quote((dir / "file.svg").string()), &out), 0) << out;
+  ASSERT_EQ(run_to_file("cat " + a + " | " + cli() + " keyframe - " + a + " -o - -f svg", dir / "pipe.svg", &out), 0) << out;
+  EXPECT_EQ(bytes(dir / "pipe.svg"), bytes(dir / "file.svg"));
+  ASSERT_EQ(run_to_file(cli() + " animate -q -w 64 --fps 4 - -o - -f avi < " + quote((dir / "file.svg").string()),
+                        dir / "pipe.avi", &out), 0) << out;
+  const std::string avi = bytes(dir / "pipe.avi");
+  ASSERT_GT(avi.size(), 12u);
+  EXPECT_EQ(avi.substr(0, 4), "RIFF");
+  EXPECT_EQ(avi.substr(8, 4), "AVI ");
+}
