@@ -109,13 +109,9 @@ void add_abstract(CLI::App& app, int& status) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool lines = o->mode == "lines";
     ImageReadOptions ro;
-    if (!o->background.empty()) {
-      auto bg = parse_background(o->background);
-      if (!bg) {
-        status = report("abstract", bg.error());
-        return;
-      }
-      for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
+    if (Status st = apply_background(o->background, ro); !st) {
+      status = report("abstract", st.error());
+      return;
     }
     auto in_path = resolve_input(o->in, InputKind::Image);
     if (!in_path) {

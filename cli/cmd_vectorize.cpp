@@ -173,13 +173,9 @@ void add_vectorize(CLI::App& app, int& status) {
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     ImageReadOptions ro;
-    if (!o->background.empty()) {
-      auto bg = parse_background(o->background);
-      if (!bg) {
-        status = report("vectorize", bg.error());
-        return;
-      }
-      for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
+    if (Status st = apply_background(o->background, ro); !st) {
+      status = report("vectorize", st.error());
+      return;
     }
     auto planned = plan_batch(o->in, o->out, o->format.empty() ? "svg" : o->format);
     if (!planned) {
@@ -286,11 +282,7 @@ void add_sample_colors(CLI::App& app, int& status) {
   sub->callback([o, &status] {
     auto run = [&]() -> Status {
       ImageReadOptions ro;
-      if (!o->background.empty()) {
-        auto bg = parse_background(o->background);
-        if (!bg) return bg.error();
-        for (int c = 0; c < 3; ++c) ro.background[c] = float((*bg)[c]);
-      }
+      if (Status st = apply_background(o->background, ro); !st) return st;
       if (o->curves == "-" && o->photo == "-")
         return make_error(ErrorCode::Argument, "only one of the curves and the photo can be - (standard input)");
       auto curves = resolve_input(o->curves, InputKind::Document);

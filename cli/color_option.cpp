@@ -150,6 +150,14 @@ Result<Rgb> parse_background(const std::string& text) {
              (hint.empty() ? std::string() : "; did you mean '" + hint + "'?"));
 }
 
+Status apply_background(const std::string& text, ImageReadOptions& options) {
+  if (text.empty()) return Ok{};
+  auto bg = parse_background(text);
+  if (!bg) return bg.error();
+  for (int c = 0; c < 3; ++c) options.background[c] = float((*bg)[c]);
+  return Ok{};
+}
+
 void add_background_option(CLI::App* sub, std::string& background, const std::string& what) {
   sub->add_option("-b,--background", background,
                   what + ": an SVG colour (white, #rrggbb, #rgb, rgb(R, G, B))");

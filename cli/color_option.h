@@ -9,6 +9,7 @@
 #include "commands.h"
 
 #include <dcurves/format/document.h>
+#include <dcurves/image/image_io.h>
 
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ namespace dcurves::cli {
 Result<Rgb> parse_background(const std::string& text);
 // The keyword names, sorted.
 const std::vector<std::string>& named_colors();
+// --background of the photo commands: `text` (if not empty) as the colour
+// under the input's transparent pixels (ImageReadOptions::background).
+Status apply_background(const std::string& text, ImageReadOptions& options);
 // -b/--background; `what` says what it colours.
 void add_background_option(CLI::App* sub, std::string& background, const std::string& what);
 

@@ -8,6 +8,7 @@
 //   OUTDIR/fish/vendor_completions.d/dcurves.fish  fish
 // The output depends on nothing but the definitions: no timestamps (the
 // date is DCURVES_MANUAL_DATE, fixed with the version).
+#include "app.h"
 #include "commands.h"
 #include "examples.h"
 #include "vision_commands.h"
@@ -297,17 +298,21 @@ std::string command_page(const CLI::App* sub, const Commands& commands) {
   return out;
 }
 
-const char* kTopDescription =
-    "diffusion curves: vector images whose curves carry a colour on each side and a blur, rendered "
-    "by solving a Poisson equation between the curves. Files: our SVG extension (.svg, or .svgz "
-    "gzipped; spec/format.md) and the 2008 prototype XML (.xml).";
+// The executable's description (app.h) without "dcurves VERSION - ", on one line.
+std::string top_description() {
+  std::string d = dcurves::cli::kDescription;
+  d = d.substr(d.find(" - ") + 3);
+  for (char& c : d)
+    if (c == '\n') c = ' ';
+  return d;
+}
 
 std::string top_page(const CLI::App& app, const Commands& commands) {
   std::string out = generated(".\\\"") + th("dcurves");
   out += ".SH NAME\ndcurves \\- " + roff(name_line(DCURVES_DESCRIPTION)) + "\n";
   out += ".SH SYNOPSIS\n.B dcurves\n\\fICOMMAND\\fR [\\fIOPTIONS\\fR] [\\fIARGUMENTS\\fR]\n.br\n";
   out += ".B dcurves\n\\fB\\-h\\fR | \\fB\\-V\\fR\n";
-  out += ".SH DESCRIPTION\n" + roff(std::string("D") + (kTopDescription + 1)) + "\n";
+  out += ".SH DESCRIPTION\n" + roff("D" + top_description().substr(1)) + "\n";
   out += ".PP\nEach command has its own page, \\fBdcurves\\-\\fR\\fICOMMAND\\fR(1), and its own "
          "\\fB\\-\\-help\\fR.\n";
   out += ".SH COMMANDS\n";
@@ -544,16 +549,10 @@ int main(int argc, char** argv) {
   }
   return dcurves::cli::run_guarded([&]() -> int {
     // The same definitions as main.cpp and vision_main.cpp.
-    CLI::App app{"dcurves", "dcurves"};
-    app.set_version_flag("-V,--version", std::string("dcurves " DCURVES_VERSION),
-                         "Print the version, the format versions, the libraries and the plugins, and exit");
+    CLI::App app{dcurves::cli::kDescription, "dcurves"};
+    app.set_version_flag("-V,--version", std::string("dcurves " DCURVES_VERSION), dcurves::cli::kVersionHelp);
     int status = 0;
-    dcurves::cli::add_info(app, status);
-    dcurves::cli::add_validate(app, status);
-    dcurves::cli::add_convert(app, status);
-    dcurves::cli::add_keyframe(app, status);
-    dcurves::cli::add_render(app, status);
-    dcurves::cli::add_animate(app, status);
+    dcurves::cli::add_core_commands(app, status);
 #ifdef DCURVES_DOCGEN_VISION
     dcurves::cli::add_vectorize(app, status);
     dcurves::cli::add_sample_colors(app, status);

@@ -2,6 +2,7 @@
 // dcurves: the command-line front end. One subcommand per job; each has --help.
 // The commands built on OpenCV run in the vision plugin (vision_commands.h),
 // so every other command starts without loading OpenCV or OpenImageIO.
+#include "app.h"
 #include "commands.h"
 #include "examples.h"
 #include "vision_commands.h"
@@ -78,23 +79,12 @@ int main(int argc, char** argv) {
     if (argc > 1)
       for (const auto& c : dcurves::cli::kVisionCommands)
         if (std::strcmp(argv[1], c.name) == 0) return run_vision(argc, argv);
-    CLI::App app{
-        "dcurves " DCURVES_VERSION " - diffusion curves: vector images whose curves carry a colour\n"
-        "on each side and a blur, rendered by solving a Poisson equation between the curves.\n"
-        "Files: our SVG extension (.svg, or .svgz gzipped; spec/format.md) and the 2008 prototype XML\n"
-        "(.xml).",
-        "dcurves"};
+    CLI::App app{dcurves::cli::kDescription, "dcurves"};
     app.require_subcommand(1);
-    app.set_version_flag("-V,--version", [] { return version_text(); },
-                         "Print the version, the format versions, the libraries and the plugins, and exit");
+    app.set_version_flag("-V,--version", [] { return version_text(); }, dcurves::cli::kVersionHelp);
     app.footer("Run 'dcurves <command> --help' for the options of a command.");
     int status = 0;
-    dcurves::cli::add_info(app, status);
-    dcurves::cli::add_validate(app, status);
-    dcurves::cli::add_convert(app, status);
-    dcurves::cli::add_keyframe(app, status);
-    dcurves::cli::add_render(app, status);
-    dcurves::cli::add_animate(app, status);
+    dcurves::cli::add_core_commands(app, status);
     // Listed here, run by the plugin (main() hands them over before parsing).
     for (const auto& c : dcurves::cli::kVisionCommands) app.add_subcommand(c.name, c.help);
     dcurves::cli::add_examples(app);

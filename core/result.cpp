@@ -30,19 +30,16 @@ std::string message_number(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string Error::to_string() const {
-  std::string s;
-  if (!file.empty()) {
-    s += file;
-    if (line > 0) {
-      s += ":" + std::to_string(line);
-      if (column > 0) s += ":" + std::to_string(column);
-    }
-    s += ": ";
+std::string message_location(const std::string& file, int line, int column) {
+  if (file.empty()) return {};
+  std::string s = file;
+  if (line > 0) {
+    s += ":" + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
   }
-  s += "error: ";
-  s += message;
-  return s;
+  return s + ": ";
 }
+
+std::string Error::to_string() const { return message_location(file, line, column) + "error: " + message; }
 
 }  // namespace dcurves

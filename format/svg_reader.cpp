@@ -756,18 +756,7 @@ class Reader {
 
 }  // namespace
 
-std::string ReadWarning::to_string() const {
-  std::string s;
-  if (!file.empty()) {
-    s += file;
-    if (line > 0) {
-      s += ":" + std::to_string(line);
-      if (column > 0) s += ":" + std::to_string(column);
-    }
-    s += ": ";
-  }
-  return s + "warning: " + message;
-}
+std::string ReadWarning::to_string() const { return message_location(file, line, column) + "warning: " + message; }
 
 Result<Document> read_svg(std::string_view text, const SvgReadOptions& opt) {
   return Reader(text, opt).run();

@@ -33,6 +33,10 @@ DCURVES_API const char* error_code_name(ErrorCode c);
 // "inf"/"-inf" spelled out; never hundreds of digits.
 DCURVES_API std::string message_number(double v);
 
+// "file:line:column: " with the parts that are known ("" without a file):
+// the start of every error and warning message.
+DCURVES_API std::string message_location(const std::string& file, int line, int column);
+
 struct DCURVES_API Error {
   ErrorCode code = ErrorCode::Internal;
   std::string file;   // empty when not from a file
