@@ -20,11 +20,10 @@ namespace {
 
 std::string cli() { return quote(cli_path().string()); }
 
-const char* kSimple = R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:q="urn:dcurves:diffusion-curves"
-     width="200" height="100">
-  <path d="M 10 50 C 60 0 140 100 190 50" q:id="wave" q:left="0 #ff0000;1 #ffff00"
-        q:right="0 #0000ff" q:blur="0 0;1 4"/>
-  <path d="M 100 20 h 20 v 20 h -20 z" q:left="0 #000000" q:right="0 #ffffff"/>
+// A blurred wave and a closed square (2 curves, 1 closed).
+const char* kSimple = R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:q="urn:dcurves:diffusion-curves" width="200" height="100">
+  <path d="M 12 60 C 70 5 130 95 188 40" q:left="0 #e03010;1 #f0e020" q:right="0 #1030c0" q:blur="0 1;1 3"/>
+  <path d="M 40 20 h 24 v 24 h -24 z" q:left="0 #101010" q:right="0 #f0f0f0"/>
 </svg>
 )";
 
