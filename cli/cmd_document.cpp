@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // info, validate and convert: the document-level subcommands.
+#include "color_option.h"
 #include "commands.h"
 #include "files.h"
 
@@ -314,7 +315,7 @@ void add_validate(CLI::App& app, int& status) {
 void add_convert(CLI::App& app, int& status) {
   struct Opts {
     std::vector<std::string> files;
-    std::string out, format, export_blur = "fit";
+    std::string out, format, export_blur = "fit", background;
     bool preview = false, no_preview = false, force = false;
     int preview_size = 1024, jobs = 1;
   };
@@ -362,6 +363,8 @@ void add_convert(CLI::App& app, int& status) {
                 "SVG output: render the image and embed it as a PNG preview under the curves'\n"
                 "fallback strokes, so viewers without the extension show the picture (spec §10)");
   add_preview_size_option(sub, o->preview_size, "The embedded preview (--preview)");
+  add_background_option(sub, o->background,
+                        "With --preview, the preview's colour where no curve reaches (default black)");
 #endif
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
   add_force_flag(sub, o->force);
@@ -457,7 +460,13 @@ void add_convert(CLI::App& app, int& status) {
       if (o->no_preview) doc->preview.reset();
 #ifdef DCURVES_HAVE_raster
       if (o->preview) {
-        auto preview = make_preview(*doc, o->preview_size);
+        RenderOptions base;
+        if (!o->background.empty()) {
+          auto bg = parse_background(o->background);
+          if (!bg) return bg.error();
+          base.background = *bg;
+        }
+        auto preview = make_preview(*doc, o->preview_size, base);
         if (!preview) return preview.error();
         doc->preview = std::move(*preview);
       }

@@ -4,6 +4,7 @@
 // errors per file, --jobs), the rsvg-convert short forms, --dpi (size and
 // the resolution stored in PNG and JPEG) and --background (checked against
 // rsvg-convert, an independent SVG colour parser).
+#include <dcurves/format/io.h>
 #include <dcurves/image/image_io.h>
 
 #include "testing.h"
@@ -428,4 +429,23 @@ TEST(CliFiles, KeyframeAndAnimateThroughPipes) {
   ASSERT_GT(avi.size(), 12u);
   EXPECT_EQ(avi.substr(0, 4), "RIFF");
   EXPECT_EQ(avi.substr(8, 4), "AVI ");
+}
+
+// convert --preview -b: the embedded preview of a file without curves has
+// the background colour (read back from the file and decoded).
+TEST(CliFiles, PreviewBackground) {
+  const fs::path dir = temp_dir();
+  write_text(dir / "empty.svg", "<svg xmlns='http://www.w3.org/2000/svg' width='6' height='4'/>");
+  std::string out;
+  ASSERT_EQ(run_command(cli() + " convert " + quote((dir / "empty.svg").string()) + " --preview -b '#ff8000' -o " +
+                            quote((dir / "p.svg").string()), &out), 0) << out;
+  auto doc = load_document((dir / "p.svg").string());
+  ASSERT_TRUE(doc) << doc.error().to_string();
+  ASSERT_TRUE(doc->preview);
+  auto img = decode_image(doc->preview->data.data(), doc->preview->data.size());
+  ASSERT_TRUE(img) << img.error().to_string();
+  EXPECT_EQ(img->width, 6);
+  EXPECT_EQ(img->rgb[0], 1.f);
+  EXPECT_EQ(img->rgb[1], 128 / 255.f);
+  EXPECT_EQ(img->rgb[2], 0.f);
 }
