@@ -316,7 +316,7 @@ void add_convert(CLI::App& app, int& status) {
   struct Opts {
     std::vector<std::string> files;
     std::string out, format, export_blur = "fit", background;
-    bool preview = false, no_preview = false, force = false;
+    bool preview = false, no_preview = false, force = false, quiet = false;
     int preview_size = 1024, jobs = 1;
   };
   auto o = std::make_shared<Opts>();
@@ -367,6 +367,7 @@ void add_convert(CLI::App& app, int& status) {
                         "With --preview, the preview's colour where no curve reaches (default black)");
 #endif
   sub->add_flag("--no-preview", o->no_preview, "SVG output: drop a preview the input carries");
+  sub->add_flag("-q,--quiet", o->quiet, "Print nothing but errors (not the warnings of a repaired mirror, spec §5.6)");
   add_force_flag(sub, o->force);
   sub->callback([o, &status] {
     std::vector<std::string> inputs = o->files;
@@ -447,7 +448,11 @@ void add_convert(CLI::App& app, int& status) {
         return make_error(ErrorCode::Argument,
                           "--preview and --no-preview apply to .svg output only", out);
       }
-      auto doc = load_document(in);
+      std::vector<ReadWarning> warnings;  // a repaired mirror (spec §5.6)
+      auto doc = load_document(in, {}, &warnings);
+      if (!o->quiet)
+        for (const ReadWarning& w : warnings)
+          std::fprintf(stderr, "dcurves convert: %s\n", display_name(w.to_string()).c_str());
       if (!doc && doc.error().code == ErrorCode::Unsupported && fmt == FileFormat::Svg &&
           !o->preview) {
         // An animation: SVG to SVG keeps every keyframe (format 1.1).

@@ -206,6 +206,14 @@ TEST(Cli, ValidateAndRenderReportABakedMirror) {
   auto orig = load_document(ours.string());
   ASSERT_TRUE(orig.ok());
   EXPECT_EQ(doc->curves[0].left, orig->curves[0].right);
+  // convert writes the repaired sides and says so, unless -q.
+  ASSERT_EQ(run_command(cli() + " convert " + quote(flipped.string()) + " -o " + quote((dir / "fixed.svg").string()), &out), 0);
+  EXPECT_NE(out.find("dcurves convert: " + flipped.string() + ":4:5: warning: curve 's-curve'"), std::string::npos) << out;
+  ASSERT_EQ(run_command(cli() + " convert -q " + quote(flipped.string()) + " -o " + quote((dir / "fixed.svg").string()), &out), 0);
+  EXPECT_EQ(out, "");
+  auto fixed = load_document((dir / "fixed.svg").string());
+  ASSERT_TRUE(fixed.ok());
+  EXPECT_EQ(fixed->curves[0].left, orig->curves[0].right);
 }
 
 TEST(Cli, ConvertSvgToXmlAndBack) {
