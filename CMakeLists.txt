@@ -49,7 +49,7 @@ find_package(glm REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(CLI11 REQUIRED)
 # OpenImageIO is looked for by image/ (its plugin only), CGAL by mesh/.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video videoio)
 find_package(Threads REQUIRED)
 if(DCURVES_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -30,6 +30,9 @@ if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
     opencv_core opencv_imgproc)
 endif()
 if(TARGET dcurves_convert)
+  # Not a Google Benchmark: the video simplification's measures, scripts/quality.
+  add_executable(quality_video quality_video.cpp)
+  target_link_libraries(quality_video PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   add_executable(bench_abstract bench_abstract.cpp)
   target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster
     dcurves::image dcurves::format benchmark::benchmark opencv_core opencv_imgproc)

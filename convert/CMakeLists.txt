@@ -1,15 +1,19 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # dcurves::convert — structure-preserving abstraction of photos (thesis
 # ch. 2 §3.3, §4): detail removal, shape abstraction, line drawings, local
-# control, by gradient reconstruction (DCT Poisson solve). Needs the structure
+# control, by gradient reconstruction (DCT Poisson solve); temporally coherent
+# video simplification (Part II ch. 1: spatiotemporal morphology along the
+# optical flow, OpenCV's DIS or Farnebäck flow). Needs the structure
 # module, and the vectorizer's chain tracing and curve fitting.
 if(TARGET dcurves_structure AND TARGET dcurves_vectorize)
   dcurves_add_module(convert
     abstract.cpp
     lines.cpp
     poisson.cpp
+    video.cpp
+    video_morph.cpp
   )
   target_link_libraries(dcurves_convert
     PUBLIC dcurves::structure dcurves::raster dcurves::format dcurves::vectorize
-    PRIVATE opencv_core opencv_imgproc)
+    PRIVATE opencv_core opencv_imgproc opencv_video)
 endif()

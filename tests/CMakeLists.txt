@@ -30,7 +30,7 @@ foreach(src ${DCURVES_TEST_SOURCES})
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/image
-    ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize)
+    ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize ${PROJECT_SOURCE_DIR}/convert)
   target_link_libraries(${name} PRIVATE dcurves_testing ${DCURVES_TEST_LIBS} GTest::gtest_main
     pugixml::pugixml Eigen3::Eigen Threads::Threads)
   # Tests that drive external programs (Inkscape, rsvg-convert) or big direct
@@ -51,7 +51,7 @@ endforeach()
 
 # Tests that call OpenCV themselves link it (in a shared build it does not
 # come through the dcurves libraries).
-foreach(t test_vectorize test_structure test_abstract test_vectorize_parts)
+foreach(t test_vectorize test_structure test_abstract test_vectorize_parts test_video_simplify)
   if(TARGET ${t})
     target_link_libraries(${t} PRIVATE opencv_core opencv_imgproc)
   endif()

@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Not a Google Benchmark: the measures of the video simplification (thesis
+// Part II ch. 1) — flicker, popping, motion following, occlusion ghosts and
+// speed — for the tapered 3D element against the per-frame 2D filter and the
+// constant-width 3D element. Figures in docs/PERFORMANCE.md (scripts/quality).
+//
+//   quality_video [VIDEO] [--frames N] [--width W --height H]
+//
+// VIDEO (default: opencv-doc's vtest.avi, a static camera) is resized to
+// W×H (default 640×480). Synthetic clips: a textured pan with a known flow
+// and sensor noise, and an occluder crossing a static background.
+#include <dcurves/convert/video.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace dcurves;
+
+namespace {
+
+float texture(double x, double y) {
+  double s = 0;
+  const double f[][3] = {{0.031, 0.017, 0.0}, {0.11, -0.07, 1.0}, {0.23, 0.19, 2.0}, {0.47, 0.41, 0.5}};
+  for (const auto& k : f) s += std::sin(k[0] * x * 6.2831 + k[1] * y * 6.2831 + k[2]);
+  return float(0.5 + 0.12 * s);
+}
+
+// Content moving by (vx, vy) px a frame, plus Gaussian noise σ (0–1).
+Image pan_frame(int w, int h, int t, double vx, double vy, double noise) {
+  Image im;
+  im.width = w, im.height = h;
+  im.rgb.resize(std::size_t(w) * h * 3);
+  std::mt19937 rng(7919u + unsigned(t));
+  std::normal_distribution<float> n(0.f, float(noise));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float v = texture(x - t * vx, y - t * vy);
+      float* p = im.pixel(y, x);
+      p[0] = v + n(rng), p[1] = 0.8f * v + 0.1f + n(rng), p[2] = 1.f - v + n(rng);
+    }
+  return im;
+}
+
+// Bilinear lookup of channel c at (x, y), clamped.
+float sample(const Image& im, double x, double y, int c) {
+  x = std::clamp(x, 0.0, im.width - 1.0), y = std::clamp(y, 0.0, im.height - 1.0);
+  const int x0 = std::min(int(x), im.width - 2), y0 = std::min(int(y), im.height - 2);
+  const double fx = x - x0, fy = y - y0;
+  auto v = [&](int i, int j) { return double(im.pixel(j, i)[c]); };
+  return float((v(x0, y0) * (1 - fx) + v(x0 + 1, y0) * fx) * (1 - fy) +
+               (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
+}
+
+struct Change {
+  double mse = 0;   // mean squared frame-to-frame change (0–1 values)
+  double p99 = 0;   // 99th percentile of the per-pixel change (max over channels), in 1/255
+  double psnr = 0;  // of frame t+1 (moved back) against frame t
+};
+
+// Frame-to-frame change of a clip moving by (vx, vy) a frame, on the pixels
+// where mask (W·H) is true (all if empty), margin px from the borders.
+Change change(const std::vector<Image>& v, double vx, double vy, const std::vector<char>& mask, int margin) {
+  std::vector<float> d;
+  double s = 0;
+  long n = 0;
+  for (std::size_t t = 0; t + 1 < v.size(); ++t)
+    for (int y = margin; y < v[t].height - margin; ++y)
+      for (int x = margin; x < v[t].width - margin; ++x) {
+        if (!mask.empty() && !mask[std::size_t(y) * v[t].width + x]) continue;
+        float worst = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double e = sample(v[t + 1], x + vx, y + vy, c) - v[t].pixel(y, x)[c];
+          s += e * e, ++n;
+          worst = std::max(worst, float(std::abs(e)));
+        }
+        d.push_back(worst * 255);
+      }
+  Change c;
+  c.mse = n ? s / n : 0;
+  if (!d.empty()) {
+    std::nth_element(d.begin(), d.begin() + long(d.size() * 0.99), d.end());
+    c.p99 = d[std::size_t(d.size() * 0.99)];
+  }
+  c.psnr = c.mse > 0 ? 10 * std::log10(1 / c.mse) : 99;
+  return c;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Filter {
+  const char* name;
+  VideoSimplifyOptions o;
+};
+
+std::vector<Filter> filters() {
+  VideoSimplifyOptions f2d, flat, taper, still;
+  f2d.frames = 1;
+  flat.taper = false;
+  still.follow_flow = false;
+  return {{"per-frame 2D", f2d}, {"3D constant width", flat}, {"3D tapered", taper}, {"3D, flow ignored", still}};
+}
+
+std::vector<Image> run(const std::vector<Image>& clip, const VideoSimplifyOptions& o, std::vector<double>* flow_s,
+                       std::vector<double>* filter_s) {
+  auto s = VideoSimplifier::create(clip[0].width, clip[0].height, o);
+  if (!s) {
+    std::fprintf(stderr, "quality_video: %s\n", s.error().message.c_str());
+    std::exit(1);
+  }
+  std::vector<Image> out;
+  double fl = 0, fi = 0;
+  for (const Image& f : clip) {
+    (void)s->push(f, &out);
+    if (flow_s) flow_s->push_back(s->stats().flow_seconds - fl);
+    if (filter_s) filter_s->push_back(s->stats().filter_seconds - fi);
+    fl = s->stats().flow_seconds, fi = s->stats().filter_seconds;
+  }
+  (void)s->finish(&out);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::string video, strips;
+  int nframes = 60, W = 640, H = 480;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) nframes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--width") && i + 1 < argc) W = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--height") && i + 1 < argc) H = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--strips") && i + 1 < argc) strips = argv[++i];
+    else video = argv[i];
+  }
+  if (video.empty()) {
+    const char* d = std::getenv("DCURVES_DATA");
+    const char* home = std::getenv("HOME");
+    video = (d ? std::string(d) : std::string(home ? home : ".") + "/.cache/dcurves") + "/opencv/vtest.avi";
+  }
+
+  // 1. Synthetic pan (known flow), noise σ = 2/255: motion-compensated change.
+  {
+    const double vx = 1.5, vy = 0.5;
+    std::vector<Image> clip;
+    for (int t = 0; t < 40; ++t) clip.push_back(pan_frame(256, 192, t, vx, vy, 2 / 255.0));
+    std::printf("Synthetic pan 256x192, 40 frames, (%.1f, %.1f) px/frame, noise 2/255\n", vx, vy);
+    std::printf("  %-20s %12s %10s %14s\n", "filter", "flicker MSE", "p99 /255", "follow dB");
+    for (const Filter& f : filters()) {
+      const auto out = run(clip, f.o, nullptr, nullptr);
+      // Skip the first and last k frames (the element is cut there).
+      std::vector<Image> mid(out.begin() + 9, out.end() - 9);
+      const Change c = change(mid, vx, vy, {}, 16);
+      std::printf("  %-20s %12.3g %10.2f %14.2f\n", f.name, c.mse, c.p99, c.psnr);
+    }
+  }
+
+  // 2. Occluder: a 40×40 dark square crossing a static background at 3
+  // px/frame. Ghost: the revealed pixels against the background's own
+  // simplification, once uncovered for ≥ 2(k−1) frames and farther than
+  // 4·size from the square.
+  {
+    const int w = 256, h = 128, n = 60, side = 40;
+    std::vector<Image> bg, occ;
+    for (int t = 0; t < n; ++t) {
+      bg.push_back(pan_frame(w, h, 0, 0, 0, 0));
+      Image f = bg.back();
+      const int x0 = 10 + 3 * t, y0 = 44;
+      for (int y = y0; y < y0 + side; ++y)
+        for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x)
+          for (int c = 0; c < 3; ++c) f.pixel(y, x)[c] = 0.05f;
+      occ.push_back(f);
+    }
+    const VideoSimplifyOptions o;
+    const auto ref = run(bg, o, nullptr, nullptr), got = run(occ, o, nullptr, nullptr);
+    if (!strips.empty()) {
+      // Rows: frames 6, 12, 20, 30; columns: input, output, the background's
+      // output, 10 × |difference|.
+      const int rows[] = {6, 12, 20, 30};
+      cv::Mat strip(4 * h, 4 * w, CV_8UC3);
+      for (int r = 0; r < 4; ++r) {
+        const int t = rows[r];
+        const Image* col[3] = {&occ[t], &got[t], &ref[t]};
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c) {
+              for (int k = 0; k < 3; ++k)
+                strip.at<cv::Vec3b>(r * h + y, k * w + x)[2 - c] =
+                    cv::saturate_cast<uchar>(std::lround(255 * col[k]->pixel(y, x)[c]));
+              strip.at<cv::Vec3b>(r * h + y, 3 * w + x)[2 - c] = cv::saturate_cast<uchar>(
+                  std::lround(2550 * std::abs(got[t].pixel(y, x)[c] - ref[t].pixel(y, x)[c])));
+            }
+      }
+      cv::imwrite(strips + "/video-occluder.png", strip);
+    }
+    // The largest difference by the number of frames since the pixel was
+    // last covered (at least 28 px = 4·size from the square now).
+    const int ages[] = {1, 5, 9, 13, 17, 21};
+    double worst[6] = {0};
+    long count[6] = {0};
+    std::vector<int> last(std::size_t(w) * h, -1000);  // last frame that covered each pixel
+    for (int t = 0; t < n; ++t) {
+      const int x0 = 10 + 3 * t, y0 = 44;
+      for (int y = y0; y < y0 + side; ++y)
+        for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x) last[std::size_t(y) * w + x] = t;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const int l = last[std::size_t(y) * w + x];
+          const int dx = std::max({x0 - x, x - (x0 + side - 1), 0}), dy = std::max({y0 - y, y - (y0 + side - 1), 0});
+          if (l < 0 || std::max(dx, dy) < 28) continue;
+          for (int a = 0; a < 6; ++a) {
+            if (t - l < ages[a] || (a < 5 && t - l >= ages[a + 1])) continue;
+            for (int c = 0; c < 3; ++c) {
+              const double e = double(std::abs(got[t].pixel(y, x)[c] - ref[t].pixel(y, x)[c])) * 255;
+              if (e > worst[a] && a == 5 && std::getenv("QV_DEBUG"))
+                std::printf("  %.1f at x=%d y=%d t=%d c=%d: %.3f vs %.3f (last covered %d)\n", e, x, y, t, c,
+                            got[t].pixel(y, x)[c], ref[t].pixel(y, x)[c], l);
+              worst[a] = std::max(worst[a], e);
+            }
+            ++count[a];
+          }
+        }
+    }
+    std::printf("Occluder 40x40 at 3 px/frame over a static texture: largest difference (/255) of the revealed\n"
+                "pixels from the background's own simplification, by frames since uncovered:\n ");
+    for (int a = 0; a < 6; ++a) std::printf("  %d%s: %.1f", ages[a], a < 5 ? "" : "+", worst[a]);
+    std::printf("\n");
+  }
+
+  // 3. A real clip: static regions, speed.
+  cv::VideoCapture cap(video);
+  if (!cap.isOpened()) {
+    std::printf("%s: cannot open (run scripts/setup); no real-clip figures\n", video.c_str());
+    return 0;
+  }
+  std::vector<Image> clip;
+  cv::Mat m, r;
+  while ((int)clip.size() < nframes && cap.read(m)) {
+    cv::resize(m, r, cv::Size(W, H), 0, 0, cv::INTER_AREA);
+    Image im;
+    im.width = W, im.height = H;
+    im.rgb.resize(std::size_t(W) * H * 3);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        for (int c = 0; c < 3; ++c) im.pixel(y, x)[c] = r.at<cv::Vec3b>(y, x)[2 - c] / 255.f;
+    clip.push_back(std::move(im));
+  }
+  // Static: the input changes by less than 8/255 (every channel) between
+  // every pair of consecutive frames.
+  std::vector<char> still(std::size_t(W) * H, 1);
+  for (std::size_t t = 0; t + 1 < clip.size(); ++t)
+    for (std::size_t k = 0; k < still.size(); ++k)
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(clip[t + 1].rgb[3 * k + c] - clip[t].rgb[3 * k + c]) > 8 / 255.f) still[k] = 0;
+  long nstill = std::count(still.begin(), still.end(), 1);
+  std::printf("%s: %zu frames at %dx%d, static pixels %.1f%%\n", video.c_str(), clip.size(), W, H,
+              100.0 * nstill / still.size());
+  std::printf("  %-20s %12s %10s %10s %10s\n", "filter", "flicker MSE", "p99 /255", "flow s/f", "filter s/f");
+  for (const Filter& f : filters()) {
+    std::vector<double> fl, fi;
+    const auto out = run(clip, f.o, &fl, &fi);
+    const std::size_t skip = std::min<std::size_t>(9, out.size() / 2), warm = std::min<std::size_t>(17, fl.size() - 1);
+    std::vector<Image> mid(out.begin() + long(skip), out.end() - long(skip));
+    const Change c = change(mid, 0, 0, still, 4);
+    // Per frame: the median over the frames pushed after the window filled.
+    std::vector<double> flm(fl.begin() + long(warm), fl.end()), fim(fi.begin() + long(warm), fi.end());
+    std::printf("  %-20s %12.3g %10.2f %10.3f %10.3f\n", f.name, c.mse, c.p99, median(flm), median(fim));
+  }
+  return 0;
+}
