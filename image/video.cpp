@@ -23,6 +23,18 @@ const PluginInfo kVideo{"videoio", "libopencv-videoio406 (Debian), or build dcur
 
 }  // namespace
 
+namespace image_detail {
+
+Result<const DcurvesVideoPluginV1*> video_plugin(const std::string& what, const std::string& path) {
+  auto h = load_plugin(kVideo);
+  if (!h) return make_error(h.error().code, what + ": " + h.error().message, path);
+  auto f = plugin_symbol(*h, "dcurves_videoio_plugin_v1", kVideo);
+  if (!f) return f.error();
+  return reinterpret_cast<DcurvesVideoPluginFn>(*f)();
+}
+
+}  // namespace image_detail
+
 struct VideoWriter::Impl {
   const DcurvesVideoPluginV1* plugin = nullptr;
   void* writer = nullptr;
@@ -51,13 +63,11 @@ Result<VideoWriter> VideoWriter::open(const std::string& path, double fps, int w
     return make_error(ErrorCode::Argument, "the frame rate must be positive", path);
   if (width <= 0 || height <= 0)
     return make_error(ErrorCode::Argument, "the frame size must be positive", path);
-  auto h = load_plugin(kVideo);
-  if (!h) return make_error(h.error().code, "cannot write " + ext + ": " + h.error().message, path);
-  auto f = plugin_symbol(*h, "dcurves_videoio_plugin_v1", kVideo);
-  if (!f) return f.error();
+  auto plugin = image_detail::video_plugin("cannot write " + ext, path);
+  if (!plugin) return plugin.error();
   VideoWriter v;
   Impl& m = *v.impl_;
-  m.plugin = reinterpret_cast<DcurvesVideoPluginFn>(*f)();
+  m.plugin = *plugin;
   m.path = path;
   m.width = width;
   m.height = height;

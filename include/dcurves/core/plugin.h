@@ -44,7 +44,7 @@ DCURVES_API std::string find_plugin(const std::string& name);
 }  // namespace dcurves
 
 // Defined by every plugin (extern "C").
-#define DCURVES_PLUGIN_ABI_REVISION "2"  // 2: ImageWriteOptions::dpi
+#define DCURVES_PLUGIN_ABI_REVISION "3"  // 2: ImageWriteOptions::dpi; 3: the videoio reader
 
 // In one source file of each plugin: its ABI tag.
 #define DCURVES_DEFINE_PLUGIN_ABI()                                                  \
