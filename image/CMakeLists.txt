@@ -12,6 +12,7 @@ dcurves_add_module(image
   png.cpp
   jpeg.cpp
   video.cpp
+  frames.cpp
 )
 target_link_libraries(dcurves_image
   PUBLIC dcurves::core
