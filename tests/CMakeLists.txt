@@ -63,10 +63,13 @@ if(TARGET test_progress)
   target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
   target_link_libraries(test_progress PRIVATE CLI11::CLI11 util)
 endif()
-# The animate CLI test reads its videos back with OpenCV.
-if(TARGET test_animate_cli)
-  target_link_libraries(test_animate_cli PRIVATE opencv_core opencv_videoio)
-endif()
+# The animate CLI test reads its videos back with OpenCV; the frames test
+# compares its video reader with OpenCV's.
+foreach(t test_animate_cli test_frames)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE opencv_core opencv_videoio)
+  endif()
+endforeach()
 
 # The C API exercised from C (not C++): tests/c/test_capi.c.
 if(TARGET dcurves_capi)
