@@ -8,6 +8,7 @@
 #include <dcurves/format/animation.h>
 #include <dcurves/format/io.h>
 #ifdef DCURVES_HAVE_raster
+#include <dcurves/image/frames.h>
 #include <dcurves/image/image_io.h>
 #include <dcurves/image/video.h>
 #include <dcurves/raster/render.h>
@@ -179,50 +180,6 @@ void add_keyframe(CLI::App& app, int& status) {
 
 namespace {
 
-// A frame-name pattern: text with one %d, %Nd or %0Nd (and %% for '%').
-struct Pattern {
-  std::string head, tail;
-  int width = 0;
-  bool zero = false;
-  std::string name(int k) const {
-    std::string n = std::to_string(k);
-    if (int(n.size()) < width) n.insert(0, std::size_t(width - int(n.size())), zero ? '0' : ' ');
-    return head + n + tail;
-  }
-};
-
-Result<Pattern> parse_pattern(const std::string& s) {
-  Pattern p;
-  int conversions = 0;
-  std::string* cur = &p.head;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] != '%') {
-      *cur += s[i];
-      continue;
-    }
-    if (i + 1 < s.size() && s[i + 1] == '%') {
-      *cur += '%';
-      ++i;
-      continue;
-    }
-    std::size_t j = i + 1;
-    if (j < s.size() && s[j] == '0') p.zero = true, ++j;
-    int w = 0;
-    while (j < s.size() && s[j] >= '0' && s[j] <= '9' && w < 100) w = 10 * w + (s[j++] - '0');
-    if (j >= s.size() || s[j] != 'd' || w >= 100)
-      return make_error(ErrorCode::Argument,
-                        "-o " + s + ": a frame pattern takes one %d, %Nd or %0Nd (and %% for '%')");
-    p.width = w;
-    cur = &p.tail;
-    ++conversions;
-    i = j;
-  }
-  if (conversions != 1)
-    return make_error(ErrorCode::Argument,
-                      "-o " + s + ": a frame pattern takes exactly one %d, %Nd or %0Nd");
-  return p;
-}
-
 std::string lower_ext(const std::string& path) {
   std::string e = fs::path(path).extension().string();
   for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -280,10 +237,10 @@ void add_animate(CLI::App& app, int& status) {
     // Everything is checked before the first file is created.
     const bool pattern = out.find('%') != std::string::npos;
     const std::string ext = lower_ext(out);
-    Pattern pat;
+    FramePattern pat;
     if (pattern) {
-      auto p = parse_pattern(out);
-      if (!p) return fail(p.error());
+      auto p = FramePattern::parse(out);
+      if (!p) return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + p.error().message));
       pat = *p;
       if (Status st = check_image_output(out); !st)
         return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + st.error().message));
