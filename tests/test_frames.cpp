@@ -113,6 +113,37 @@ TEST(FrameReader, ReadsVtestAviAsOpenCvDoes) {
   EXPECT_FALSE(*again);
 }
 
+TEST(FrameReader, OpensTheOtherSampleVideos) {
+  const fs::path dir = testing::opencv_data_dir();
+  if (dir.empty()) GTEST_SKIP() << "opencv data not found (scripts/setup fetches it)";
+  for (const char* name : {"tree.avi", "Megamind.avi"}) {
+    const std::string path = (dir / name).string();
+    cv::VideoCapture cap(path);
+    auto r = FrameReader::open(path);
+    ASSERT_TRUE(r.ok()) << r.error().to_string();
+    EXPECT_EQ(r->info().width, int(cap.get(cv::CAP_PROP_FRAME_WIDTH))) << name;
+    EXPECT_EQ(r->info().height, int(cap.get(cv::CAP_PROP_FRAME_HEIGHT))) << name;
+    Image img;
+    auto got = r->read(&img);
+    ASSERT_TRUE(got.ok() && *got) << name;
+    EXPECT_EQ(img.width, r->info().width);
+  }
+}
+
+TEST(FrameReader, MaxFramesIsALimit) {
+  const fs::path dir = testing::temp_dir();
+  for (int k = 0; k < 4; ++k) write_png(frame(4, 4, k), dir / ("f" + std::to_string(k) + ".png"));
+  FrameReadOptions o;
+  o.max_frames = 3;
+  auto r = FrameReader::open((dir / "f%d.png").string(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Limit);
+  o.max_frames = 4;
+  EXPECT_TRUE(FrameReader::open((dir / "f%d.png").string(), o).ok());
+  o.fps = 0;
+  EXPECT_EQ(FrameReader::open((dir / "f%d.png").string(), o).error().code, ErrorCode::Argument);
+}
+
 TEST(FrameWriter, AviReadsBackWithinJpegTolerance) {
   const fs::path dir = testing::temp_dir();
   const std::string path = (dir / "clip.avi").string();
