@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,15 +31,29 @@ using namespace dcurves;
 
 namespace {
 
+// A smooth background (periods 25–80 px) with a lattice of small bright and
+// dark spots (radius 0.8–5 px, one per 16-px cell, anti-aliased): the thin
+// features the filter removes, and the larger ones it keeps. Values ~0–1.
 float texture(double x, double y) {
-  double s = 0;
-  const double f[][3] = {{0.031, 0.017, 0.0}, {0.11, -0.07, 1.0}, {0.23, 0.19, 2.0}, {0.47, 0.41, 0.5}};
-  for (const auto& k : f) s += std::sin(k[0] * x * 6.2831 + k[1] * y * 6.2831 + k[2]);
-  return float(0.5 + 0.12 * s);
+  double s = 0.5 + 0.12 * std::sin(x * 0.079 + 0.3) + 0.1 * std::sin(y * 0.11 - x * 0.05) +
+             0.08 * std::sin((x + y) * 0.21 + 1.0);
+  const double cx = std::floor(x / 16), cy = std::floor(y / 16);
+  unsigned hsh = unsigned(long(cx) * 73856093L ^ long(cy) * 19349663L);
+  auto rnd = [&]() {
+    hsh = hsh * 1664525u + 1013904223u;
+    return (hsh >> 8) / double(1u << 24);
+  };
+  const double ox = cx * 16 + 3 + 10 * rnd(), oy = cy * 16 + 3 + 10 * rnd(), r = 0.8 + 4.2 * rnd();
+  const double sign = rnd() < 0.5 ? -1 : 1;
+  const double d = std::hypot(x - ox, y - oy);
+  s += sign * 0.35 * std::clamp(r + 0.5 - d, 0.0, 1.0);
+  return float(s);
 }
 
-// Content moving by (vx, vy) px a frame, plus Gaussian noise σ (0–1).
-Image pan_frame(int w, int h, int t, double vx, double vy, double noise) {
+// Frame t: pixel (x, y) shows the texture at where(x, y, t), plus Gaussian
+// noise σ (0–1).
+template <class Where>
+Image synth(int w, int h, int t, Where where, double noise) {
   Image im;
   im.width = w, im.height = h;
   im.rgb.resize(std::size_t(w) * h * 3);
@@ -46,11 +61,18 @@ Image pan_frame(int w, int h, int t, double vx, double vy, double noise) {
   std::normal_distribution<float> n(0.f, float(noise));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float v = texture(x - t * vx, y - t * vy);
+      double u, v;
+      where(x, y, t, &u, &v);
+      const float g = texture(u, v);
       float* p = im.pixel(y, x);
-      p[0] = v + n(rng), p[1] = 0.8f * v + 0.1f + n(rng), p[2] = 1.f - v + n(rng);
+      p[0] = g + n(rng), p[1] = 0.8f * g + 0.1f + n(rng), p[2] = 1.f - g + n(rng);
     }
   return im;
+}
+
+// Content moving by (vx, vy) px a frame.
+Image pan_frame(int w, int h, int t, double vx, double vy, double noise) {
+  return synth(w, h, t, [&](double x, double y, int k, double* u, double* v) { *u = x - k * vx, *v = y - k * vy; }, noise);
 }
 
 // Bilinear lookup of channel c at (x, y), clamped.
@@ -69,9 +91,11 @@ struct Change {
   double psnr = 0;  // of frame t+1 (moved back) against frame t
 };
 
-// Frame-to-frame change of a clip moving by (vx, vy) a frame, on the pixels
-// where mask (W·H) is true (all if empty), margin px from the borders.
-Change change(const std::vector<Image>& v, double vx, double vy, const std::vector<char>& mask, int margin) {
+// Frame-to-frame change of a clip whose content at (x, y) in frame t is at
+// next(x, y) in frame t+1, on the pixels where mask (W·H) is true (all if
+// empty), margin px from the borders.
+using Next = std::function<void(double x, double y, double* nx, double* ny)>;
+Change change(const std::vector<Image>& v, const Next& next, const std::vector<char>& mask, int margin) {
   std::vector<float> d;
   double s = 0;
   long n = 0;
@@ -80,8 +104,10 @@ Change change(const std::vector<Image>& v, double vx, double vy, const std::vect
       for (int x = margin; x < v[t].width - margin; ++x) {
         if (!mask.empty() && !mask[std::size_t(y) * v[t].width + x]) continue;
         float worst = 0;
+        double nx, ny;
+        next(x, y, &nx, &ny);
         for (int c = 0; c < 3; ++c) {
-          const double e = sample(v[t + 1], x + vx, y + vy, c) - v[t].pixel(y, x)[c];
+          const double e = sample(v[t + 1], nx, ny, c) - v[t].pixel(y, x)[c];
           s += e * e, ++n;
           worst = std::max(worst, float(std::abs(e)));
         }
@@ -109,11 +135,16 @@ struct Filter {
 };
 
 std::vector<Filter> filters() {
-  VideoSimplifyOptions f2d, flat, taper, still;
+  VideoSimplifyOptions f2d, flat, cone, taper, still;
   f2d.frames = 1;
-  flat.taper = false;
+  flat.taper = Taper::None;
+  cone.taper = Taper::Linear;
   still.follow_flow = false;
-  return {{"per-frame 2D", f2d}, {"3D constant width", flat}, {"3D tapered", taper}, {"3D, flow ignored", still}};
+  return {{"per-frame 2D", f2d},
+          {"3D constant width", flat},
+          {"3D linear taper", cone},
+          {"3D round (default)", taper},
+          {"3D, flow ignored", still}};
 }
 
 std::vector<Image> run(const std::vector<Image>& clip, const VideoSimplifyOptions& o, std::vector<double>* flow_s,
@@ -154,19 +185,36 @@ int main(int argc, char** argv) {
     video = (d ? std::string(d) : std::string(home ? home : ".") + "/.cache/dcurves") + "/opencv/vtest.avi";
   }
 
-  // 1. Synthetic pan (known flow), noise σ = 2/255: motion-compensated change.
+  // 1. Synthetic motion with a known flow, noise σ = 2/255: the
+  // motion-compensated frame-to-frame change, skipping the first and last
+  // k frames (the element is cut there). A pan (which any time-invariant
+  // filter follows, flow or not) and a zoom about the centre (which only a
+  // flow-following one does).
   {
-    const double vx = 1.5, vy = 0.5;
-    std::vector<Image> clip;
-    for (int t = 0; t < 40; ++t) clip.push_back(pan_frame(256, 192, t, vx, vy, 2 / 255.0));
-    std::printf("Synthetic pan 256x192, 40 frames, (%.1f, %.1f) px/frame, noise 2/255\n", vx, vy);
-    std::printf("  %-20s %12s %10s %14s\n", "filter", "flicker MSE", "p99 /255", "follow dB");
+    const double vx = 1.5, vy = 0.5, z = 1.01;
+    const int w = 256, h = 192;
+    const double cx = w / 2.0, cy = h / 2.0;
+    std::vector<Image> pan, zoom;
+    for (int t = 0; t < 40; ++t) {
+      pan.push_back(pan_frame(w, h, t, vx, vy, 2 / 255.0));
+      zoom.push_back(synth(w, h, t, [&](double x, double y, int k, double* u, double* v) {
+        const double s = std::pow(z, -k);
+        *u = cx + (x - cx) * s, *v = cy + (y - cy) * s;
+      }, 2 / 255.0));
+    }
+    const Next pan_next = [&](double x, double y, double* nx, double* ny) { *nx = x + vx, *ny = y + vy; };
+    const Next zoom_next = [&](double x, double y, double* nx, double* ny) {
+      *nx = cx + (x - cx) * z, *ny = cy + (y - cy) * z;
+    };
+    std::printf("Synthetic %dx%d, 40 frames, noise 2/255: pan (%.1f, %.1f) px/frame; zoom x%.2f/frame\n", w, h, vx, vy, z);
+    std::printf("  %-20s %12s %9s %10s | %12s %9s %10s\n", "filter", "pan flicker", "p99/255", "follow dB",
+                "zoom flicker", "p99/255", "follow dB");
     for (const Filter& f : filters()) {
-      const auto out = run(clip, f.o, nullptr, nullptr);
-      // Skip the first and last k frames (the element is cut there).
-      std::vector<Image> mid(out.begin() + 9, out.end() - 9);
-      const Change c = change(mid, vx, vy, {}, 16);
-      std::printf("  %-20s %12.3g %10.2f %14.2f\n", f.name, c.mse, c.p99, c.psnr);
+      const auto po = run(pan, f.o, nullptr, nullptr), zo = run(zoom, f.o, nullptr, nullptr);
+      const Change a = change(std::vector<Image>(po.begin() + 9, po.end() - 9), pan_next, {}, 16);
+      const Change b = change(std::vector<Image>(zo.begin() + 9, zo.end() - 9), zoom_next, {}, 24);
+      std::printf("  %-20s %12.3g %9.2f %10.2f | %12.3g %9.2f %10.2f\n", f.name, a.mse, a.p99, a.psnr, b.mse, b.p99,
+                  b.psnr);
     }
   }
 
@@ -276,7 +324,7 @@ int main(int argc, char** argv) {
     const auto out = run(clip, f.o, &fl, &fi);
     const std::size_t skip = std::min<std::size_t>(9, out.size() / 2), warm = std::min<std::size_t>(17, fl.size() - 1);
     std::vector<Image> mid(out.begin() + long(skip), out.end() - long(skip));
-    const Change c = change(mid, 0, 0, still, 4);
+    const Change c = change(mid, [](double x, double y, double* nx, double* ny) { *nx = x, *ny = y; }, still, 4);
     // Per frame: the median over the frames pushed after the window filled.
     std::vector<double> flm(fl.begin() + long(warm), fl.end()), fim(fi.begin() + long(warm), fi.end());
     std::printf("  %-20s %12.3g %10.2f %10.3f %10.3f\n", f.name, c.mse, c.p99, median(flm), median(fim));

@@ -107,42 +107,102 @@ std::vector<std::array<int, 2>> disk_offsets(int r) {
                    minkowski(segment(1, 1, b), segment(-1, 1, b)));
 }
 
-void morph_line(const Plane& in, int dx, int dy, int a, Morph op, Plane* out) {
+namespace {
+
+template <bool Dilate>
+inline std::uint8_t pick(std::uint8_t x, std::uint8_t y) {
+  return Dilate ? (x > y ? x : y) : (x < y ? x : y);
+}
+
+// Row-wise van Herk / Gil-Werman: f holds m rows of n values; out row i =
+// op of rows i … i+2a (the caller pads a neutral rows on each side), every
+// column at once (the inner loops run along rows and vectorize).
+template <bool Dilate>
+void vhgw_rows(const std::uint8_t* f, int m, int n, int a, std::uint8_t* out, std::vector<std::uint8_t>& gbuf,
+               std::vector<std::uint8_t>& hbuf) {
+  const int L = 2 * a + 1;
+  gbuf.resize(std::size_t(m) * n);
+  hbuf.resize(std::size_t(m) * n);
+  std::uint8_t* g = gbuf.data();
+  std::uint8_t* h = hbuf.data();
+  for (int b0 = 0; b0 < m; b0 += L) {
+    const int b1 = std::min(m, b0 + L);
+    std::copy_n(f + std::size_t(b0) * n, n, g + std::size_t(b0) * n);
+    for (int i = b0 + 1; i < b1; ++i) {
+      const std::uint8_t *gp = g + std::size_t(i - 1) * n, *fp = f + std::size_t(i) * n;
+      std::uint8_t* gi = g + std::size_t(i) * n;
+      for (int k = 0; k < n; ++k) gi[k] = pick<Dilate>(gp[k], fp[k]);
+    }
+    std::copy_n(f + std::size_t(b1 - 1) * n, n, h + std::size_t(b1 - 1) * n);
+    for (int i = b1 - 2; i >= b0; --i) {
+      const std::uint8_t *hn = h + std::size_t(i + 1) * n, *fp = f + std::size_t(i) * n;
+      std::uint8_t* hi = h + std::size_t(i) * n;
+      for (int k = 0; k < n; ++k) hi[k] = pick<Dilate>(hn[k], fp[k]);
+    }
+  }
+  // The window [i, i+2a] spans at most two blocks: the suffix of i's block
+  // and the prefix of the next.
+  for (int i = 0; i + 2 * a < m; ++i) {
+    const std::uint8_t *hi = h + std::size_t(i) * n, *gi = g + std::size_t(i + 2 * a) * n;
+    std::uint8_t* o = out + std::size_t(i) * n;
+    for (int k = 0; k < n; ++k) o[k] = pick<Dilate>(hi[k], gi[k]);
+  }
+}
+
+template <bool Dilate>
+void morph_line_t(const Plane& in, int dx, int dy, int a, Plane* out) {
   const int w = in.width, h = in.height;
+  const std::uint8_t neutral = Dilate ? 0 : 255;
+  std::vector<std::uint8_t> g, hb;
+  if (dy == 0) {
+    // Horizontal: each row is one line, the 1D recurrence along it.
+    Plane res(w, h);
+    const int m = w + 2 * a, L = 2 * a + 1;
+    std::vector<std::uint8_t> f(m), gg(m), hh(m);
+    for (int y = 0; y < h; ++y) {
+      std::fill(f.begin(), f.begin() + a, neutral);
+      std::copy_n(in.v.begin() + std::size_t(y) * w, w, f.begin() + a);
+      std::fill(f.begin() + a + w, f.end(), neutral);
+      for (int b0 = 0; b0 < m; b0 += L) {
+        const int b1 = std::min(m, b0 + L);
+        gg[b0] = f[b0];
+        for (int i = b0 + 1; i < b1; ++i) gg[i] = pick<Dilate>(gg[i - 1], f[i]);
+        hh[b1 - 1] = f[b1 - 1];
+        for (int i = b1 - 2; i >= b0; --i) hh[i] = pick<Dilate>(hh[i + 1], f[i]);
+      }
+      std::uint8_t* o = res.v.data() + std::size_t(y) * w;
+      for (int i = 0; i < w; ++i) o[i] = pick<Dilate>(hh[i], gg[i + 2 * a]);
+    }
+    *out = std::move(res);
+    return;
+  }
+  // dy = 1: shear so that the lines become columns. u = x − y·dx is
+  // constant along a line; F[y + a][u + off] = in(x, y), off making the
+  // column index non-negative; a rows of neutral values above and below.
+  const int n = w + (dx != 0 ? h - 1 : 0);
+  const int off = dx > 0 ? h - 1 : 0;
+  const int m = h + 2 * a;
+  std::vector<std::uint8_t> F(std::size_t(m) * n, neutral), O(std::size_t(h) * n);
+  for (int y = 0; y < h; ++y)
+    std::copy_n(in.v.begin() + std::size_t(y) * w, w, F.begin() + std::size_t(y + a) * n + (off - y * dx));
+  vhgw_rows<Dilate>(F.data(), m, n, a, O.data(), g, hb);
   Plane res(w, h);
-  if (a <= 0 || w == 0 || h == 0) {
+  for (int y = 0; y < h; ++y)
+    std::copy_n(O.begin() + std::size_t(y) * n + (off - y * dx), w, res.v.begin() + std::size_t(y) * w);
+  *out = std::move(res);
+}
+
+}  // namespace
+
+void morph_line(const Plane& in, int dx, int dy, int a, Morph op, Plane* out) {
+  if (a <= 0 || in.width == 0 || in.height == 0) {
     *out = in;
     return;
   }
-  const std::uint8_t neutral = op == Morph::Dilate ? 0 : 255;
-  const int L = 2 * a + 1;
-  const int nmax = std::max(w, h);
-  std::vector<std::uint8_t> f(nmax + 2 * a), g(f.size()), hs(f.size());
-  std::vector<std::size_t> idx(nmax);
-  auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
-  auto run = [&](int x0, int y0) {
-    int n = 0;
-    for (int x = x0, y = y0; inside(x, y); x += dx, y += dy) idx[n++] = std::size_t(y) * w + x;
-    const int m = n + 2 * a;
-    std::fill(f.begin(), f.begin() + a, neutral);
-    for (int i = 0; i < n; ++i) f[a + i] = in.v[idx[i]];
-    std::fill(f.begin() + a + n, f.begin() + m, neutral);
-    // g: running extremum from each block's start; hs: to each block's end.
-    for (int i = 0; i < m; ++i)
-      g[i] = i % L == 0 ? f[i] : (op == Morph::Dilate ? std::max(g[i - 1], f[i]) : std::min(g[i - 1], f[i]));
-    for (int i = m - 1; i >= 0; --i)
-      hs[i] = (i % L == L - 1 || i == m - 1)
-                  ? f[i]
-                  : (op == Morph::Dilate ? std::max(hs[i + 1], f[i]) : std::min(hs[i + 1], f[i]));
-    // The window [i, i+2a] of f spans at most two blocks.
-    for (int i = 0; i < n; ++i)
-      res.v[idx[i]] = op == Morph::Dilate ? std::max(hs[i], g[i + 2 * a]) : std::min(hs[i], g[i + 2 * a]);
-  };
-  // A line starts at each pixel whose predecessor p − d is outside.
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (!inside(x - dx, y - dy)) run(x, y);
-  *out = std::move(res);
+  if (op == Morph::Dilate)
+    morph_line_t<true>(in, dx, dy, a, out);
+  else
+    morph_line_t<false>(in, dx, dy, a, out);
 }
 
 void morph_disk(const Plane& in, int r, Morph op, Plane* out) {
@@ -289,9 +349,14 @@ std::vector<std::uint8_t> trust_map(const std::vector<float>& means_from, const 
   return t;
 }
 
-int element_radius(int j, int h, int R, bool taper) {
-  if (!taper) return R;
-  return int(std::lround(double(R) * (h + 1 - std::abs(j)) / (h + 1)));
+int element_radius(int j, int h, int R, Taper taper) {
+  const double u = double(std::abs(j)) / (h + 1);
+  switch (taper) {
+    case Taper::Round: return int(std::lround(R * std::sqrt(1 - u * u)));
+    case Taper::Linear: return int(std::lround(R * (1 - u)));
+    case Taper::None: break;
+  }
+  return R;
 }
 
 void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot) {
@@ -299,71 +364,136 @@ void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slo
   for (int j = 0; j <= e.h; ++j) radii.push_back(element_radius(j, e.h, e.R, e.taper));
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
-  slot->by_radius.assign(std::size_t(e.R) + 1, Rgb8{});
+  const std::size_t n = frame[0].v.size();
+  std::vector<Rgb8> planes(radii.size());
   // One task per (radius, channel).
-  const std::size_t tasks = radii.size() * 3;
-  parallel_for(tasks, 1, [&](std::size_t b, std::size_t end) {
-    for (std::size_t k = b; k < end; ++k) {
-      const int r = radii[k / 3], c = int(k % 3);
-      morph_disk(frame[c], r, op, &slot->by_radius[r][c]);
-    }
+  parallel_for(radii.size() * 3, 1, [&](std::size_t b, std::size_t end) {
+    for (std::size_t k = b; k < end; ++k) morph_disk(frame[k % 3], radii[k / 3], op, &planes[k / 3][k % 3]);
   });
+  slot->packed.assign(std::size_t(e.R) + 1, {});
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    std::vector<std::uint32_t>& p = slot->packed[radii[i]];
+    p.resize(n);
+    const Rgb8& q = planes[i];
+    for (std::size_t k = 0; k < n; ++k) p[k] = q[0].v[k] | std::uint32_t(q[1].v[k]) << 8 | std::uint32_t(q[2].v[k]) << 16;
+  }
 }
+
+namespace {
+
+// Bilinear lookup set-up at (x, y) inside [−0.5, w−0.5] × [−0.5, h−0.5]:
+// the top-left sample index and the weights, clamped into the grid.
+struct Tap {
+  std::size_t i;
+  float fx, fy;
+};
+
+// dx, dy: the offsets to the right and lower samples (0 on a 1-pixel side).
+inline Tap tap(float x, float y, int w, int h) {
+  x = x < 0 ? 0 : (x > float(w - 1) ? float(w - 1) : x);
+  y = y < 0 ? 0 : (y > float(h - 1) ? float(h - 1) : y);
+  int x0 = int(x), y0 = int(y);
+  x0 = x0 > w - 2 ? std::max(0, w - 2) : x0;
+  y0 = y0 > h - 2 ? std::max(0, h - 2) : y0;
+  return {std::size_t(y0) * w + x0, x - x0, y - y0};
+}
+
+inline float lerp2(float a, float b, float c, float d, float fx, float fy) {
+  const float u = a + fx * (b - a), v = c + fx * (d - c);
+  return u + fy * (v - u);
+}
+
+template <bool Dilate>
+void morph3d_t(const std::vector<const Slot*>& slots, const std::vector<Motion>& motions, const ElementParams& e,
+               int w, int h, Rgb8* out, int threads) {
+  const int H = e.h;
+  std::vector<int> radius(2 * H + 1);
+  for (int j = -H; j <= H; ++j) radius[j + H] = element_radius(j, H, e.R, e.taper);
+  auto op = [](float a, float b) { return Dilate ? (a > b ? a : b) : (a < b ? a : b); };
+  const std::size_t DX = w > 1 ? 1 : 0, DY = h > 1 ? std::size_t(w) : 0;
+  parallel_for(std::size_t(h), 4, [&](std::size_t y0, std::size_t y1) {
+    std::vector<float> acc(std::size_t(w) * 3), px(w), py(w);
+    std::vector<Tap> taps(w);
+    std::vector<std::uint8_t> alive(w);
+    for (int y = int(y0); y < int(y1); ++y) {
+      const std::size_t row = std::size_t(y) * w;
+      {
+        const std::uint32_t* m = slots[H]->packed[radius[H]].data() + row;
+        for (int x = 0; x < w; ++x)
+          for (int c = 0; c < 3; ++c) acc[3 * x + c] = float((m[x] >> (8 * c)) & 255u);
+      }
+      for (int dir = -1; dir <= 1; dir += 2) {
+        for (int x = 0; x < w; ++x) px[x] = float(x), py[x] = float(y), alive[x] = 1, taps[x] = tap(x, y, w, h);
+        for (int j = dir; std::abs(j) <= H; j += dir) {
+          const Slot* s = slots[j + H];
+          if (!s) break;
+          const std::uint32_t* img = s->packed[radius[j + H]].data();
+          if (!e.follow_flow) {
+            for (int x = 0; x < w; ++x)
+              for (int c = 0; c < 3; ++c)
+                acc[3 * x + c] = op(acc[3 * x + c], float((img[row + x] >> (8 * c)) & 255u));
+            continue;
+          }
+          // The step from frame t+j−dir to t+j: the flow is sampled where
+          // the last step's image tap was.
+          const Motion& mo = motions[j - dir + H];
+          const Flow* f = dir > 0 ? mo.fwd : mo.bwd;
+          const std::uint8_t* tr = dir > 0 ? (mo.trust_fwd ? mo.trust_fwd->data() : nullptr)
+                                           : (mo.trust_bwd ? mo.trust_bwd->data() : nullptr);
+          if (!f) break;
+          const float* uv = f->uv.data();
+          bool any = false;
+          for (int x = 0; x < w; ++x) {
+            if (!alive[x]) continue;
+            float X = px[x], Y = py[x];
+            if (tr) {
+              const int ix = std::clamp(int(X + 0.5f), 0, w - 1), iy = std::clamp(int(Y + 0.5f), 0, h - 1);
+              if (!tr[std::size_t(iy) * w + ix]) {
+                alive[x] = 0;
+                continue;
+              }
+            }
+            const Tap t = taps[x];
+            const std::size_t i00 = t.i, i01 = t.i + DX, i10 = t.i + DY, i11 = t.i + DY + DX;
+            X += lerp2(uv[2 * i00], uv[2 * i01], uv[2 * i10], uv[2 * i11], t.fx, t.fy);
+            Y += lerp2(uv[2 * i00 + 1], uv[2 * i01 + 1], uv[2 * i10 + 1], uv[2 * i11 + 1], t.fx, t.fy);
+            if (!(X >= -0.5f && Y >= -0.5f && X <= w - 0.5f && Y <= h - 0.5f)) {
+              alive[x] = 0;
+              continue;
+            }
+            px[x] = X, py[x] = Y;
+            const Tap q = tap(X, Y, w, h);
+            taps[x] = q;
+            const std::uint32_t a = img[q.i], b = img[q.i + DX], c = img[q.i + DY], d = img[q.i + DY + DX];
+            for (int ch = 0; ch < 3; ++ch) {
+              const int sh = 8 * ch;
+              const float v = lerp2(float((a >> sh) & 255u), float((b >> sh) & 255u), float((c >> sh) & 255u),
+                                    float((d >> sh) & 255u), q.fx, q.fy);
+              acc[3 * x + ch] = op(acc[3 * x + ch], v);
+            }
+            any = true;
+          }
+          if (!any) break;
+        }
+      }
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const float v = acc[3 * x + c];
+          (*out)[c].v[row + x] = std::uint8_t(v <= 0 ? 0 : (v >= 255 ? 255 : int(v + 0.5f)));
+        }
+    }
+  }, threads);
+}
+
+}  // namespace
 
 void morph3d(const std::vector<const Slot*>& slots, const std::vector<Motion>& motions, const ElementParams& e,
              Morph op, int w, int h, Rgb8* out, int threads) {
-  const int H = e.h;
   for (auto& c : *out) c = Plane(w, h);
-  std::vector<int> radius(2 * H + 1);
-  for (int j = -H; j <= H; ++j) radius[j + H] = element_radius(j, H, e.R, e.taper);
-  const bool dil = op == Morph::Dilate;
-  parallel_for(std::size_t(h), 8, [&](std::size_t y0, std::size_t y1) {
-    for (int y = int(y0); y < int(y1); ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t k = std::size_t(y) * w + x;
-        float acc[3];
-        {
-          const Rgb8& m = slots[H]->by_radius[radius[H]];
-          for (int c = 0; c < 3; ++c) acc[c] = m[c].v[k];
-        }
-        auto take = [&](const Rgb8& m, float px, float py) {
-          const Bilinear b(px, py, w, h);
-          for (int c = 0; c < 3; ++c) {
-            const float v = b.at(m[c].v.data());
-            acc[c] = dil ? std::max(acc[c], v) : std::min(acc[c], v);
-          }
-        };
-        for (int dir = -1; dir <= 1; dir += 2) {
-          float px = float(x), py = float(y);
-          for (int j = dir; std::abs(j) <= H; j += dir) {
-            const Slot* s = slots[j + H];
-            if (!s) break;
-            if (e.follow_flow) {
-              // The step from frame t+j−dir to t+j.
-              const Motion& mo = motions[j - dir + H];
-              const Flow* f = dir > 0 ? mo.fwd : mo.bwd;
-              const std::vector<std::uint8_t>* tr = dir > 0 ? mo.trust_fwd : mo.trust_bwd;
-              if (!f) break;
-              const int ix = std::clamp(int(std::lround(px)), 0, w - 1),
-                        iy = std::clamp(int(std::lround(py)), 0, h - 1);
-              if (tr && !(*tr)[std::size_t(iy) * w + ix]) break;
-              const Bilinear b(px, py, w, h);
-              px += b.at(f->uv.data(), 2, 0);
-              py += b.at(f->uv.data(), 2, 1);
-              if (outside(px, py, w, h)) break;
-              take(s->by_radius[radius[j + H]], px, py);
-            } else {
-              const Rgb8& m = s->by_radius[radius[j + H]];
-              for (int c = 0; c < 3; ++c) {
-                const float v = m[c].v[k];
-                acc[c] = dil ? std::max(acc[c], v) : std::min(acc[c], v);
-              }
-            }
-          }
-        }
-        for (int c = 0; c < 3; ++c) (*out)[c].v[k] = std::uint8_t(std::lround(std::clamp(acc[c], 0.f, 255.f)));
-      }
-  }, threads);
+  if (op == Morph::Dilate)
+    morph3d_t<true>(slots, motions, e, w, h, out, threads);
+  else
+    morph3d_t<false>(slots, motions, e, w, h, out, threads);
 }
 
 }  // namespace dcurves::video

@@ -81,13 +81,14 @@ std::vector<float> box_means(const Rgb8& f);
 std::vector<std::uint8_t> trust_map(const std::vector<float>& means_from, const std::vector<float>& means_to,
                                     const Flow& flow, double threshold);
 
-// r_j of the element (video.h): R·(h+1−|j|)/(h+1) rounded (taper), else R.
-int element_radius(int j, int h, int R, bool taper);
+// r_j of the element (video.h) at frame offset j, |j| ≤ h.
+int element_radius(int j, int h, int R, Taper taper);
 
 // A frame of a pass's input with its disk-filtered versions, by radius
-// (only the radii the element uses are filled).
+// (only the radii the element uses are filled), each pixel packed as
+// R | G << 8 | B << 16 (one load per bilinear tap).
 struct Slot {
-  std::vector<Rgb8> by_radius;
+  std::vector<std::vector<std::uint32_t>> packed;
 };
 // The motion out of frame s: forward (s → s+1) and backward (s → s−1)
 // flows with their outlier maps; null where there is none.
@@ -101,11 +102,11 @@ struct Motion {
 struct ElementParams {
   int h = 4;            // half extent in frames: k = 2h+1
   int R = 3;            // middle radius
-  bool taper = true;
+  Taper taper = Taper::Round;
   bool follow_flow = true;
 };
 
-// Fills slot->by_radius for the radii of the element, from the frame.
+// Fills slot->packed for the radii of the element, from the frame.
 void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot);
 
 // The 3D dilation or erosion of frame t (video.h): slots[j + h] is frame

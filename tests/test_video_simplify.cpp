@@ -171,12 +171,14 @@ TEST(VideoMorph, FlowRecoversAKnownPan) {
 }
 
 TEST(VideoMorph, ElementTapers) {
-  const int want[] = {1, 1, 2, 2, 3, 2, 2, 1, 1};
+  const int round[] = {2, 2, 3, 3, 3, 3, 3, 2, 2}, linear[] = {1, 1, 2, 2, 3, 2, 2, 1, 1};
   for (int j = -4; j <= 4; ++j) {
-    EXPECT_EQ(element_radius(j, 4, 3, true), want[j + 4]) << j;
-    EXPECT_EQ(element_radius(j, 4, 3, false), 3) << j;
+    EXPECT_EQ(element_radius(j, 4, 3, Taper::Round), round[j + 4]) << j;
+    EXPECT_EQ(element_radius(j, 4, 3, Taper::Linear), linear[j + 4]) << j;
+    EXPECT_EQ(element_radius(j, 4, 3, Taper::None), 3) << j;
   }
-  EXPECT_EQ(element_radius(0, 0, 5, true), 5);
+  EXPECT_EQ(element_radius(0, 0, 5, Taper::Round), 5);
+  EXPECT_EQ(element_radius(0, 0, 5, Taper::Linear), 5);
 }
 
 // The outlier map: 0 where the 3×3 mean colour changes along the flow.
@@ -217,7 +219,7 @@ TEST(VideoMorph, Morph3dMatchesTheDefinition) {
   for (std::size_t k = 0; k < std::size_t(w) * h; ++k)
     fwd.uv[2 * k] = vx, fwd.uv[2 * k + 1] = vy, bwd.uv[2 * k] = -vx, bwd.uv[2 * k + 1] = -vy;
   for (bool follow : {true, false})
-    for (bool taper : {true, false})
+    for (Taper taper : {Taper::Round, Taper::Linear, Taper::None})
       for (Morph op : {Morph::Dilate, Morph::Erode}) {
         ElementParams e{H, 3, taper, follow};
         std::vector<Slot> slots(2 * H + 1);
@@ -242,7 +244,7 @@ TEST(VideoMorph, Morph3dMatchesTheDefinition) {
                 const int u = brute(frames[j + H], cx, cy, disk_offsets(element_radius(j, H, 3, taper)), op);
                 want = op == Morph::Dilate ? std::max(want, u) : std::min(want, u);
               }
-            ASSERT_EQ(out[0].at(x, y), want) << "follow " << follow << " taper " << taper << " at " << x << "," << y;
+            ASSERT_EQ(out[0].at(x, y), want) << "follow " << follow << " taper " << int(taper) << " at " << x << "," << y;
           }
       }
 }
@@ -258,7 +260,7 @@ TEST(VideoMorph, AnOutlierTruncatesTheElement) {
   zero.width = w, zero.height = h, zero.uv.assign(std::size_t(w) * h * 2, 0.f);
   std::vector<std::uint8_t> all(std::size_t(w) * h, 1), cut = all;
   for (auto& c : cut) c = 0;  // step t+1 → t+2 untrusted everywhere
-  ElementParams e{H, 1, false, true};
+  ElementParams e{H, 1, Taper::None, true};
   std::vector<Slot> slots(2 * H + 1);
   std::vector<const Slot*> ptr;
   std::vector<Motion> motions(2 * H + 1);
@@ -297,7 +299,7 @@ TEST(VideoSimplify, StreamingEqualsAWholeVolumeReference) {
           int v = op == Morph::Dilate ? 0 : 255;
           for (int j = -H; j <= H; ++j) {
             if (t + j < 0 || t + j >= n) continue;
-            const int u = brute(in[t + j], x, y, disk_offsets(element_radius(j, H, R, true)), op);
+            const int u = brute(in[t + j], x, y, disk_offsets(element_radius(j, H, R, Taper::Round)), op);
             v = op == Morph::Dilate ? std::max(v, u) : std::min(v, u);
           }
           out[t].v[std::size_t(y) * w + x] = std::uint8_t(v);

@@ -8,8 +8,12 @@
 // centred on p_j, the position of x carried along the flow,
 //     p_0 = x,  p_{j+1} = p_j + F_{t+j}(p_j),  p_{j−1} = p_j + B_{t+j}(p_j),
 // F_s the forward flow (frame s → s+1), B_s the backward one (s → s−1), both
-// sampled bilinearly. Taper (§3, Fig. 1.5): r_j = round(R·(h+1−|j|)/(h+1)),
-// R = (size−1)/2, so features appear and disappear gradually.
+// sampled bilinearly. Taper (§3, Fig. 1.5): the disks shrink towards the
+// element's ends, so features appear and disappear gradually; by default
+// (Taper::Round) as a ball's slices, r_j = round(R·√(1 − (j/(h+1))²)),
+// R = (size−1)/2 (7×7×9: radii 2 2 3 3 3 3 3 2 2). Taper::Linear, a double
+// cone r_j = round(R·(h+1−|j|)/(h+1)) (1 1 2 2 3 2 2 1 1), shrinks more and
+// flickers more: docs/PERFORMANCE.md compares them.
 // Outliers (§3): a step s → s±1 is trusted where the 3×3 mean RGB colours
 // (values 0–1) at its two ends differ by at most `threshold` (L2); the first
 // untrusted step truncates the element in time there (no holes in it). The
@@ -41,6 +45,12 @@ enum class OpticalFlowMethod {
   Farneback,  // cv::calcOpticalFlowFarneback (Farnebäck 2003)
 };
 
+enum class Taper {
+  Round,   // r_j = round(R·√(1 − (j/(h+1))²)): a ball's slices (default)
+  Linear,  // r_j = round(R·(h+1−|j|)/(h+1)): a double cone
+  None,    // r_j = R: a constant-width element (Fig. 1.4c, for comparison)
+};
+
 struct VideoSimplifyOptions {
   // Diameter in pixels of the disk at the element's middle frame: an odd
   // number ≥ 1 (1: no spatial extent). Thin features narrower than it go.
@@ -53,9 +63,8 @@ struct VideoSimplifyOptions {
   // (values 0–1) at the two ends of a flow vector above which the motion is
   // not trusted. > 0; large values trust every vector.
   double threshold = 0.1;
-  // Disks shrink towards the element's first and last frames (§3);
-  // false: a constant-width element (Fig. 1.4c, for comparison).
-  bool taper = true;
+  // How the disks shrink towards the element's first and last frames (§3).
+  Taper taper = Taper::Round;
   // Translate the disks along the flow (§3); false: an axis-aligned stack
   // that ignores the motion (for comparison). No flow is computed then.
   bool follow_flow = true;
