@@ -32,8 +32,9 @@ inline constexpr int kMaxOutputSide = 65536;  // --width, --height of render and
 inline constexpr int kMinPreviewSize = 16, kMaxPreviewSize = 16384;  // --preview-size
 inline constexpr int kMaxThreads = 1024;  // --threads, --jobs
 inline constexpr std::size_t kMaxStdinBytes = std::size_t(1) << 30;  // `-` as an input: 1 GiB
-// --threads 0..kMaxThreads, with the same words in every command.
-void add_threads_option(CLI::App* sub, int& threads);
+// --threads 0..kMaxThreads, with the same words in every command (`names`:
+// "-j,--threads" where -j is not --jobs).
+void add_threads_option(CLI::App* sub, int& threads, const std::string& names = "--threads");
 // --preview-size kMinPreviewSize..kMaxPreviewSize; `what` says what it sizes.
 void add_preview_size_option(CLI::App* sub, int& size, const std::string& what);
 
@@ -73,6 +74,7 @@ namespace dcurves::cli {
 // --birth-distance, --link-step) of the commands built on the structure.
 void add_structure_options(CLI::App* sub, StructureOptions& s);
 void add_abstract(CLI::App& app, int& status);
+void add_simplify_video(CLI::App& app, int& status);
 
 // Puts the process heap in transparent huge pages (glibc only; a no-op where
 // GLIBC_TUNABLES is set, so a user's own malloc tuning wins). The CLI owns

@@ -51,8 +51,8 @@ void add_force_flag(CLI::App* sub, bool& force) {
   sub->add_flag("--force", force, "Replace an output file that is read-only (its mode is kept)");
 }
 
-void add_threads_option(CLI::App* sub, int& threads) {
-  sub->add_option("--threads", threads,
+void add_threads_option(CLI::App* sub, int& threads, const std::string& names) {
+  sub->add_option(names, threads,
                   "Worker threads (0 = all cores, or $DCURVES_THREADS; the default); the result\n"
                   "does not depend on it")
       ->check(range(0, kMaxThreads));

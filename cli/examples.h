@@ -77,6 +77,10 @@ inline constexpr Example kExamples[] = {
     {"abstract", "dcurves abstract --mode shape photo.jpg -o shapes.png", "Round big shapes, keep fine ones"},
     {"abstract", "dcurves abstract --mode lines photo.jpg -o lines.svg", "A line drawing"},
     {"abstract", "dcurves abstract --mask m.png --level 10 photo.jpg -o a.png", "Detail kept where m.png is white"},
+
+    {"simplify-video", "dcurves simplify-video clip.mp4 -o simple.mp4", "Remove details under 7 px, 9-frame element"},
+    {"simplify-video", "dcurves simplify-video --size 11 -v in/%04d.png -o out/%04d.png", "Frames in and out, with timings"},
+    {"simplify-video", "dcurves simplify-video --frames 1 clip.avi -o flat.avi", "Each frame alone, for comparison"},
 };
 
 // The examples of `command` ("" for the top level), in table order.

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The commands built on OpenCV's photo analysis (vectorize, sample-colors,
-// abstract) live in the "vision" plugin (dcurves-vision.so), so the other
-// commands start without loading OpenCV. Their --help text is here, shared
-// by the placeholder the executable lists and the command itself.
+// The commands built on OpenCV's photo and video analysis (vectorize,
+// sample-colors, abstract, simplify-video) live in the "vision" plugin
+// (dcurves-vision.so), so the other commands start without loading OpenCV.
+// Their --help text is here, shared by the placeholder the executable lists
+// and the command itself.
 #pragma once
 
 namespace dcurves::cli {
@@ -31,6 +32,16 @@ inline constexpr const char* kAbstractHelp =
       "  --mode shape:  draw each edge at its last scale: round big shapes, keep fine ones (Fig. 2.10)\n"
       "  --mode lines:  a line drawing (plain SVG), stroke width proportional to lifetime (Fig. 2.11)";
 
+inline constexpr const char* kSimplifyVideoHelp =
+    "Remove the detail of a video with temporal coherence (thesis Part II ch. 1): the thin\n"
+      "features narrower than a disk of --size pixels (lines, speckles, texture; light and dark)\n"
+      "go, by a morphological closing then an opening of each colour channel. The structuring\n"
+      "element is a stack of --frames disks over consecutive frames that follows the optical\n"
+      "flow, tapered (the disks shrink towards its first and last frames, so features appear and\n"
+      "disappear gradually) and cut short in time where the motion is not trusted (--threshold).\n"
+      "The thesis' default element is 7×7×9. A video or a frame pattern in, a video or a frame\n"
+      "pattern out, streamed (memory independent of the length); size and frame rate kept.";
+
 struct VisionCommand {
   const char* name;
   const char* help;
@@ -39,6 +50,7 @@ inline constexpr VisionCommand kVisionCommands[] = {
     {"vectorize", kVectorizeHelp},
     {"sample-colors", kSampleColorsHelp},
     {"abstract", kAbstractHelp},
+    {"simplify-video", kSimplifyVideoHelp},
 };
 
 }  // namespace dcurves::cli

@@ -41,7 +41,7 @@ std::string help(const std::string& command) {
 }
 
 [[maybe_unused]] bool is_vision(const std::string& c) {
-  return c == "vectorize" || c == "sample-colors" || c == "abstract";
+  return c == "vectorize" || c == "sample-colors" || c == "abstract" || c == "simplify-video";
 }
 
 // The commands of `dcurves --help` ("Subcommands:" section).
