@@ -31,6 +31,10 @@ if(TARGET dcurves_vectorize AND TARGET dcurves_structure)
 endif()
 if(TARGET dcurves_convert)
   # Not a Google Benchmark: the video simplification's measures, scripts/quality.
+  add_executable(bench_video bench_video.cpp)
+  target_include_directories(bench_video PRIVATE ${PROJECT_SOURCE_DIR}/convert)
+  target_link_libraries(bench_video PRIVATE dcurves::convert dcurves::image benchmark::benchmark opencv_core
+    opencv_imgproc)
   add_executable(quality_video quality_video.cpp)
   target_link_libraries(quality_video PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   add_executable(bench_abstract bench_abstract.cpp)

@@ -257,37 +257,43 @@ int main(int argc, char** argv) {
       cv::imwrite(strips + "/video-occluder.png", strip);
     }
     // The largest difference by the number of frames since the pixel was
-    // last covered (at least 28 px = 4·size from the square now).
-    const int ages[] = {1, 5, 9, 13, 17, 21};
-    double worst[6] = {0};
-    long count[6] = {0};
-    std::vector<int> last(std::size_t(w) * h, -1000);  // last frame that covered each pixel
-    for (int t = 0; t < n; ++t) {
-      const int x0 = 10 + 3 * t, y0 = 44;
-      for (int y = y0; y < y0 + side; ++y)
-        for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x) last[std::size_t(y) * w + x] = t;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const int l = last[std::size_t(y) * w + x];
-          const int dx = std::max({x0 - x, x - (x0 + side - 1), 0}), dy = std::max({y0 - y, y - (y0 + side - 1), 0});
-          if (l < 0 || std::max(dx, dy) < 28) continue;
-          for (int a = 0; a < 6; ++a) {
-            if (t - l < ages[a] || (a < 5 && t - l >= ages[a + 1])) continue;
-            for (int c = 0; c < 3; ++c) {
-              const double e = double(std::abs(got[t].pixel(y, x)[c] - ref[t].pixel(y, x)[c])) * 255;
-              if (e > worst[a] && a == 5 && std::getenv("QV_DEBUG"))
-                std::printf("  %.1f at x=%d y=%d t=%d c=%d: %.3f vs %.3f (last covered %d)\n", e, x, y, t, c,
-                            got[t].pixel(y, x)[c], ref[t].pixel(y, x)[c], l);
-              worst[a] = std::max(worst[a], e);
-            }
-            ++count[a];
+    // last covered, at least `margin` px from the square now; for the
+    // default filter and for one that never truncates (threshold 100).
+    const int ages[] = {1, 3, 5, 9, 17};
+    auto ghost = [&](const std::vector<Image>& out, int margin, double* worst) {
+      std::vector<int> last(std::size_t(w) * h, -1000);  // last frame that covered each pixel
+      for (int t = 0; t < n; ++t) {
+        const int x0 = 10 + 3 * t, y0 = 44;
+        for (int y = y0; y < y0 + side; ++y)
+          for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x) last[std::size_t(y) * w + x] = t;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const int l = last[std::size_t(y) * w + x];
+            const int dx = std::max({x0 - x, x - (x0 + side - 1), 0}), dy = std::max({y0 - y, y - (y0 + side - 1), 0});
+            if (l < 0 || std::max(dx, dy) < margin) continue;
+            int a = 4;
+            while (a > 0 && t - l < ages[a]) --a;
+            if (t - l < ages[0]) continue;
+            for (int c = 0; c < 3; ++c)
+              worst[a] = std::max(worst[a], double(std::abs(out[t].pixel(y, x)[c] - ref[t].pixel(y, x)[c])) * 255);
           }
-        }
-    }
+      }
+    };
+    VideoSimplifyOptions trusting;
+    trusting.threshold = 100;
+    const auto blind = run(occ, trusting, nullptr, nullptr);
     std::printf("Occluder 40x40 at 3 px/frame over a static texture: largest difference (/255) of the revealed\n"
-                "pixels from the background's own simplification, by frames since uncovered:\n ");
-    for (int a = 0; a < 6; ++a) std::printf("  %d%s: %.1f", ages[a], a < 5 ? "" : "+", worst[a]);
-    std::printf("\n");
+                "pixels from the background's own simplification, by frames since uncovered\n");
+    for (int margin : {12, 28})
+      for (int k = 0; k < 2; ++k) {
+        double worst[5] = {0};
+        ghost(k == 0 ? got : blind, margin, worst);
+        std::printf("  %-28s %2d px from the square:", k == 0 ? "default (truncated)" : "never truncated (threshold 100)",
+                    margin);
+        const char* label[] = {"1-2", "3-4", "5-8", "9-16", "17+"};
+        for (int a = 0; a < 5; ++a) std::printf("  %s: %.1f", label[a], worst[a]);
+        std::printf("\n");
+      }
   }
 
   // 3. A real clip: static regions, speed.
@@ -319,6 +325,7 @@ int main(int argc, char** argv) {
   std::printf("%s: %zu frames at %dx%d, static pixels %.1f%%\n", video.c_str(), clip.size(), W, H,
               100.0 * nstill / still.size());
   std::printf("  %-20s %12s %10s %10s %10s\n", "filter", "flicker MSE", "p99 /255", "flow s/f", "filter s/f");
+  std::vector<std::vector<Image>> outs;
   for (const Filter& f : filters()) {
     std::vector<double> fl, fi;
     const auto out = run(clip, f.o, &fl, &fi);
@@ -328,6 +335,35 @@ int main(int argc, char** argv) {
     // Per frame: the median over the frames pushed after the window filled.
     std::vector<double> flm(fl.begin() + long(warm), fl.end()), fim(fi.begin() + long(warm), fi.end());
     std::printf("  %-20s %12.3g %10.2f %10.3f %10.3f\n", f.name, c.mse, c.p99, median(flm), median(fim));
+    outs.push_back(out);
+  }
+  if (!strips.empty() && clip.size() >= 30) {
+    auto put = [](cv::Mat& m, int y0, int x0, const Image& im, int sx, int sy, int w, int h) {
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          for (int c = 0; c < 3; ++c)
+            m.at<cv::Vec3b>(y0 + y, x0 + x)[2 - c] =
+                cv::saturate_cast<uchar>(std::lround(255 * im.pixel(sy + y, sx + x)[c]));
+    };
+    // Frames 24-26 (columns), a 200×200 crop around the walkers: input,
+    // per-frame 2D, 3D round.
+    const int cw = 200, ch = 200, sx = std::min(W - cw, W * 3 / 8), sy = std::min(H - ch, H / 3);
+    cv::Mat m(3 * ch, 3 * cw, CV_8UC3);
+    for (int k = 0; k < 3; ++k) {
+      put(m, 0, k * cw, clip[24 + k], sx, sy, cw, ch);
+      put(m, ch, k * cw, outs[0][24 + k], sx, sy, cw, ch);
+      put(m, 2 * ch, k * cw, outs[3][24 + k], sx, sy, cw, ch);
+    }
+    cv::imwrite(strips + "/video-frames.png", m);
+    // Fig. 1.4: one scanline (the crop's middle row) against time (down),
+    // for the input, per-frame 2D, 3D constant width, 3D round.
+    const int row = sy + ch / 2, T = int(clip.size());
+    const std::vector<Image>* src[4] = {&clip, &outs[0], &outs[1], &outs[3]};
+    cv::Mat sl(4 * (2 * T + 4), W, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int k = 0; k < 4; ++k)
+      for (int t = 0; t < T; ++t)
+        for (int rep = 0; rep < 2; ++rep) put(sl, k * (2 * T + 4) + 2 * t + rep, 0, (*src[k])[t], 0, row, W, 1);
+    cv::imwrite(strips + "/video-scanline.png", sl);
   }
   return 0;
 }

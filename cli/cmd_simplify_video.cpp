@@ -63,11 +63,11 @@ std::vector<std::string> first_names(const FramePattern& p) {
 
 void add_simplify_video(CLI::App& app, int& status) {
   struct Opts {
-    std::string in, out, flow = "dis";
+    std::string in, out, flow = "dis", taper = "round";
     VideoSimplifyOptions v;
     double fps = 25;
     long max_frames = 0;
-    bool no_taper = false, verbose = false, quiet = false, force = false;
+    bool verbose = false, quiet = false, force = false;
     int threads = 0, quality = ImageWriteOptions{}.quality;
     ProgressMode progress = ProgressMode::Auto;
   };
@@ -100,9 +100,12 @@ void add_simplify_video(CLI::App& app, int& status) {
                   "0-1) at its two ends are at most this L2 distance apart (default 0.1); the element\n"
                   "ends in time at the first untrusted step. Larger values trust more motion")
       ->check(positive(100));
-  sub->add_flag("--no-taper", o->no_taper,
-                "Disks of the same size in every frame of the element (Fig. 1.4c, for comparison);\n"
-                "by default they shrink towards its first and last frames");
+  sub->add_option("--taper", o->taper,
+                  "How the disks shrink towards the element's first and last frames, so that features\n"
+                  "appear and disappear gradually: round (slices of a ball, the default: radii\n"
+                  "2 2 3 3 3 3 3 2 2 for 7x7x9), linear (a double cone: 1 1 2 2 3 2 2 1 1; flickers\n"
+                  "more) or none (the same disk in every frame, Fig. 1.4c)")
+      ->check(CLI::IsMember({"round", "linear", "none"}));
   sub->add_option("--fps", o->fps,
                   "Frame rate, frames a second: a frame pattern's (default 25); a video keeps its own\n"
                   "unless --fps is given")
@@ -152,7 +155,7 @@ void add_simplify_video(CLI::App& app, int& status) {
 
     VideoSimplifyOptions v = o->v;
     v.flow = o->flow == "farneback" ? OpticalFlowMethod::Farneback : OpticalFlowMethod::Dis;
-    v.taper = !o->no_taper;
+    v.taper = o->taper == "linear" ? Taper::Linear : o->taper == "none" ? Taper::None : Taper::Round;
     v.threads = clamp_threads(o->threads, o->verbose, "simplify-video");
     FrameReadOptions ro;
     ro.fps = o->fps;
@@ -211,11 +214,11 @@ void add_simplify_video(CLI::App& app, int& status) {
       const double n = double(std::max(1L, written));
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr,
-                   "simplify-video: %ld frames, %dx%d px, %g fps; element %dx%dx%d%s, %s flow, "
+                   "simplify-video: %ld frames, %dx%d px, %g fps; element %dx%dx%d, %s taper, %s flow, "
                    "threshold %g\n"
                    "simplify-video: flow %.1f ms, filter %.1f ms per frame; total %.2f s\n",
                    written, info.width, info.height, fps, v.size, v.size, v.frames,
-                   v.taper ? " tapered" : " untapered", o->flow.c_str(), v.threshold,
+                   o->taper.c_str(), o->flow.c_str(), v.threshold,
                    s.flow_seconds * 1e3 / n, s.filter_seconds * 1e3 / n, total_s);
     }
     status = 0;

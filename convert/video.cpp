@@ -7,6 +7,8 @@
 
 #include "video_morph.h"
 
+#include <dcurves/core/parallel.h>
+
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -43,7 +45,7 @@ struct VideoSimplifier::Impl {
   VideoSimplifyOptions opt;
   ElementParams e;
   int width = 0, height = 0;
-  std::unique_ptr<FlowEstimator> flow;
+  std::unique_ptr<FlowEstimator> flow, flow_back;  // one per direction: both run at once
   Plane prev_grey;
   std::vector<float> prev_means;
   long n_in = 0;
@@ -126,7 +128,10 @@ Result<VideoSimplifier> VideoSimplifier::create(int width, int height, const Vid
   m.e.follow_flow = o.follow_flow;
   m.width = width;
   m.height = height;
-  if (o.follow_flow && m.e.h > 0) m.flow = std::make_unique<FlowEstimator>(o.flow);
+  if (o.follow_flow && m.e.h > 0) {
+    m.flow = std::make_unique<FlowEstimator>(o.flow);
+    m.flow_back = std::make_unique<FlowEstimator>(o.flow);
+  }
   return v;
 }
 
@@ -148,10 +153,17 @@ Status VideoSimplifier::push(const Image& frame, std::vector<Image>* out) {
     if (n > 0) {
       MotionData& a = m.motion[n - 1];
       MotionData& b = m.motion[n];
-      a.fwd = (*m.flow)(m.prev_grey, g);
-      b.bwd = (*m.flow)(g, m.prev_grey);
-      a.trust_fwd = trust_map(m.prev_means, means, a.fwd, m.opt.threshold);
-      b.trust_bwd = trust_map(means, m.prev_means, b.bwd, m.opt.threshold);
+      // The two directions at once (each flow is itself parallel inside
+      // OpenCV; two at a time fill its serial parts).
+      parallel_for(2, 1, [&](std::size_t k, std::size_t) {
+        if (k == 0) {
+          a.fwd = (*m.flow)(m.prev_grey, g);
+          a.trust_fwd = trust_map(m.prev_means, means, a.fwd, m.opt.threshold);
+        } else {
+          b.bwd = (*m.flow_back)(g, m.prev_grey);
+          b.trust_bwd = trust_map(means, m.prev_means, b.bwd, m.opt.threshold);
+        }
+      }, m.opt.threads);
       a.has_fwd = b.has_bwd = true;
     }
     m.prev_grey = std::move(g);

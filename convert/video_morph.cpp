@@ -77,22 +77,30 @@ Offsets segment(int dx, int dy, int a) {
 
 const Offsets kCross{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
 
-// The 4-neighbour cross, directly (5 reads a pixel); out may be &in.
-void morph_cross(const Plane& in, Morph op, Plane* out) {
+// The 4-neighbour cross, row by row (vectorized); out may be &in.
+template <bool Dilate>
+void morph_cross_t(const Plane& in, Plane* out) {
   const int w = in.width, h = in.height;
-  Plane res(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t v = in.at(x, y);
-      auto take = [&](int xx, int yy) {
-        if (xx < 0 || yy < 0 || xx >= w || yy >= h) return;
-        const std::uint8_t u = in.at(xx, yy);
-        v = op == Morph::Dilate ? std::max(v, u) : std::min(v, u);
-      };
-      take(x - 1, y), take(x + 1, y), take(x, y - 1), take(x, y + 1);
-      res.v[std::size_t(y) * w + x] = v;
-    }
+  Plane res = in;
+  auto pick = [](std::uint8_t a, std::uint8_t b) { return Dilate ? (a > b ? a : b) : (a < b ? a : b); };
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = res.v.data() + std::size_t(y) * w;
+    const std::uint8_t* r = in.v.data() + std::size_t(y) * w;
+    for (int x = 1; x < w; ++x) o[x] = pick(o[x], r[x - 1]);
+    for (int x = 0; x + 1 < w; ++x) o[x] = pick(o[x], r[x + 1]);
+    if (y > 0)
+      for (int x = 0; x < w; ++x) o[x] = pick(o[x], r[x - w]);
+    if (y + 1 < h)
+      for (int x = 0; x < w; ++x) o[x] = pick(o[x], r[x + w]);
+  }
   *out = std::move(res);
+}
+
+void morph_cross(const Plane& in, Morph op, Plane* out) {
+  if (op == Morph::Dilate)
+    morph_cross_t<true>(in, out);
+  else
+    morph_cross_t<false>(in, out);
 }
 
 }  // namespace
@@ -149,11 +157,38 @@ void vhgw_rows(const std::uint8_t* f, int m, int n, int a, std::uint8_t* out, st
   }
 }
 
+// Short lines (a ≤ kDirectMax): out row y = op over i of row y+i shifted
+// by i·dx, clipped to the plane: 2a vectorized row operations a pixel,
+// cheaper than van Herk / Gil-Werman's three passes and copies.
+constexpr int kDirectMax = 4;
+
+template <bool Dilate>
+void morph_line_direct(const Plane& in, int dx, int dy, int a, Plane* out) {
+  const int w = in.width, h = in.height;
+  Plane res = in;
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = res.v.data() + std::size_t(y) * w;
+    for (int i = -a; i <= a; ++i) {
+      if (i == 0) continue;
+      const int yy = y + i * dy, sh = i * dx;
+      if (yy < 0 || yy >= h) continue;
+      const std::uint8_t* r = in.v.data() + std::size_t(yy) * w;
+      const int x0 = std::max(0, -sh), x1 = std::min(w, w - sh);
+      for (int x = x0; x < x1; ++x) o[x] = pick<Dilate>(o[x], r[x + sh]);
+    }
+  }
+  *out = std::move(res);
+}
+
 template <bool Dilate>
 void morph_line_t(const Plane& in, int dx, int dy, int a, Plane* out) {
   const int w = in.width, h = in.height;
   const std::uint8_t neutral = Dilate ? 0 : 255;
   std::vector<std::uint8_t> g, hb;
+  if (a <= kDirectMax) {
+    morph_line_direct<Dilate>(in, dx, dy, a, out);
+    return;
+  }
   if (dy == 0) {
     // Horizontal: each row is one line, the 1D recurrence along it.
     Plane res(w, h);
@@ -286,15 +321,10 @@ Plane grey(const Rgb8& f) {
 std::vector<float> box_means(const Rgb8& f) {
   const int w = f[0].width, h = f[0].height;
   std::vector<float> m(std::size_t(w) * h * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        int s = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx)
-            s += f[c].at(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1));
-        m[3 * (std::size_t(y) * w + x) + c] = s / (9.f * 255.f);
-      }
+  for (std::size_t k = 0; k < std::size_t(w) * h; ++k)
+    for (int c = 0; c < 3; ++c) m[3 * k + c] = f[c].v[k] * (1.f / 255.f);
+  cv::Mat a(h, w, CV_32FC3, m.data());
+  cv::blur(a, a, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   return m;
 }
 

@@ -101,7 +101,7 @@ TEST(SimplifyVideoCli, HelpExplainsTheMethodAndOptions) {
   std::string out;
   ASSERT_EQ(cli("--help", &out), 0) << out;
   for (const char* w : {"closing", "opening", "optical", "7×7×9", "--size", "--frames", "--flow", "--threshold",
-                        "--no-taper", "--fps", "--max-frames", "-j,--threads", "--progress", "--force", "-v",
+                        "--taper", "--fps", "--max-frames", "-j,--threads", "--progress", "--force", "-v",
                         "-q", "farneback", "L2", "default 7", "default 9", "default 0.1", "default 25"})
     EXPECT_TRUE(has(out, w)) << w << "\n" << out;
   // Listed by the executable, run by the plugin.
@@ -161,7 +161,7 @@ TEST(SimplifyVideoCli, EqualsTheLibraryWithTheGivenOptions) {
   const std::string out = (dir / "o_%02d.png").string();
   std::string log;
   ASSERT_EQ(cli(quote(in) + " -o " + quote(out) +
-                    " --size 5 --frames 5 --flow farneback --threshold 0.3 --no-taper -j 2",
+                    " --size 5 --frames 5 --flow farneback --threshold 0.3 --taper linear -j 2",
                 &log),
             0)
       << log;
@@ -172,7 +172,7 @@ TEST(SimplifyVideoCli, EqualsTheLibraryWithTheGivenOptions) {
   o.frames = 5;
   o.flow = OpticalFlowMethod::Farneback;
   o.threshold = 0.3;
-  o.taper = false;
+  o.taper = Taper::Linear;
   auto want = simplify_video(src.frames, o);
   ASSERT_TRUE(want.ok()) << want.error().to_string();
   ASSERT_EQ(got.frames.size(), want->size());

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -60,6 +62,74 @@ Image pan_frame(int w, int h, int t, double vx, double vy, double noise, unsigne
     }
   return im;
 }
+
+// A smooth background with a lattice of small bright and dark spots
+// (radius 0.8–5 px, anti-aliased): thin features and kept ones (the
+// texture of bench/quality_video.cpp).
+float spots(double x, double y) {
+  double s = 0.5 + 0.12 * std::sin(x * 0.079 + 0.3) + 0.1 * std::sin(y * 0.11 - x * 0.05) +
+             0.08 * std::sin((x + y) * 0.21 + 1.0);
+  const double cx = std::floor(x / 16), cy = std::floor(y / 16);
+  unsigned hsh = unsigned(long(cx) * 73856093L ^ long(cy) * 19349663L);
+  auto rnd = [&]() {
+    hsh = hsh * 1664525u + 1013904223u;
+    return (hsh >> 8) / double(1u << 24);
+  };
+  const double ox = cx * 16 + 3 + 10 * rnd(), oy = cy * 16 + 3 + 10 * rnd(), r = 0.8 + 4.2 * rnd();
+  const double sign = rnd() < 0.5 ? -1 : 1;
+  s += sign * 0.35 * std::clamp(r + 0.5 - std::hypot(x - ox, y - oy), 0.0, 1.0);
+  return float(s);
+}
+
+// Frame t showing spots(where(x, y, t)) with Gaussian noise σ (0–1).
+template <class Where>
+Image spots_frame(int w, int h, int t, Where where, double noise) {
+  Image im;
+  im.width = w, im.height = h;
+  im.rgb.resize(std::size_t(w) * h * 3);
+  std::mt19937 rng(7919u + unsigned(t));
+  std::normal_distribution<float> n(0.f, float(noise));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double u, v;
+      where(x, y, t, &u, &v);
+      const float g = spots(u, v);
+      float* p = im.pixel(y, x);
+      p[0] = g + n(rng), p[1] = 0.8f * g + 0.1f + n(rng), p[2] = 1.f - g + n(rng);
+    }
+  return im;
+}
+
+float bilinear(const Image& im, double x, double y, int c) {
+  x = std::clamp(x, 0.0, im.width - 1.0), y = std::clamp(y, 0.0, im.height - 1.0);
+  const int x0 = std::min(int(x), im.width - 2), y0 = std::min(int(y), im.height - 2);
+  const double fx = x - x0, fy = y - y0;
+  auto v = [&](int i, int j) { return double(im.pixel(j, i)[c]); };
+  return float((v(x0, y0) * (1 - fx) + v(x0 + 1, y0) * fx) * (1 - fy) +
+               (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
+}
+
+// Mean squared change between frame t and frame t+1 sampled where the
+// content of (x, y) went (next), over the frames [skip, n−skip) and the
+// pixels `margin` px inside; and its PSNR.
+template <class Next>
+double motion_compensated_mse(const std::vector<Image>& v, Next next, int skip, int margin) {
+  double s = 0;
+  long n = 0;
+  for (std::size_t t = skip; t + 1 + skip < v.size(); ++t)
+    for (int y = margin; y < v[t].height - margin; ++y)
+      for (int x = margin; x < v[t].width - margin; ++x) {
+        double nx, ny;
+        next(x, y, &nx, &ny);
+        for (int c = 0; c < 3; ++c) {
+          const double e = bilinear(v[t + 1], nx, ny, c) - v[t].pixel(y, x)[c];
+          s += e * e, ++n;
+        }
+      }
+  return s / n;
+}
+
+double psnr(double mse) { return 10 * std::log10(1 / mse); }
 
 TEST(VideoMorph, LineMatchesBruteForce) {
   const Plane in = random_plane(23, 17, 1);
@@ -341,6 +411,104 @@ TEST(VideoSimplify, StreamsInBoundedMemory) {
     }
   }
   EXPECT_EQ(peak[40], peak[80]);
+}
+
+// The measures of thesis ch. 1 §3 on clips with a known motion and sensor
+// noise (2/255): a pan and a zoom about the centre.
+struct KnownMotion {
+  const char* name;
+  std::vector<Image> clip;
+  std::function<void(double, double, double*, double*)> next;
+};
+
+std::vector<KnownMotion> known_motions() {
+  const int w = 128, h = 96, n = 30;
+  const double vx = 1.5, vy = 0.5, z = 1.01, cx = w / 2.0, cy = h / 2.0;
+  KnownMotion pan{"pan", {}, [=](double x, double y, double* a, double* b) { *a = x + vx, *b = y + vy; }};
+  KnownMotion zoom{"zoom", {}, [=](double x, double y, double* a, double* b) {
+                     *a = cx + (x - cx) * z, *b = cy + (y - cy) * z;
+                   }};
+  for (int t = 0; t < n; ++t) {
+    pan.clip.push_back(spots_frame(w, h, t, [&](double x, double y, int k, double* u, double* v) {
+      *u = x - k * vx, *v = y - k * vy;
+    }, 2 / 255.0));
+    zoom.clip.push_back(spots_frame(w, h, t, [&](double x, double y, int k, double* u, double* v) {
+      const double s = std::pow(z, -k);
+      *u = cx + (x - cx) * s, *v = cy + (y - cy) * s;
+    }, 2 / 255.0));
+  }
+  return {pan, zoom};
+}
+
+// Output frame t+1, moved back by the true flow, against output frame t:
+// ≥ 35 dB (the frames where the element is whole, 12 px from the borders).
+TEST(VideoSimplify, FollowsTheMotion) {
+  for (const KnownMotion& m : known_motions()) {
+    auto out = simplify_video(m.clip);
+    ASSERT_TRUE(out) << out.error().message;
+    const double db = psnr(motion_compensated_mse(*out, m.next, 9, 12));
+    EXPECT_GE(db, 35) << m.name;
+  }
+}
+
+// Flicker (§3, Fig. 1.4b): the motion-compensated mean squared change of
+// the output is at least 3× below the per-frame 2D filter's with the same
+// disk.
+TEST(VideoSimplify, FlickersLessThanThePerFrameFilter) {
+  VideoSimplifyOptions flat;
+  flat.frames = 1;
+  for (const KnownMotion& m : known_motions()) {
+    auto out = simplify_video(m.clip), per_frame = simplify_video(m.clip, flat);
+    ASSERT_TRUE(out && per_frame);
+    const double a = motion_compensated_mse(*out, m.next, 9, 12), b = motion_compensated_mse(*per_frame, m.next, 9, 12);
+    EXPECT_LE(3 * a, b) << m.name << ": 3D " << a << ", per frame " << b;
+  }
+}
+
+// Occlusion (§3): a dark square crossing a static background at 3 px a
+// frame. Pixels it uncovered k = 9 or more frames ago, 12 px (4 radii: the
+// four passes' reach) or more from it now, match the background's own
+// simplification within 3/255. The measure sees a ghost: a clip whose
+// square leaves a dark trail 12 frames long fails it.
+TEST(VideoSimplify, LeavesNoGhostBehindAnOccluder) {
+  const int w = 160, h = 80, n = 36, side = 30, y0 = 25;
+  std::vector<Image> bg, occ, trail;
+  auto paint = [&](Image& f, int x0) {
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x)
+        for (int c = 0; c < 3; ++c) f.pixel(y, x)[c] = 0.05f;
+  };
+  for (int t = 0; t < n; ++t) {
+    bg.push_back(spots_frame(w, h, 0, [](double x, double y, int, double* u, double* v) { *u = x, *v = y; }, 0));
+    occ.push_back(bg.back());
+    paint(occ.back(), 5 + 3 * t);
+    trail.push_back(occ.back());
+    for (int k = 1; k <= 12 && k <= t; ++k) paint(trail.back(), 5 + 3 * (t - k));
+  }
+  auto ref = simplify_video(bg), got = simplify_video(occ), ghost = simplify_video(trail);
+  ASSERT_TRUE(ref && got && ghost);
+  auto worst = [&](const std::vector<Image>& out) {
+    double e = 0;
+    long count = 0;
+    std::vector<int> last(std::size_t(w) * h, -1000);
+    for (int t = 0; t < n; ++t) {
+      const int x0 = 5 + 3 * t;
+      for (int y = y0; y < y0 + side; ++y)
+        for (int x = std::max(0, x0); x < std::min(w, x0 + side); ++x) last[std::size_t(y) * w + x] = t;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const int l = last[std::size_t(y) * w + x];
+          const int dx = std::max({x0 - x, x - (x0 + side - 1), 0}), dy = std::max({y0 - y, y - (y0 + side - 1), 0});
+          if (l < 0 || t - l < 9 || std::max(dx, dy) < 12) continue;
+          ++count;
+          for (int c = 0; c < 3; ++c) e = std::max(e, 255.0 * std::abs(out[t].pixel(y, x)[c] - (*ref)[t].pixel(y, x)[c]));
+        }
+    }
+    EXPECT_GT(count, 10000);
+    return e;
+  };
+  EXPECT_LE(worst(*got), 3.0);
+  EXPECT_GT(worst(*ghost), 30.0);
 }
 
 TEST(VideoSimplify, RejectsBadInput) {
