@@ -36,6 +36,7 @@ if(TARGET dcurves_convert)
   target_link_libraries(bench_video PRIVATE dcurves::convert dcurves::image benchmark::benchmark opencv_core
     opencv_imgproc)
   add_executable(quality_video quality_video.cpp)
+  target_include_directories(quality_video PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(quality_video PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   add_executable(bench_abstract bench_abstract.cpp)
   target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster

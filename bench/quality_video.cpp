@@ -11,6 +11,8 @@
 // and sensor noise, and an occluder crossing a static background.
 #include <dcurves/convert/video.h>
 
+#include "synthetic_video.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -31,58 +33,17 @@ using namespace dcurves;
 
 namespace {
 
-// A smooth background (periods 25–80 px) with a lattice of small bright and
-// dark spots (radius 0.8–5 px, one per 16-px cell, anti-aliased): the thin
-// features the filter removes, and the larger ones it keeps. Values ~0–1.
-float texture(double x, double y) {
-  double s = 0.5 + 0.12 * std::sin(x * 0.079 + 0.3) + 0.1 * std::sin(y * 0.11 - x * 0.05) +
-             0.08 * std::sin((x + y) * 0.21 + 1.0);
-  const double cx = std::floor(x / 16), cy = std::floor(y / 16);
-  unsigned hsh = unsigned(long(cx) * 73856093L ^ long(cy) * 19349663L);
-  auto rnd = [&]() {
-    hsh = hsh * 1664525u + 1013904223u;
-    return (hsh >> 8) / double(1u << 24);
-  };
-  const double ox = cx * 16 + 3 + 10 * rnd(), oy = cy * 16 + 3 + 10 * rnd(), r = 0.8 + 4.2 * rnd();
-  const double sign = rnd() < 0.5 ? -1 : 1;
-  const double d = std::hypot(x - ox, y - oy);
-  s += sign * 0.35 * std::clamp(r + 0.5 - d, 0.0, 1.0);
-  return float(s);
-}
+using testing::bilinear;
+using testing::spots_frame;
 
-// Frame t: pixel (x, y) shows the texture at where(x, y, t), plus Gaussian
-// noise σ (0–1).
 template <class Where>
 Image synth(int w, int h, int t, Where where, double noise) {
-  Image im;
-  im.width = w, im.height = h;
-  im.rgb.resize(std::size_t(w) * h * 3);
-  std::mt19937 rng(7919u + unsigned(t));
-  std::normal_distribution<float> n(0.f, float(noise));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double u, v;
-      where(x, y, t, &u, &v);
-      const float g = texture(u, v);
-      float* p = im.pixel(y, x);
-      p[0] = g + n(rng), p[1] = 0.8f * g + 0.1f + n(rng), p[2] = 1.f - g + n(rng);
-    }
-  return im;
+  return spots_frame(w, h, t, where, noise);
 }
 
 // Content moving by (vx, vy) px a frame.
 Image pan_frame(int w, int h, int t, double vx, double vy, double noise) {
   return synth(w, h, t, [&](double x, double y, int k, double* u, double* v) { *u = x - k * vx, *v = y - k * vy; }, noise);
-}
-
-// Bilinear lookup of channel c at (x, y), clamped.
-float sample(const Image& im, double x, double y, int c) {
-  x = std::clamp(x, 0.0, im.width - 1.0), y = std::clamp(y, 0.0, im.height - 1.0);
-  const int x0 = std::min(int(x), im.width - 2), y0 = std::min(int(y), im.height - 2);
-  const double fx = x - x0, fy = y - y0;
-  auto v = [&](int i, int j) { return double(im.pixel(j, i)[c]); };
-  return float((v(x0, y0) * (1 - fx) + v(x0 + 1, y0) * fx) * (1 - fy) +
-               (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
 }
 
 struct Change {
@@ -107,7 +68,7 @@ Change change(const std::vector<Image>& v, const Next& next, const std::vector<c
         double nx, ny;
         next(x, y, &nx, &ny);
         for (int c = 0; c < 3; ++c) {
-          const double e = sample(v[t + 1], nx, ny, c) - v[t].pixel(y, x)[c];
+          const double e = bilinear(v[t + 1], nx, ny, c) - v[t].pixel(y, x)[c];
           s += e * e, ++n;
           worst = std::max(worst, float(std::abs(e)));
         }
@@ -254,7 +215,7 @@ int main(int argc, char** argv) {
                   std::lround(2550 * std::abs(got[t].pixel(y, x)[c] - ref[t].pixel(y, x)[c])));
             }
       }
-      cv::imwrite(strips + "/video-occluder.png", strip);
+      cv::imwrite(strips + "/video-occluder.jpg", strip, {cv::IMWRITE_JPEG_QUALITY, 88});
     }
     // The largest difference by the number of frames since the pixel was
     // last covered, at least `margin` px from the square now; for the
@@ -354,7 +315,7 @@ int main(int argc, char** argv) {
       put(m, ch, k * cw, outs[0][24 + k], sx, sy, cw, ch);
       put(m, 2 * ch, k * cw, outs[3][24 + k], sx, sy, cw, ch);
     }
-    cv::imwrite(strips + "/video-frames.png", m);
+    cv::imwrite(strips + "/video-frames.jpg", m, {cv::IMWRITE_JPEG_QUALITY, 88});
     // Fig. 1.4: one scanline (the crop's middle row) against time (down),
     // for the input, per-frame 2D, 3D constant width, 3D round.
     const int row = sy + ch / 2, T = int(clip.size());
@@ -363,7 +324,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 4; ++k)
       for (int t = 0; t < T; ++t)
         for (int rep = 0; rep < 2; ++rep) put(sl, k * (2 * T + 4) + 2 * t + rep, 0, (*src[k])[t], 0, row, W, 1);
-    cv::imwrite(strips + "/video-scanline.png", sl);
+    cv::imwrite(strips + "/video-scanline.jpg", sl, {cv::IMWRITE_JPEG_QUALITY, 88});
   }
   return 0;
 }

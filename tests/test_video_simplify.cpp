@@ -4,6 +4,7 @@
 // the whole filter on synthetic clips with a known motion.
 #include <dcurves/convert/video.h>
 
+#include "synthetic_video.h"
 #include "video_morph.h"
 
 #include <gtest/gtest.h>
@@ -63,51 +64,8 @@ Image pan_frame(int w, int h, int t, double vx, double vy, double noise, unsigne
   return im;
 }
 
-// A smooth background with a lattice of small bright and dark spots
-// (radius 0.8–5 px, anti-aliased): thin features and kept ones (the
-// texture of bench/quality_video.cpp).
-float spots(double x, double y) {
-  double s = 0.5 + 0.12 * std::sin(x * 0.079 + 0.3) + 0.1 * std::sin(y * 0.11 - x * 0.05) +
-             0.08 * std::sin((x + y) * 0.21 + 1.0);
-  const double cx = std::floor(x / 16), cy = std::floor(y / 16);
-  unsigned hsh = unsigned(long(cx) * 73856093L ^ long(cy) * 19349663L);
-  auto rnd = [&]() {
-    hsh = hsh * 1664525u + 1013904223u;
-    return (hsh >> 8) / double(1u << 24);
-  };
-  const double ox = cx * 16 + 3 + 10 * rnd(), oy = cy * 16 + 3 + 10 * rnd(), r = 0.8 + 4.2 * rnd();
-  const double sign = rnd() < 0.5 ? -1 : 1;
-  s += sign * 0.35 * std::clamp(r + 0.5 - std::hypot(x - ox, y - oy), 0.0, 1.0);
-  return float(s);
-}
-
-// Frame t showing spots(where(x, y, t)) with Gaussian noise σ (0–1).
-template <class Where>
-Image spots_frame(int w, int h, int t, Where where, double noise) {
-  Image im;
-  im.width = w, im.height = h;
-  im.rgb.resize(std::size_t(w) * h * 3);
-  std::mt19937 rng(7919u + unsigned(t));
-  std::normal_distribution<float> n(0.f, float(noise));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double u, v;
-      where(x, y, t, &u, &v);
-      const float g = spots(u, v);
-      float* p = im.pixel(y, x);
-      p[0] = g + n(rng), p[1] = 0.8f * g + 0.1f + n(rng), p[2] = 1.f - g + n(rng);
-    }
-  return im;
-}
-
-float bilinear(const Image& im, double x, double y, int c) {
-  x = std::clamp(x, 0.0, im.width - 1.0), y = std::clamp(y, 0.0, im.height - 1.0);
-  const int x0 = std::min(int(x), im.width - 2), y0 = std::min(int(y), im.height - 2);
-  const double fx = x - x0, fy = y - y0;
-  auto v = [&](int i, int j) { return double(im.pixel(j, i)[c]); };
-  return float((v(x0, y0) * (1 - fx) + v(x0 + 1, y0) * fx) * (1 - fy) +
-               (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
-}
+using testing::bilinear;
+using testing::spots_frame;
 
 // Mean squared change between frame t and frame t+1 sampled where the
 // content of (x, y) went (next), over the frames [skip, n−skip) and the
