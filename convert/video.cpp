@@ -58,7 +58,7 @@ struct VideoSimplifier::Impl {
 
   void feed(int k, const Rgb8& frame) {
     Pass& p = pass[k];
-    prepare_slot(frame, e, p.op, &p.in[p.received]);
+    prepare_slot(frame, e, p.op, &p.in[p.received], opt.threads);
     ++p.received;
   }
 

@@ -389,7 +389,7 @@ int element_radius(int j, int h, int R, Taper taper) {
   return R;
 }
 
-void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot) {
+void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot, int threads) {
   std::vector<int> radii;
   for (int j = 0; j <= e.h; ++j) radii.push_back(element_radius(j, e.h, e.R, e.taper));
   std::sort(radii.begin(), radii.end());
@@ -399,7 +399,7 @@ void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slo
   // One task per (radius, channel).
   parallel_for(radii.size() * 3, 1, [&](std::size_t b, std::size_t end) {
     for (std::size_t k = b; k < end; ++k) morph_disk(frame[k % 3], radii[k / 3], op, &planes[k / 3][k % 3]);
-  });
+  }, threads);
   slot->packed.assign(std::size_t(e.R) + 1, {});
   for (std::size_t i = 0; i < radii.size(); ++i) {
     std::vector<std::uint32_t>& p = slot->packed[radii[i]];

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <dcurves/convert/video.h>
+#include <dcurves/export.h>
 
 #include <array>
 #include <cstdint>
@@ -24,8 +25,8 @@ struct Plane {
 using Rgb8 = std::array<Plane, 3>;
 
 // Image (sRGB floats) ↔ planar 8-bit: round(clamp(v, 0, 1)·255) and v/255.
-Rgb8 to_rgb8(const Image& im);
-Image to_image(const Rgb8& p);
+DCURVES_TEST_API Rgb8 to_rgb8(const Image& im);
+DCURVES_TEST_API Image to_image(const Rgb8& p);
 
 // The structuring element of radius r as offsets (dx, dy), r ≥ 0:
 //   r = 0: the pixel; r = 1: the 4-neighbour cross; r = 2: the 3×3 square
@@ -35,18 +36,18 @@ Image to_image(const Rgb8& p);
 //   a + 2b = r (the axis extent), chosen as the closest to the digital disk
 //   x² + y² ≤ r² + r (equal to it for r = 3, 4; within ~6% of its points
 //   above); near a = √2·b, the regular octagon. Corners at most 1.082·r + 0.5.
-std::vector<std::array<int, 2>> disk_offsets(int r);
+DCURVES_TEST_API std::vector<std::array<int, 2>> disk_offsets(int r);
 
 // Dilation (max) or erosion (min) along one digital line: out(p) = op over
 // |i| ≤ a of in(p + i·(dx, dy)), the points inside the plane only; (dx, dy)
 // is (1,0), (0,1), (1,1) or (−1,1). van Herk (1992) and Gil & Werman (1993):
 // block-wise prefix and suffix extrema, 3 comparisons per pixel whatever a.
-void morph_line(const Plane& in, int dx, int dy, int a, Morph op, Plane* out);
+DCURVES_TEST_API void morph_line(const Plane& in, int dx, int dy, int a, Morph op, Plane* out);
 
 // 2D dilation: out(x) = max over b in disk_offsets(r), x+b inside, of in(x+b);
 // erosion with min (the disks are symmetric, so this is δ_B and ε_B of
 // thesis ch. 1 §2). For r ≥ 3 four line passes: cost independent of r.
-void morph_disk(const Plane& in, int r, Morph op, Plane* out);
+DCURVES_TEST_API void morph_disk(const Plane& in, int r, Morph op, Plane* out);
 
 // A flow field: uv[2·(y·w + x)], uv[…+1]: frame s pixel x ↦ x + (u, v) in
 // the other frame (OpenCV's convention: from(x) ≈ to(x + uv(x))).
@@ -56,7 +57,7 @@ struct Flow {
 };
 
 // The flow from `from` to `to` (grey planes of one size).
-class FlowEstimator {
+class DCURVES_TEST_API FlowEstimator {
  public:
   explicit FlowEstimator(OpticalFlowMethod method);
   ~FlowEstimator();
@@ -70,19 +71,19 @@ class FlowEstimator {
 };
 
 // Rec. 601 grey (OpenCV's RGB→GRAY) of an 8-bit frame, for the flow.
-Plane grey(const Rgb8& f);
+DCURVES_TEST_API Plane grey(const Rgb8& f);
 
 // 3×3 means of the frame's RGB (values 0–1, borders replicated): 3 floats a pixel.
-std::vector<float> box_means(const Rgb8& f);
+DCURVES_TEST_API std::vector<float> box_means(const Rgb8& f);
 
 // Outlier map of a flow (§3): 1 where ‖m_from(x) − m_to(x + uv(x))‖₂ ≤
 // threshold (m: box_means, bilinear at the far end) and x + uv(x) is inside
 // the frame, else 0.
-std::vector<std::uint8_t> trust_map(const std::vector<float>& means_from, const std::vector<float>& means_to,
+DCURVES_TEST_API std::vector<std::uint8_t> trust_map(const std::vector<float>& means_from, const std::vector<float>& means_to,
                                     const Flow& flow, double threshold);
 
 // r_j of the element (video.h) at frame offset j, |j| ≤ h.
-int element_radius(int j, int h, int R, Taper taper);
+DCURVES_TEST_API int element_radius(int j, int h, int R, Taper taper);
 
 // A frame of a pass's input with its disk-filtered versions, by radius
 // (only the radii the element uses are filled), each pixel packed as
@@ -106,13 +107,14 @@ struct ElementParams {
   bool follow_flow = true;
 };
 
-// Fills slot->packed for the radii of the element, from the frame.
-void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot);
+// Fills slot->packed for the radii of the element, from the frame, on
+// `threads` threads (0: max_threads()).
+DCURVES_TEST_API void prepare_slot(const Rgb8& frame, const ElementParams& e, Morph op, Slot* slot, int threads = 0);
 
 // The 3D dilation or erosion of frame t (video.h): slots[j + h] is frame
 // t+j's slot or null (outside the clip), motions likewise (motion of frame
 // t+j). out gets the result.
-void morph3d(const std::vector<const Slot*>& slots, const std::vector<Motion>& motions, const ElementParams& e,
+DCURVES_TEST_API void morph3d(const std::vector<const Slot*>& slots, const std::vector<Motion>& motions, const ElementParams& e,
              Morph op, int width, int height, Rgb8* out, int threads);
 
 }  // namespace dcurves::video

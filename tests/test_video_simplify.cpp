@@ -136,7 +136,9 @@ TEST(VideoMorph, DisksApproximateEuclideanDisks) {
         const bool in = x * x + y * y <= r * r + r;
         disk += in;
         diff += in != bool(s.count({x, y}));
-        if (std::hypot(x, y) <= 0.92 * r) EXPECT_TRUE(s.count({x, y})) << "r=" << r << " misses " << x << "," << y;
+        if (std::hypot(x, y) <= 0.92 * r) {
+          EXPECT_TRUE(s.count({x, y})) << "r=" << r << " misses " << x << "," << y;
+        }
       }
     if (r >= 2) {
       EXPECT_LE(diff, 0.06 * disk + 8) << "r=" << r;
