@@ -52,9 +52,12 @@ void close_writer(void* p) {
   delete w;
 }
 
+// Files are read with OpenCV's FFmpeg backend only: the others (GStreamer,
+// camera APIs) add nothing for files, and GStreamer's probing of a file it
+// cannot read leaks in libusb (LeakSanitizer).
 long count_frames(const char* path) {
   try {
-    cv::VideoCapture c(path);
+    cv::VideoCapture c(path, cv::CAP_FFMPEG);
     if (!c.isOpened()) return -1;
     long n = 0;
     while (c.grab()) ++n;
@@ -111,7 +114,7 @@ void* open_reader(const char* path, int* width, int* height, double* fps, long* 
   *frames = -1;
   auto r = std::make_unique<Reader>();
   try {
-    if (!r->c.open(path, cv::CAP_ANY)) return nullptr;
+    if (!r->c.open(path, cv::CAP_FFMPEG)) return nullptr;
     // The image-sequence backend takes "img0001.png" for a pattern: not a video.
     const std::string backend = r->c.getBackendName();
     if (backend == "CV_IMAGES" || backend == "IMAGES") return nullptr;
