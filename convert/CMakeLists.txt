@@ -12,6 +12,8 @@ if(TARGET dcurves_structure AND TARGET dcurves_vectorize)
     poisson.cpp
     video.cpp
     video_morph.cpp
+    watercolor.cpp
+    watercolor_tex.cpp
   )
   target_link_libraries(dcurves_convert
     PUBLIC dcurves::structure dcurves::raster dcurves::format dcurves::vectorize
