@@ -38,6 +38,13 @@ if(TARGET dcurves_convert)
   add_executable(quality_video quality_video.cpp)
   target_include_directories(quality_video PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(quality_video PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  add_executable(quality_watercolor quality_watercolor.cpp)
+  target_include_directories(quality_watercolor PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(quality_watercolor PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs
+    opencv_videoio)
+  add_executable(bench_watercolor bench_watercolor.cpp)
+  target_include_directories(bench_watercolor PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_watercolor PRIVATE dcurves::convert benchmark::benchmark)
   add_executable(bench_abstract bench_abstract.cpp)
   target_link_libraries(bench_abstract PRIVATE dcurves::convert dcurves::structure dcurves::raster
     dcurves::image dcurves::format benchmark::benchmark opencv_core opencv_imgproc)

@@ -33,11 +33,9 @@ Field identity_field(int width, int height) {
   return f;
 }
 
-namespace {
-
 // Central-difference Jacobian of field f at pixel (x, y): a = ∂u/∂x,
 // b = ∂u/∂y, c = ∂v/∂x, d = ∂v/∂y (one-sided at the borders).
-inline void jacobian(const Field& f, int x, int y, float* a, float* b, float* c, float* d) {
+static inline void jacobian(const Field& f, int x, int y, float* a, float* b, float* c, float* d) {
   const int W = f.width, H = f.height;
   const int x0 = x > 0 ? x - 1 : x, x1 = x < W - 1 ? x + 1 : x;
   const int y0 = y > 0 ? y - 1 : y, y1 = y < H - 1 ? y + 1 : y;
@@ -54,8 +52,6 @@ inline void jacobian(const Field& f, int x, int y, float* a, float* b, float* c,
   if (x1 == x0) *a = 1, *c = 0;  // a 1-pixel-wide frame: no x derivative
   if (y1 == y0) *b = 0, *d = 1;
 }
-
-}  // namespace
 
 void advect(const Field& prev, const MotionField& v, Field* out, int threads) {
   const int W = prev.width, H = prev.height;
@@ -137,6 +133,7 @@ MotionField to_motion(video::Flow&& f) { return MotionField{f.width, f.height, s
 struct Pair {
   GreyTexture tex, rho;
   std::vector<float> inv_std;  // bilinear_inv_std(rho)
+  bool pow2 = false;           // rho's sides are powers of two (wrap by mask)
   long tau = 15, phi = 0;
   Field fwd, fwd2;
   std::map<long, Field> rev;
@@ -159,8 +156,32 @@ struct WatercolorVideo::Impl {
   bool finished = false;
   bool exact_motion = false, flow_motion = false;
   WatercolorStats stats;
-  // Per-frame scratch.
-  std::vector<std::vector<float>> xi;
+  // The identity field, and per-frame scratch.
+  Field identity, scratch;
+  std::vector<Field> pool;  // buffers of erased reverse fields, reused
+  std::vector<std::vector<float>> motion_pool;  // buffers of erased motion fields
+  void store_motion(std::map<long, MotionField>& to, long t, const MotionField& m) {
+    MotionField& d = to[t];
+    if (d.uv.empty() && !motion_pool.empty()) {
+      d.uv = std::move(motion_pool.back());
+      motion_pool.pop_back();
+    }
+    d.width = m.width, d.height = m.height;
+    d.uv.assign(m.uv.begin(), m.uv.end());
+  }
+  void drop_motion(std::map<long, MotionField>& from, long t) {
+    auto it = from.find(t);
+    if (it == from.end()) return;
+    motion_pool.push_back(std::move(it->second.uv));
+    from.erase(it);
+  }
+  Field take_buffer() {
+    if (pool.empty()) return Field{};
+    Field f = std::move(pool.back());
+    pool.pop_back();
+    return f;
+  }
+  std::vector<float> paper_term;  // paper·Q(x/scale): the paper does not move
 
   bool needs_flow() const { return opt.advection == Advection::Bidirectional || opt.advection == Advection::MaxBecker; }
   bool bidirectional() const { return opt.advection == Advection::Bidirectional; }
@@ -171,13 +192,12 @@ struct WatercolorVideo::Impl {
   // u_r(t) = u_r(t+1)(x + f_t(x)) down to the period's first frame.
   void reverse_period(Pair& p, long e) {
     const long start = std::max(0L, e - p.tau);
-    Field u = identity_field(width, height);
-    if (!is_regen(p, e)) p.rev[e] = u;
+    const Field* u = &identity;
+    if (!is_regen(p, e)) u = &(p.rev[e] = identity);
     for (long t = e - 1; t >= start && t > p.ready; --t) {
-      Field next;
-      advect(u, fwd.at(t), &next, opt.threads);
-      u = std::move(next);
-      p.rev[t] = u;
+      Field& dst = p.rev[t] = take_buffer();
+      advect(*u, fwd.at(t), &dst, opt.threads);
+      u = &dst;
     }
     p.ready = e;
   }
@@ -199,9 +219,15 @@ struct WatercolorVideo::Impl {
       WatercolorFrame f;
       compose(t, &f);
       frames.erase(t);
-      bwd.erase(t);
-      fwd.erase(t);
-      for (Pair& p : pairs) p.rev.erase(t);
+      drop_motion(bwd, t);
+      drop_motion(fwd, t);
+      for (Pair& p : pairs) {
+        auto it = p.rev.find(t);
+        if (it != p.rev.end()) {
+          pool.push_back(std::move(it->second));
+          p.rev.erase(it);
+        }
+      }
       ++next_out;
       ++stats.frames_out;
       stats.advection_seconds += seconds_since(t0);
@@ -242,11 +268,11 @@ void WatercolorVideo::Impl::compose(long t, WatercolorFrame* outf) {
   for (Pair& p : pairs) {
     auto step = [&](Field& f, long phi) {
       if (t == 0 || phase_of(t, phi, p.tau) == 0 || f.uv.empty()) {
-        f = identity_field(W, H);
+        f.width = W, f.height = H;
+        f.uv = identity.uv;
       } else {
-        Field next;
-        advect(f, bwd.at(t), &next, opt.threads);
-        f = std::move(next);
+        advect(f, bwd.at(t), &scratch, opt.threads);
+        std::swap(f, scratch);
       }
     };
     if (mode == Advection::Bidirectional || mode == Advection::MaxBecker) step(p.fwd, p.phi);
@@ -255,27 +281,19 @@ void WatercolorVideo::Impl::compose(long t, WatercolorFrame* outf) {
   // Layers: (field, distortion, weight numerator or phase) per pair.
   struct Layer {
     const Field* u = nullptr;
-    const float* xi = nullptr;
-    float dx = 0, dy = 0;  // a constant offset (EveryFrame)
+    bool distorts = false;  // an advected layer (its ξ is computed)
+    float dx = 0, dy = 0;   // a constant offset (EveryFrame)
   };
   std::vector<std::array<Layer, 2>> layers(n);
   std::vector<int> count(n, 1);
   std::vector<float> sphase(n), wa(n), wb(n);
-  xi.resize(2 * n);
-  Field identity;
-  if (mode == Advection::ShowerDoor || mode == Advection::EveryFrame) identity = identity_field(W, H);
   for (int k = 0; k < n; ++k) {
     Pair& p = pairs[k];
     sphase[k] = float(phase_of(t, p.phi, p.tau)) / float(p.tau);
     if (mode == Advection::Bidirectional) {
-      layers[k][0].u = &p.fwd;
-      distortion(p.fwd, &xi[2 * k], opt.threads);
-      layers[k][0].xi = xi[2 * k].data();
+      layers[k][0] = {&p.fwd, true};
       if (phase_of(t, p.phi, p.tau) != 0) {
-        const Field& r = p.rev.at(t);
-        layers[k][1].u = &r;
-        distortion(r, &xi[2 * k + 1], opt.threads);
-        layers[k][1].xi = xi[2 * k + 1].data();
+        layers[k][1] = {&p.rev.at(t), true};
         count[k] = 2;
       }
     } else if (mode == Advection::MaxBecker) {
@@ -284,12 +302,8 @@ void WatercolorVideo::Impl::compose(long t, WatercolorFrame* outf) {
       const float a = std::sin(float(M_PI) * sa), b = std::sin(float(M_PI) * sb);
       wa[k] = a * a / (a * a + b * b);
       wb[k] = 1 - wa[k];
-      layers[k][0].u = &p.fwd;
-      layers[k][1].u = &p.fwd2;
-      distortion(p.fwd, &xi[2 * k], opt.threads);
-      distortion(p.fwd2, &xi[2 * k + 1], opt.threads);
-      layers[k][0].xi = xi[2 * k].data();
-      layers[k][1].xi = xi[2 * k + 1].data();
+      layers[k][0] = {&p.fwd, true};
+      layers[k][1] = {&p.fwd2, true};
       count[k] = 2;
     } else {
       layers[k][0].u = &identity;
@@ -300,15 +314,29 @@ void WatercolorVideo::Impl::compose(long t, WatercolorFrame* outf) {
       }
     }
   }
-  outf->image = frames.at(t);
-  std::vector<float> density(N);
+  outf->image = std::move(frames.at(t));
   if (opt.keep_layers) {
     outf->pigment.resize(N);
     outf->distortion.resize(N);
   }
   const float inv_scale = float(1 / opt.scale), inv_n = 1.f / float(n);
-  const float pig = float(opt.pigment), pap = float(opt.paper);
-  const bool normalize = opt.normalize_contrast;
+  const float pig = float(opt.pigment);
+  const bool normalize = opt.normalize_contrast, keep = opt.keep_layers;
+  std::vector<float> hf(n);
+  for (int k = 0; k < n; ++k) hf[k] = h_forward(sphase[k]);
+  // ξ of field u at (x, y); central differences, fast inside.
+  auto xi_at = [W, H](const Field& u, int x, int y) {
+    if (x > 0 && y > 0 && x < W - 1 && y < H - 1) {
+      const float* c = u.uv.data() + 2 * (std::size_t(y) * W + x);
+      const std::size_t r = 2 * std::size_t(W);
+      return distortion_of(0.5f * (c[2] - c[-2]), 0.5f * (c[r] - c[-std::ptrdiff_t(r)]), 0.5f * (c[3] - c[-1]),
+                           0.5f * (c[r + 1] - c[1 - std::ptrdiff_t(r)]));
+    }
+    float ja, jb, jc, jd;
+    jacobian(u, x, y, &ja, &jb, &jc, &jd);
+    return distortion_of(ja, jb, jc, jd);
+  };
+  float* rgb = outf->image.rgb.data();
   parallel_for(std::size_t(H), 8, [&](std::size_t yb, std::size_t ye) {
     for (int y = int(yb); y < int(ye); ++y)
       for (int x = 0; x < W; ++x) {
@@ -320,40 +348,48 @@ void WatercolorVideo::Impl::compose(long t, WatercolorFrame* outf) {
           const float* ua = A.u->uv.data() + 2 * i;
           const float sa = (ua[0] + A.dx) * inv_scale, ta = (ua[1] + A.dy) * inv_scale;
           const float va = sample_standardized(p.tex, p.inv_std, sa, ta);
+          const float xa = A.distorts ? xi_at(*A.u, x, y) : 0.f;
           if (count[k] == 1) {
             sum += inv_n * va;
             var += inv_n * inv_n;
-            if (A.xi) dist += inv_n * A.xi[i];
+            dist += inv_n * xa;
             continue;
           }
           const Layer& B = layers[k][1];
           const float* ub = B.u->uv.data() + 2 * i;
           const float sb = ub[0] * inv_scale, tb = ub[1] * inv_scale;
           const float vb = sample_standardized(p.tex, p.inv_std, sb, tb);
-          const float xa = A.xi[i], xb = B.xi[i];
-          const float w = mode == Advection::Bidirectional ? forward_weight(xa, xb, sphase[k]) : wa[k];
+          const float xb = xi_at(*B.u, x, y);
+          const float w = mode == Advection::Bidirectional ? forward_weight_h(xa, xb, hf[k]) : wa[k];
           const float a = inv_n * w, b = inv_n * (1 - w);
           sum += a * va + b * vb;
           dist += a * xa + b * xb;
-          float rho = 0;
           if (normalize) {
-            int di = int(std::lround(sa - sb)) % p.rho.width, dj = int(std::lround(ta - tb)) % p.rho.height;
-            if (di < 0) di += p.rho.width;
-            if (dj < 0) dj += p.rho.height;
-            rho = p.rho.v[std::size_t(dj) * p.rho.width + di];
+            int di = int(std::floor(sa - sb + 0.5f)), dj = int(std::floor(ta - tb + 0.5f));
+            if (p.pow2) {
+              di &= p.rho.width - 1, dj &= p.rho.height - 1;
+            } else {
+              di %= p.rho.width, dj %= p.rho.height;
+              if (di < 0) di += p.rho.width;
+              if (dj < 0) dj += p.rho.height;
+            }
+            var += a * a + b * b + 2 * a * b * p.rho.v[std::size_t(dj) * p.rho.width + di];
+          } else {
+            var += a * a + b * b;
           }
-          var += a * a + b * b + 2 * a * b * rho;
         }
-        const float B = normalize ? sum / std::sqrt(std::max(var, 1e-12f)) : sum * std::sqrt(float(n));
-        const float q = sample_periodic(paper, float(x) * inv_scale, float(y) * inv_scale);
-        density[i] = 1.f + pig * B + pap * q;
-        if (opt.keep_layers) {
-          outf->pigment[i] = B;
+        const float Bv = normalize ? sum / std::sqrt(std::max(var, 1e-12f)) : sum * std::sqrt(float(n));
+        // C' = C·(1 − (1 − C)·(d − 1)), d clamped to [0, 2] (ch. 4 §1).
+        float d1 = pig * Bv + paper_term[i];
+        d1 = d1 < -1.f ? -1.f : d1 > 1.f ? 1.f : d1;
+        float* c = rgb + 3 * i;
+        for (int ch = 0; ch < 3; ++ch) c[ch] = c[ch] * (1.f - (1.f - c[ch]) * d1);
+        if (keep) {
+          outf->pigment[i] = Bv;
           outf->distortion[i] = dist;
         }
       }
   }, opt.threads);
-  (void)composite_pigment(outf->image, density);
 }
 
 WatercolorVideo::WatercolorVideo() : impl_(std::make_unique<Impl>()) {}
@@ -412,9 +448,17 @@ Result<WatercolorVideo> WatercolorVideo::create(int width, int height, const Wat
     }
     p.rho = autocorrelation(p.tex);
     p.inv_std = bilinear_inv_std(p.rho);
+    p.pow2 = (p.rho.width & (p.rho.width - 1)) == 0 && (p.rho.height & (p.rho.height - 1)) == 0;
   }
+  m.identity = identity_field(width, height);
   m.paper = o.paper_texture.v.empty() ? paper_texture(o.seed + 100) : o.paper_texture;
   standardize(m.paper);
+  m.paper_term.resize(std::size_t(width) * height);
+  const float inv_scale = float(1 / o.scale);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      m.paper_term[std::size_t(y) * width + x] =
+          float(o.paper) * sample_periodic(m.paper, float(x) * inv_scale, float(y) * inv_scale);
   if (m.needs_flow()) {
     m.flow = std::make_unique<video::FlowEstimator>(o.flow);
     m.flow_back = std::make_unique<video::FlowEstimator>(o.flow);
@@ -473,9 +517,9 @@ Status WatercolorVideo::push(const Image& frame, const MotionField& backward, co
   if (t > 0) {
     if (m.bidirectional() && !m.fwd.count(t - 1))
       return make_error(ErrorCode::Argument, "frame " + std::to_string(t - 1) + " had no forward motion");
-    m.bwd[t] = backward;
+    m.store_motion(m.bwd, t, backward);
   }
-  if (!forward.uv.empty()) m.fwd[t] = forward;
+  if (!forward.uv.empty()) m.store_motion(m.fwd, t, forward);
   m.frames[t] = frame;
   m.pushed(out);
   return Ok{};

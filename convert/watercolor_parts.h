@@ -100,13 +100,15 @@ inline float h_forward(float s) {
   const float c = std::cos(1.57079633f * s);
   return c * c;
 }
-// ω_f of §2.4 from the two distortions and s (ω_r = 1 − ω_f).
-inline float forward_weight(float xi_f, float xi_r, float s) {
-  const float hf = h_forward(s), hr = 1.f - hf;
+// ω_f of §2.4 from the two distortions and h_f (ω_r = 1 − ω_f).
+inline float forward_weight_h(float xi_f, float xi_r, float hf) {
+  const float hr = 1.f - hf;
   const float gf = 0.5f * (1.f - (xi_f - xi_r)), gr = 0.5f * (1.f - (xi_r - xi_f));
   const float wf = gf * hf, wr = gr * hr;
   return wf + wr > 0.f ? wf / (wf + wr) : 0.5f;
 }
+// The same at local phase s.
+inline float forward_weight(float xi_f, float xi_r, float s) { return forward_weight_h(xi_f, xi_r, h_forward(s)); }
 
 // (t − φ) mod τ in [0, τ).
 inline long phase_of(long t, long phi, long tau) {

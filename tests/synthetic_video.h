@@ -62,4 +62,31 @@ inline float bilinear(const Image& im, double x, double y, int c) {
                (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
 }
 
+// A static spots background and a side×side square of another texture
+// crossing it left to right at `speed` px a frame, its left edge at
+// x0 + speed·t, centred vertically (the video watercolor's disocclusions).
+inline Image occluder_frame(int w, int h, int t, int side, double speed, double x0) {
+  Image im = spots_frame(w, h, 0, [](double x, double y, int, double* u, double* v) { *u = x, *v = y; }, 0);
+  const double left = x0 + speed * t;
+  const int top = h / 2 - side / 2;
+  for (int y = std::max(0, top); y < std::min(h, top + side); ++y)
+    for (int x = std::max(0, int(std::ceil(left))); x < std::min(w, int(std::ceil(left)) + side); ++x) {
+      const float g = spots(x - left + 300, y - top + 300);
+      float* p = im.pixel(y, x);
+      p[0] = 0.2f + 0.5f * g, p[1] = 0.9f - 0.3f * g, p[2] = 0.3f;
+    }
+  return im;
+}
+
+// True where pixel (x, y) of occluder_frame(w, h, t, …) shows background
+// that the square covered within the last `age` frames (and covers no more).
+inline bool uncovered(int w, int h, long t, int side, double speed, double x0, int age, int x, int y) {
+  (void)w;
+  const int top = h / 2 - side / 2;
+  if (y < top || y >= top + side) return false;
+  const int now = int(std::ceil(x0 + speed * double(t)));
+  const int then = int(std::ceil(x0 + speed * double(std::max(0L, t - age))));
+  return x >= then && x < now;
+}
+
 }  // namespace dcurves::testing

@@ -201,10 +201,10 @@ TEST(WatercolorWeights, FollowSection24) {
   EXPECT_EQ(phase_of(37, 7, 30), 0);
 }
 
-// A pan of the spots texture by (1.5, 0.5) px a frame: frame t shows the
-// scene at x − t·(1.5, 0.5).
+// The spots texture moving by (1.5, 0.5) px a frame: pixel x of frame t
+// shows scene point x − t·(1.5, 0.5), which frame t−1 shows at x − (1.5, 0.5).
 struct Pan {
-  void operator()(int x, int y, int t, double* u, double* v) const { *u = x + 1.5 * t, *v = y + 0.5 * t; }
+  void operator()(int x, int y, int t, double* u, double* v) const { *u = x - 1.5 * t, *v = y - 0.5 * t; }
 };
 
 std::vector<Image> pan_clip(int w, int h, int frames) {
@@ -323,24 +323,10 @@ TEST(WatercolorVideo, BaselinesBehaveAsDefined) {
   }
 }
 
-// A static background and a 24×24 square crossing it at 2 px a frame: the
-// optical flow is ill-defined where the background is uncovered.
-Image occluder_frame(int W, int H, int t) {
-  Image im = spots_frame(W, H, 0, [](int x, int y, int, double* u, double* v) { *u = x, *v = y; }, 0);
-  const int x0 = 10 + 2 * t, y0 = H / 2 - 12;
-  for (int y = y0; y < y0 + 24; ++y)
-    for (int x = x0; x < x0 + 24 && x < W; ++x) {
-      const float g = dcurves::testing::spots(x - x0 + 300, y - y0 + 300);
-      float* p = im.pixel(y, x);
-      p[0] = 0.2f + 0.5f * g, p[1] = 0.9f - 0.3f * g, p[2] = 0.3f;
-    }
-  return im;
-}
-
 TEST(WatercolorVideo, BidirectionalIsLessDistortedAtDisocclusions) {
   const int W = 128, H = 64, N = 40;
   std::vector<Image> clip;
-  for (int t = 0; t < N; ++t) clip.push_back(occluder_frame(W, H, t));
+  for (int t = 0; t < N; ++t) clip.push_back(dcurves::testing::occluder_frame(W, H, t, 24, 2, 10));
   double mean[2] = {0, 0};
   int k = 0;
   for (Advection a : {Advection::Bidirectional, Advection::MaxBecker}) {
@@ -354,12 +340,14 @@ TEST(WatercolorVideo, BidirectionalIsLessDistortedAtDisocclusions) {
     for (const Image& im : clip) ASSERT_TRUE(w->push(im, &out));
     ASSERT_TRUE(w->finish(&out));
     ASSERT_EQ(out.size(), clip.size());
-    // The band of background uncovered within the last 10 frames.
+    // The background uncovered within the last 10 frames.
     double s = 0;
     long n = 0;
     for (int t = 10; t < N; ++t)
-      for (int y = H / 2 - 12; y < H / 2 + 12; ++y)
-        for (int x = 10 + 2 * (t - 10); x < 10 + 2 * t; ++x) s += out[t].distortion[y * W + x], ++n;
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+          if (dcurves::testing::uncovered(W, H, t, 24, 2, 10, 10, x, y)) s += out[t].distortion[y * W + x], ++n;
+    ASSERT_GT(n, 0);
     mean[k++] = s / double(n);
   }
   EXPECT_LT(mean[0], 0.8 * mean[1]) << "bidirectional " << mean[0] << ", Max & Becker " << mean[1];

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Speed of the video watercolor's advection and compositing (thesis Part III
+// ch. 6; the target: ≤ 50 ms a 640×480 frame on 2 cores, flow
+// excluded). Each iteration streams a clip of 60 frames with its exact
+// motion (a pan), so no optical flow is computed; the time per frame is
+// the counter "ms_per_frame". docs/PERFORMANCE.md, "Video watercolor".
+#include <dcurves/convert/watercolor.h>
+
+#include "synthetic_video.h"
+
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+using namespace dcurves;
+
+namespace {
+
+void BM_WatercolorFrame(benchmark::State& state) {
+  const int W = int(state.range(0)), H = int(state.range(1)), N = 60;
+  const auto mode = static_cast<Advection>(state.range(2));
+  std::vector<Image> clip;
+  for (int t = 0; t < 4; ++t)
+    clip.push_back(testing::spots_frame(W, H, t, [](double x, double y, int k, double* u, double* v) {
+      *u = x - 1.5 * k, *v = y - 0.5 * k;
+    }, 0));
+  MotionField b{W, H, std::vector<float>(2 * std::size_t(W) * H)}, f = b;
+  for (std::size_t k = 0; k < b.uv.size(); k += 2) b.uv[k] = -1.5f, b.uv[k + 1] = -0.5f, f.uv[k] = 1.5f, f.uv[k + 1] = 0.5f;
+  WatercolorOptions o;
+  o.advection = mode;
+  for (auto _ : state) {
+    auto w = WatercolorVideo::create(W, H, o);
+    std::vector<WatercolorFrame> out;
+    for (int t = 0; t < N; ++t) {
+      w->push(clip[t % 4], b, f, &out);
+      out.clear();
+    }
+    w->finish(&out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["ms_per_frame"] =
+      benchmark::Counter(double(N) * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK(BM_WatercolorFrame)
+    ->ArgNames({"w", "h", "mode"})
+    ->Args({640, 480, int(Advection::Bidirectional)})
+    ->Args({640, 480, int(Advection::MaxBecker)})
+    ->Args({1280, 720, int(Advection::Bidirectional)})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+
+BENCHMARK_MAIN();
