@@ -40,6 +40,7 @@ if(TARGET dcurves_convert)
   target_link_libraries(quality_video PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   add_executable(quality_watercolor quality_watercolor.cpp)
   target_include_directories(quality_watercolor PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(quality_watercolor PRIVATE DCURVES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(quality_watercolor PRIVATE dcurves::convert opencv_core opencv_imgproc opencv_imgcodecs
     opencv_videoio)
   add_executable(bench_watercolor bench_watercolor.cpp)

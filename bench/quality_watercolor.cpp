@@ -6,13 +6,19 @@
 // shower door, a new texture every frame). Figures in docs/WATERCOLOR.md
 // and docs/PERFORMANCE.md (scripts/quality-watercolor).
 //
-//   quality_watercolor [VIDEO] [--frames N] [--strips DIR]
+//   quality_watercolor [VIDEO] [--frames N] [--strips DIR] [--animation ANIM.svg]
 //   quality_watercolor --memory N      (stream N synthetic 640×480 frames; peak RSS)
 //
 // Synthetic clips (640×480, optical flow estimated by DIS, the true motion
 // known): a pan of (1.5, 0.5) px a frame, a zoom of 1% a frame about the
-// centre, and a square crossing a static background (disocclusions).
+// centre, and a square crossing a static background (disocclusions). A
+// diffusion-curve animation (default samples/animation/sunrise.svg, 24 fps,
+// twice its size) advected along its exact motion (convert/motion.h)
+// against the optical flow of its rendered frames.
+#include <dcurves/convert/motion.h>
 #include <dcurves/convert/watercolor.h>
+#include <dcurves/format/animation.h>
+#include <dcurves/raster/render.h>
 
 #include "synthetic_video.h"
 
@@ -108,21 +114,26 @@ using Back = std::function<void(double x, double y, double* px, double* py)>;
 
 // Motion following: pigment B of frame t−1 warped by the true motion against
 // frame t's, margin px inside; min and median over t.
-void follow(const Run& r, const Back& back, int margin, double* lo, double* med) {
+using BackAt = std::function<void(std::size_t t, double x, double y, double* px, double* py)>;
+void follow_at(const Run& r, int w, int h, const BackAt& back, int margin, double* lo, double* med) {
   std::vector<double> c;
   for (std::size_t t = 1; t < r.out.size(); ++t) {
     std::vector<float> a, b;
-    for (int y = margin; y < H - margin; y += 2)
-      for (int x = margin; x < W - margin; x += 2) {
+    for (int y = margin; y < h - margin; y += 2)
+      for (int x = margin; x < w - margin; x += 2) {
         double px, py;
-        back(x, y, &px, &py);
-        a.push_back(bilinear(r.out[t - 1].pigment, W, H, px, py));
-        b.push_back(r.out[t].pigment[std::size_t(y) * W + x]);
+        back(t, x, y, &px, &py);
+        a.push_back(bilinear(r.out[t - 1].pigment, w, h, px, py));
+        b.push_back(r.out[t].pigment[std::size_t(y) * w + x]);
       }
     c.push_back(correlation(a, b));
   }
   *lo = *std::min_element(c.begin(), c.end());
   *med = median(c);
+}
+void follow(const Run& r, const Back& back, int margin, double* lo, double* med) {
+  follow_at(r, W, H, [&](std::size_t, double x, double y, double* px, double* py) { back(x, y, px, py); }, margin,
+            lo, med);
 }
 
 // RMS of B per frame: the largest deviation from the clip's mean, relative.
@@ -197,13 +208,16 @@ Image resized(const cv::Mat& bgr, int w, int h) {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  std::string video, strips;
+  std::string video, strips, animation = std::string(DCURVES_SOURCE_DIR) + "/samples/animation/sunrise.svg";
   int nframes = 60;
   long memory = 0;
+  bool animation_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) nframes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--strips") && i + 1 < argc) strips = argv[++i];
     else if (!std::strcmp(argv[i], "--memory") && i + 1 < argc) memory = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--animation") && i + 1 < argc) animation = argv[++i];
+    else if (!std::strcmp(argv[i], "--animation-only")) animation_only = true;
     else video = argv[i];
   }
 
@@ -235,6 +249,7 @@ int main(int argc, char** argv) {
     video = (d ? std::string(d) : std::string(home ? home : ".") + "/.cache/dcurves") + "/opencv/vtest.avi";
   }
   const double vx = 1.5, vy = 0.5, z = 1.01, cx = W / 2.0, cy = H / 2.0;
+  if (animation_only) nframes = 0;
   std::vector<Image> pan, zoom, occ;
   for (int t = 0; t < nframes; ++t) {
     pan.push_back(spots_frame(W, H, t, [&](double x, double y, int k, double* u, double* v) {
@@ -251,12 +266,16 @@ int main(int argc, char** argv) {
     *px = cx + (x - cx) / z, *py = cy + (y - cy) / z;
   };
 
+  if (!animation_only)
   std::printf("Synthetic %dx%d, %d frames, DIS optical flow; tau 15,30; pigment texture B (RMS 1)\n", W, H, nframes);
+  if (!animation_only)
   std::printf("  %-22s | follow pan     | follow zoom    | xi pan        | xi zoom       | xi uncovered  | contrast swing\n",
               "scheme");
+  if (!animation_only)
   std::printf("  %-22s | min    median  | min    median  | mean   p95    | mean   p95    | mean   p95    | pan    zoom\n", "");
   std::vector<double> adv_ms, flow_ms;
   for (const Scheme& s : kSchemes) {
+    if (animation_only) break;
     const Run rp = run(pan, s), rz = run(zoom, s), ro = run(occ, s);
     double pl, pm, zl, zm, xpm, xpp, xzm, xzp, xom, xop, cpm, czm;
     follow(rp, pan_back, 8, &pl, &pm);
@@ -288,6 +307,7 @@ int main(int argc, char** argv) {
                   strip, {cv::IMWRITE_JPEG_QUALITY, 88});
     }
   }
+  if (!animation_only)
   std::printf("Speed (bidirectional, %dx%d, 2 pairs): advection + compositing %.1f ms/frame (median of the 3 clips), "
               "flow %.1f ms/frame\n", W, H, median(adv_ms), median(flow_ms));
 
@@ -296,7 +316,7 @@ int main(int argc, char** argv) {
   std::vector<Image> real;
   cv::Mat f;
   while (int(real.size()) < nframes && cap.read(f)) real.push_back(resized(f, W, H));
-  if (real.size() >= 2) {
+  if (real.size() >= 2 && !animation_only) {
     for (const Scheme& s : kSchemes) {
       if (s.a == Advection::EveryFrame) continue;
       const Run r = run(real, s);
@@ -322,6 +342,70 @@ int main(int argc, char** argv) {
                     {cv::IMWRITE_JPEG_QUALITY, 90});
       }
     }
+  }
+
+  // A diffusion-curve animation: exact motion against optical flow.
+  if (auto anim = read_animation_file(animation)) {
+    const double fps = 24, t0 = anim->keyframes.front().time, t1 = anim->keyframes.back().time;
+    const int n = int(std::floor((t1 - t0) * fps + 1e-9)) + 1;
+    RenderOptions ro;
+    ro.scale = 2;
+    Renderer rr;
+    MotionRenderer mr;
+    std::vector<Image> frames;
+    std::vector<MotionField> bwd, fwd;
+    std::vector<Document> docs;
+    for (int k = 0; k < n; ++k) docs.push_back(frame_at(*anim, t0 + k / fps));
+    for (int k = 0; k < n; ++k) {
+      frames.push_back(*rr.render(docs[k], ro));
+      bwd.push_back(k > 0 ? *mr.render(docs[k], docs[k - 1], ro) : MotionField{});
+      fwd.push_back(k + 1 < n ? *mr.render(docs[k], docs[k + 1], ro) : MotionField{});
+    }
+    const int aw = frames[0].width, ah = frames[0].height;
+    WatercolorOptions o;
+    o.keep_layers = true;
+    Run exact, flow;
+    auto we = WatercolorVideo::create(aw, ah, o);
+    for (int k = 0; k < n; ++k)
+      if (!we->push(frames[k], bwd[k], fwd[k], &exact.out)) std::abort();
+    if (!we->finish(&exact.out)) std::abort();
+    flow = run(frames, kSchemes[0]);
+    const BackAt truth = [&](std::size_t t, double x, double y, double* px, double* py) {
+      const float* m = bwd[t].uv.data() + 2 * (std::size_t(y) * aw + std::size_t(x));
+      *px = x + m[0], *py = y + m[1];
+    };
+    double el, em, fl, fm, exm, exp95, fxm, fxp95;
+    follow_at(exact, aw, ah, truth, 4, &el, &em);
+    follow_at(flow, aw, ah, truth, 4, &fl, &fm);
+    auto xi = [&](const Run& r, double* mean, double* p95) {
+      std::vector<float> d;
+      for (const auto& f : r.out) d.insert(d.end(), f.distortion.begin(), f.distortion.end());
+      double s = 0;
+      for (float v : d) s += v;
+      *mean = s / double(d.size());
+      *p95 = percentile(d, 0.95);
+    };
+    xi(exact, &exm, &exp95);
+    xi(flow, &fxm, &fxp95);
+    std::printf("Animation %s, %d frames of %dx%d at %g fps; pigment B of frame t-1 moved by the exact motion "
+                "against frame t:\n", animation.substr(animation.rfind('/') + 1).c_str(), n, aw, ah, fps);
+    std::printf("  exact motion (diffused curve displacements): correlation min %.3f median %.3f; xi mean %.3f p95 %.3f\n",
+                el, em, exm, exp95);
+    std::printf("  optical flow (DIS on the rendered frames):   correlation min %.3f median %.3f; xi mean %.3f p95 %.3f\n",
+                fl, fm, fxm, fxp95);
+    if (!strips.empty()) {
+      std::vector<cv::Mat> rows;
+      for (int t : {n / 4, n / 2, 3 * n / 4}) {
+        cv::Mat a = to_mat(exact.out[t].image), b = to_mat(flow.out[t].image), ab;
+        cv::hconcat(a, b, ab);
+        rows.push_back(ab);
+      }
+      cv::Mat strip;
+      cv::vconcat(rows, strip);
+      cv::imwrite(strips + "/sunrise-exact-vs-flow.jpg", strip, {cv::IMWRITE_JPEG_QUALITY, 90});
+    }
+  } else {
+    std::printf("Animation %s: %s\n", animation.c_str(), anim.error().message.c_str());
   }
   return 0;
 }

@@ -172,7 +172,7 @@ struct WatercolorVideo::Impl {
   void drop_motion(std::map<long, MotionField>& from, long t) {
     auto it = from.find(t);
     if (it == from.end()) return;
-    motion_pool.push_back(std::move(it->second.uv));
+    if (motion_pool.size() < 4) motion_pool.push_back(std::move(it->second.uv));  // only push() with motion takes them
     from.erase(it);
   }
   Field take_buffer() {
@@ -224,7 +224,7 @@ struct WatercolorVideo::Impl {
       for (Pair& p : pairs) {
         auto it = p.rev.find(t);
         if (it != p.rev.end()) {
-          pool.push_back(std::move(it->second));
+          if (pool.size() < 4) pool.push_back(std::move(it->second));
           p.rev.erase(it);
         }
       }
@@ -543,7 +543,7 @@ const WatercolorStats& WatercolorVideo::stats() const { return impl_->stats; }
 
 long WatercolorVideo::fields_held() const {
   const Impl& m = *impl_;
-  long n = long(m.frames.size() + m.bwd.size() + m.fwd.size());
+  long n = long(m.frames.size() + m.bwd.size() + m.fwd.size() + m.pool.size() + m.motion_pool.size());
   for (const Pair& p : m.pairs) n += long(p.rev.size()) + (p.fwd.uv.empty() ? 0 : 1) + (p.fwd2.uv.empty() ? 0 : 1);
   return n;
 }
