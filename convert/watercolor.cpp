@@ -124,8 +124,6 @@ std::uint64_t mix64(std::uint64_t x) {
 
 constexpr int kMaxSide = 16384;
 
-MotionField to_motion(video::Flow&& f) { return MotionField{f.width, f.height, std::move(f.uv)}; }
-
 // One pair of layers (§2.2): its texture, period and shift, the forward
 // layer's current field (and, for the Max & Becker baseline, the second
 // forward layer's), and the reverse fields of the frames whose period is
@@ -158,7 +156,9 @@ struct WatercolorVideo::Impl {
   WatercolorStats stats;
   // The identity field, and per-frame scratch.
   Field identity, scratch;
-  std::vector<Field> pool;  // buffers of erased reverse fields, reused
+  // Buffers of erased reverse fields and motions, reused: every buffer taken
+  // is given back, so each pool is at most the number held at the peak.
+  std::vector<Field> pool;
   std::vector<std::vector<float>> motion_pool;  // buffers of erased motion fields
   void store_motion(std::map<long, MotionField>& to, long t, const MotionField& m) {
     MotionField& d = to[t];
@@ -172,7 +172,7 @@ struct WatercolorVideo::Impl {
   void drop_motion(std::map<long, MotionField>& from, long t) {
     auto it = from.find(t);
     if (it == from.end()) return;
-    if (motion_pool.size() < 4) motion_pool.push_back(std::move(it->second.uv));  // only push() with motion takes them
+    motion_pool.push_back(std::move(it->second.uv));
     from.erase(it);
   }
   Field take_buffer() {
@@ -224,7 +224,7 @@ struct WatercolorVideo::Impl {
       for (Pair& p : pairs) {
         auto it = p.rev.find(t);
         if (it != p.rev.end()) {
-          if (pool.size() < 4) pool.push_back(std::move(it->second));
+          pool.push_back(std::move(it->second));
           p.rev.erase(it);
         }
       }
@@ -488,8 +488,9 @@ Status WatercolorVideo::push(const Image& frame, const Image& flow_source, std::
         else
           b = (*m.flow_back)(g, m.prev_grey);
       }, m.opt.threads);
-      m.fwd[t - 1] = to_motion(std::move(f));
-      m.bwd[t] = to_motion(std::move(b));
+      // Copied into reused buffers: fresh ones cost page faults every frame.
+      m.store_motion(m.fwd, t - 1, MotionField{f.width, f.height, std::move(f.uv)});
+      m.store_motion(m.bwd, t, MotionField{b.width, b.height, std::move(b.uv)});
     }
     m.prev_grey = std::move(g);
     m.stats.flow_seconds += seconds_since(t0);

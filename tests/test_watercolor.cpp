@@ -232,8 +232,9 @@ TEST(WatercolorVideo, StreamingEqualsOneShotAndMemoryIsBounded) {
   ASSERT_EQ(out.size(), clip.size());
   for (std::size_t t = 0; t < clip.size(); ++t) EXPECT_EQ(out[t].image.rgb, (*one)[t].rgb) << t;
   // At most max τ + 1 frames with two flows each, the reverse fields of
-  // Σ τ frames, the forward layers and the pools of reused buffers (≤ 4 each).
-  EXPECT_LE(most, 3 * (6 + 1) + (4 + 6) + 2 + 8);
+  // Σ τ frames and the forward layers, and as many spare buffers kept for
+  // reuse (every buffer taken is given back: the pools do not grow).
+  EXPECT_LE(most, 2 * (3 * (6 + 1) + (4 + 6) + 2));
   EXPECT_FALSE(w->finish(&out));
   EXPECT_FALSE(w->push(clip[0], &out));
 }

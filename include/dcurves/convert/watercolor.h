@@ -175,8 +175,8 @@ class DCURVES_API WatercolorVideo {
   // The end of the clip: appends the remaining frames.
   Status finish(std::vector<WatercolorFrame>* out);
   const WatercolorStats& stats() const;
-  // Frame-sized buffers held now (frames, flows, coordinate fields, and at
-  // most 8 spare ones kept for reuse).
+  // Frame-sized buffers held now (frames, flows, coordinate fields, and the
+  // spare ones kept for reuse).
   long fields_held() const;
 
   struct Impl;
