@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The dcurves command-line tool, built at build/dcurves. The commands built on
-# OpenCV (vectorize, sample-colors, abstract, simplify-video) are in the vision plugin
+# OpenCV (vectorize, sample-colors, abstract, simplify-video, watercolor) are in the vision plugin
 # (dcurves-vision.so), loaded only when one of them runs.
 set(DCURVES_CLI_COMMON common.cpp files.cpp color_option.cpp progress.cpp)
 add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
@@ -16,7 +16,7 @@ install(TARGETS dcurves_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
   dcurves_add_plugin(vision vision_main.cpp cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
-    ${DCURVES_CLI_COMMON})
+    cmd_watercolor.cpp ${DCURVES_CLI_COMMON})
   target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::vectorize dcurves::convert
     dcurves::structure dcurves::raster dcurves::image dcurves::format CLI11::CLI11 opencv_core)
   # The executable needs the plugin at run time.
@@ -43,7 +43,8 @@ if(TARGET dcurves_mesh)
   target_compile_definitions(dcurves_docgen PRIVATE DCURVES_HAVE_mesh)
 endif()
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
-  target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp)
+  target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
+    cmd_watercolor.cpp)
   target_link_libraries(dcurves_docgen PRIVATE dcurves::vectorize dcurves::convert dcurves::structure)
   set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_DOCGEN_VISION)
 endif()

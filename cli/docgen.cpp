@@ -558,6 +558,7 @@ int main(int argc, char** argv) {
     dcurves::cli::add_sample_colors(app, status);
     dcurves::cli::add_abstract(app, status);
     dcurves::cli::add_simplify_video(app, status);
+    dcurves::cli::add_watercolor(app, status);
 #endif
     Commands commands;
     for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(s);

@@ -81,6 +81,12 @@ inline constexpr Example kExamples[] = {
     {"simplify-video", "dcurves simplify-video clip.mp4 -o simple.mp4", "Remove details under 7 px, 9-frame element"},
     {"simplify-video", "dcurves simplify-video --size 11 -v in/%04d.png -o out/%04d.png", "Frames in and out, with timings"},
     {"simplify-video", "dcurves simplify-video --frames 1 clip.avi -o flat.avi", "Each frame alone, for comparison"},
+
+    {"watercolor", "dcurves watercolor clip.mp4 -o paint.mp4", "Pigment advected along the optical flow"},
+    {"watercolor", "dcurves watercolor --simplify clip.mp4 -o abstract.mp4", "Abstracted video, advected pigment (Fig. 6.4)"},
+    {"watercolor", "dcurves watercolor -w 640 anim.svg -o frames/%04d.png", "An animation, its curves' exact motion"},
+    {"watercolor", "dcurves watercolor --pigment scan.jpg --tau 10 in.avi -o out.avi", "A scanned texture, one period"},
+    {"watercolor", "dcurves watercolor --advection shower-door in.avi -o fixed.avi", "Baseline: texture fixed on the screen"},
 };
 
 // The examples of `command` ("" for the top level), in table order.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The commands built on OpenCV's photo and video analysis (vectorize,
-// sample-colors, abstract, simplify-video) live in the "vision" plugin
+// sample-colors, abstract, simplify-video, watercolor) live in the "vision" plugin
 // (dcurves-vision.so), so the other commands start without loading OpenCV.
 // Their --help text is here, shared by the placeholder the executable lists
 // and the command itself.
@@ -42,6 +42,18 @@ inline constexpr const char* kSimplifyVideoHelp =
       "The thesis' default element is 7×7×9. A video or a frame pattern in, a video or a frame\n"
       "pattern out, streamed (memory independent of the length); size and frame rate kept.";
 
+inline constexpr const char* kWatercolorHelp =
+    "Render a video or a diffusion-curve animation as watercolor (thesis Part III): each\n"
+      "frame is darkened and lightened by a pigment density (compositing of ch. 4 §1, after\n"
+      "Bousseau et al. 2006) made of a pigment texture that follows the motion and a paper\n"
+      "grain fixed on the screen. The pigment texture is advected by bidirectional texture\n"
+      "advection (ch. 6 §2): per regeneration period --tau, a layer advected forwards and one\n"
+      "backwards in time, blended by their distortion, so the texture sticks to the moving\n"
+      "content without growing distorted. The motion is the optical flow of the frames, or for\n"
+      "an animation the exact motion of its curves. --simplify first removes the detail (as\n"
+      "simplify-video): the abstracted video with advected pigment of Fig. 6.4. Streamed\n"
+      "(memory independent of the length); size and frame rate kept.";
+
 struct VisionCommand {
   const char* name;
   const char* help;
@@ -51,6 +63,7 @@ inline constexpr VisionCommand kVisionCommands[] = {
     {"sample-colors", kSampleColorsHelp},
     {"abstract", kAbstractHelp},
     {"simplify-video", kSimplifyVideoHelp},
+    {"watercolor", kWatercolorHelp},
 };
 
 }  // namespace dcurves::cli

@@ -30,6 +30,7 @@ extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int ar
     dcurves::cli::add_sample_colors(app, status);
     dcurves::cli::add_abstract(app, status);
     dcurves::cli::add_simplify_video(app, status);
+    dcurves::cli::add_watercolor(app, status);
     dcurves::cli::add_examples(app);
     return dcurves::cli::parse_and_run(app, argc, argv, status);
   });
