@@ -41,7 +41,8 @@ std::string help(const std::string& command) {
 }
 
 [[maybe_unused]] bool is_vision(const std::string& c) {
-  return c == "vectorize" || c == "sample-colors" || c == "abstract" || c == "simplify-video";
+  return c == "vectorize" || c == "sample-colors" || c == "abstract" || c == "simplify-video" ||
+         c == "watercolor";
 }
 
 // The commands of `dcurves --help` ("Subcommands:" section).
