@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The progress display of the long commands (render, animate, vectorize,
-// sample-colors, abstract, simplify-video), on stderr:
+// sample-colors, abstract, simplify-video, watercolor), on stderr:
 //  - on a terminal (--progress=auto, the default): one line redrawn in
 //    place ("\r", the line, erase to its end "\x1b[K"), at most ~10 times a
 //    second: stage, count (12/73) or percent, bar, elapsed and time left,
