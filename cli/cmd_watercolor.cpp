@@ -408,6 +408,8 @@ void add_watercolor(CLI::App& app, int& status) {
       auto doc_at = [&](long k) { return frame_at(*anim, t0 + double(k) / fps); };
       Renderer r;  // warm-started from the previous frame's solution
       RenderOptions mo = ro;
+      // One per direction: each warm-starts from its previous solve.
+      MotionRenderer to_prev, to_next;
       Document prev, cur = doc_at(0), next;
       for (long k = 0; k < frames; ++k) {
         if (k + 1 < frames) next = doc_at(k + 1);
@@ -419,13 +421,13 @@ void add_watercolor(CLI::App& app, int& status) {
         if (exact) {
           const auto m0 = std::chrono::steady_clock::now();
           if (k > 0) {
-            auto b = render_motion(cur, prev, mo);
+            auto b = to_prev.render(cur, prev, mo);
             if (!b) return fail(b.error());
             m.backward = std::move(*b);
           }
           // Max & Becker's layers all run forwards: no forward motion.
           if (k + 1 < frames && w.advection == Advection::Bidirectional) {
-            auto f = render_motion(cur, next, mo);
+            auto f = to_next.render(cur, next, mo);
             if (!f) return fail(f.error());
             m.forward = std::move(*f);
           }

@@ -327,7 +327,7 @@ TEST(WatercolorCli, ShowerDoorIsStaticAdvectionFollowsTheMotion) {
 
 // An animation: frame k at t0 + k/fps from the first keyframe to the last
 // (sunrise.svg: 0 to 3 s), of the -w size; the motion is the curves' exact
-// motion (the library's render_motion), --optical-flow the frames' flow.
+// motion (the library's MotionRenderer), --optical-flow the frames' flow.
 TEST(WatercolorCli, AnimationFramesAndExactMotion) {
   const fs::path dir = testing::temp_dir();
   const std::string out = (dir / "a%03d.png").string();
@@ -355,15 +355,16 @@ TEST(WatercolorCli, AnimationFramesAndExactMotion) {
   auto wc = WatercolorVideo::create(48, 30);
   ASSERT_TRUE(wc.ok());
   std::vector<WatercolorFrame> want;
+  MotionRenderer to_prev, to_next;  // warm-started, one per direction, as the command
   for (int k = 0; k < 10; ++k) {
     MotionField back, fwd;
     if (k > 0) {
-      auto b = render_motion(docs[k], docs[k - 1], ro);
+      auto b = to_prev.render(docs[k], docs[k - 1], ro);
       ASSERT_TRUE(b.ok()) << b.error().to_string();
       back = *b;
     }
     if (k < 9) {
-      auto f = render_motion(docs[k], docs[k + 1], ro);
+      auto f = to_next.render(docs[k], docs[k + 1], ro);
       ASSERT_TRUE(f.ok()) << f.error().to_string();
       fwd = *f;
     }
