@@ -338,8 +338,6 @@ int main(int argc, char** argv) {
         cv::vconcat(row, strip);
         cv::resize(strip, strip, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         cv::imwrite(strips + "/vtest-watercolor.jpg", strip, {cv::IMWRITE_JPEG_QUALITY, 88});
-        cv::imwrite(strips + "/vtest-frame30.jpg", to_mat(r.out[std::min<std::size_t>(30, r.out.size() - 1)].image),
-                    {cv::IMWRITE_JPEG_QUALITY, 90});
       }
     }
   }
