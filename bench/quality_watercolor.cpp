@@ -78,15 +78,7 @@ Run run(const std::vector<Image>& clip, const Scheme& s) {
   return r;
 }
 
-double correlation(const std::vector<float>& a, const std::vector<float>& b) {
-  double ma = 0, mb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
-  ma /= double(a.size()), mb /= double(b.size());
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
-  return sab / std::sqrt(saa * sbb);
-}
+using dcurves::testing::correlation;
 
 float bilinear(const std::vector<float>& p, int w, int h, double x, double y) {
   x = std::clamp(x, 0.0, w - 1.001), y = std::clamp(y, 0.0, h - 1.001);

@@ -26,39 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// An odd integer (after a range check that makes it a number).
-CLI::Validator odd_number() {
-  return CLI::Validator(
-      [](std::string& input) -> std::string {
-        long v = 0;
-        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not an integer";
-        if (v % 2 == 0) return "Value " + input + " is not odd";
-        return std::string();
-      },
-      "ODD");
-}
-
-// A positive number (> 0) up to `max`.
-CLI::Validator positive(double max) {
-  return CLI::Validator(
-      [max](std::string& input) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not a number";
-        if (!(v > 0) || v > max)
-          return "Value " + input + " not in range (0 to " + message_number(max) + "]";
-        return std::string();
-      },
-      "(0 - " + message_number(max) + "]");
-}
-
-// The names a frame pattern may read or write first (a read sequence starts
-// at one of 0..4, a written one at 0).
-std::vector<std::string> first_names(const FramePattern& p) {
-  std::vector<std::string> names;
-  for (long k = 0; k < 5; ++k) names.push_back(p.name(k));
-  return names;
-}
-
 }  // namespace
 
 void add_simplify_video(CLI::App& app, int& status) {
@@ -128,30 +95,7 @@ void add_simplify_video(CLI::App& app, int& status) {
                              "standard input and output (-) are not supported for video: give a file "
                              "or a frame pattern"));
     // Everything is checked before any file is read or created.
-    const bool out_pattern = is_frame_pattern(out);
-    std::vector<std::string> out_names{out};
-    if (out_pattern) {
-      auto p = FramePattern::parse(out);
-      if (!p) return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + p.error().message));
-      if (Status st = check_image_output(p->name(0)); !st)
-        return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + st.error().message));
-      out_names = first_names(*p);
-    } else if (const std::string ext = lower_extension(out); ext != ".mp4" && ext != ".avi") {
-      return fail(make_error(ErrorCode::Argument,
-                             "-o " + out + ": expected a .mp4 or .avi video, or a frame pattern such as "
-                                           "frames/%04d.png"));
-    }
-    const fs::path folder = fs::path(out_names.front()).parent_path();
-    if (!folder.empty() && !fs::is_directory(folder))
-      return fail(make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist"));
-    std::vector<std::string> in_names{in};
-    if (is_frame_pattern(in)) {
-      auto p = FramePattern::parse(in);
-      if (!p) return fail(make_error(ErrorCode::Argument, in + ": " + p.error().message));
-      in_names = first_names(*p);
-    }
-    for (const std::string& name : out_names)
-      if (Status st = check_output(name, o->force, in_names); !st) return fail(st.error());
+    if (Status st = check_video_names(in, out, o->force); !st) return fail(st.error());
 
     VideoSimplifyOptions v = o->v;
     v.flow = o->flow == "farneback" ? OpticalFlowMethod::Farneback : OpticalFlowMethod::Dis;

@@ -70,39 +70,6 @@ CLI::Validator periods() {
       "A[,B,...]");
 }
 
-// A positive number (> 0) up to `max`.
-CLI::Validator positive(double max) {
-  return CLI::Validator(
-      [max](std::string& input) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not a number";
-        if (!(v > 0) || v > max)
-          return "Value " + input + " not in range (0 to " + message_number(max) + "]";
-        return std::string();
-      },
-      "(0 - " + message_number(max) + "]");
-}
-
-// An odd integer (after a range check that makes it a number).
-CLI::Validator odd_number() {
-  return CLI::Validator(
-      [](std::string& input) -> std::string {
-        long v = 0;
-        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not an integer";
-        if (v % 2 == 0) return "Value " + input + " is not odd";
-        return std::string();
-      },
-      "ODD");
-}
-
-// The names a frame pattern may read or write first (a read sequence starts
-// at one of 0..4, a written one at 0).
-std::vector<std::string> first_names(const FramePattern& p) {
-  std::vector<std::string> names;
-  for (long k = 0; k < 5; ++k) names.push_back(p.name(k));
-  return names;
-}
-
 // A scanned texture (--pigment, --paper): any image read_image reads, made
 // periodic. Errors name the option and the file.
 Result<GreyTexture> load_texture(const std::string& option, const std::string& path) {
@@ -244,32 +211,10 @@ void add_watercolor(CLI::App& app, int& status) {
                                  std::string(opt) + " is for an animation input (.svg, .svgz); a video "
                                                     "keeps its motion and size"));
     }
-    const bool out_pattern = is_frame_pattern(out);
-    std::vector<std::string> out_names{out};
-    if (out_pattern) {
-      auto p = FramePattern::parse(out);
-      if (!p) return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + p.error().message));
-      if (Status st = check_image_output(p->name(0)); !st)
-        return fail(make_error(ErrorCode::Argument, "-o " + out + ": " + st.error().message));
-      out_names = first_names(*p);
-    } else if (const std::string ext = lower_extension(out); ext != ".mp4" && ext != ".avi") {
-      return fail(make_error(ErrorCode::Argument,
-                             "-o " + out + ": expected a .mp4 or .avi video, or a frame pattern such as "
-                                           "frames/%04d.png"));
-    }
-    const fs::path folder = fs::path(out_names.front()).parent_path();
-    if (!folder.empty() && !fs::is_directory(folder))
-      return fail(make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist"));
-    std::vector<std::string> in_names{in};
-    if (in_pattern) {
-      auto p = FramePattern::parse(in);
-      if (!p) return fail(make_error(ErrorCode::Argument, in + ": " + p.error().message));
-      in_names = first_names(*p);
-    }
+    std::vector<std::string> textures;  // inputs too: an output must not replace them
     for (const std::string& t : {o->pigment, o->paper})
-      if (!t.empty()) in_names.push_back(t);
-    for (const std::string& name : out_names)
-      if (Status st = check_output(name, o->force, in_names); !st) return fail(st.error());
+      if (!t.empty()) textures.push_back(t);
+    if (Status st = check_video_names(in, out, o->force, textures); !st) return fail(st.error());
 
     WatercolorOptions w = o->w;
     auto tau = parse_periods(o->tau);

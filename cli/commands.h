@@ -21,6 +21,18 @@ namespace dcurves::cli {
 // A range check like CLI::Range that also refuses NaN (and "inf" beyond the
 // bounds) and prints the bounds briefly (message_number()): "Value X not in range A to B".
 CLI::Validator range(double min, double max);
+// An odd integer (after a range check that makes it a number).
+CLI::Validator odd_number();
+// A positive number (> 0) up to `max`: "Value X not in range (0 to MAX]".
+CLI::Validator positive(double max);
+
+// The video commands' (simplify-video, watercolor) checks of their names,
+// before anything is read or created: OUT a .mp4 or .avi video or a frame
+// pattern whose folder exists, IN a valid pattern where it is one, and
+// none of OUT's first frame names one of IN's first names or of `also`
+// (other inputs, e.g. textures). Argument or Io errors.
+Status check_video_names(const std::string& in, const std::string& out, bool force,
+                         const std::vector<std::string>& also = {});
 
 // --force on every command that writes: replace a read-only output file.
 void add_force_flag(CLI::App* sub, bool& force);

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "files.h"
 
+#include <dcurves/image/frames.h>
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <new>
 #include <cstdint>
 #include <cstdlib>
@@ -248,6 +250,69 @@ Result<Preview> make_preview(const Document& doc, int size, RenderOptions ro) {
   auto png = encode_png(*img, 8, 6);
   if (!png) return png.error();
   return Preview{"image/png", std::move(*png)};
+}
+
+CLI::Validator odd_number() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        long v = 0;
+        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not an integer";
+        if (v % 2 == 0) return "Value " + input + " is not odd";
+        return std::string();
+      },
+      "ODD");
+}
+
+CLI::Validator positive(double max) {
+  return CLI::Validator(
+      [max](std::string& input) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(input, v)) return "Value " + input + " is not a number";
+        if (!(v > 0) || v > max)
+          return "Value " + input + " not in range (0 to " + message_number(max) + "]";
+        return std::string();
+      },
+      "(0 - " + message_number(max) + "]");
+}
+
+namespace {
+
+// The names a frame pattern may read or write first (a read sequence starts
+// at one of 0..4, a written one at 0).
+std::vector<std::string> first_names(const FramePattern& p) {
+  std::vector<std::string> names;
+  for (long k = 0; k < 5; ++k) names.push_back(p.name(k));
+  return names;
+}
+
+}  // namespace
+
+Status check_video_names(const std::string& in, const std::string& out, bool force,
+                         const std::vector<std::string>& also) {
+  std::vector<std::string> out_names{out};
+  if (is_frame_pattern(out)) {
+    auto p = FramePattern::parse(out);
+    if (!p) return make_error(ErrorCode::Argument, "-o " + out + ": " + p.error().message);
+    if (Status st = check_image_output(p->name(0)); !st)
+      return make_error(ErrorCode::Argument, "-o " + out + ": " + st.error().message);
+    out_names = first_names(*p);
+  } else if (const std::string ext = lower_extension(out); ext != ".mp4" && ext != ".avi") {
+    return make_error(ErrorCode::Argument,
+                      "-o " + out + ": expected a .mp4 or .avi video, or a frame pattern such as frames/%04d.png");
+  }
+  const std::filesystem::path folder = std::filesystem::path(out_names.front()).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    return make_error(ErrorCode::Io, "the output folder " + folder.string() + " does not exist");
+  std::vector<std::string> in_names{in};
+  if (is_frame_pattern(in)) {
+    auto p = FramePattern::parse(in);
+    if (!p) return make_error(ErrorCode::Argument, in + ": " + p.error().message);
+    in_names = first_names(*p);
+  }
+  in_names.insert(in_names.end(), also.begin(), also.end());
+  for (const std::string& name : out_names)
+    if (Status st = check_output(name, force, in_names); !st) return st;
+  return Ok{};
 }
 
 }  // namespace dcurves::cli

@@ -45,19 +45,20 @@ inline float distortion_of(float a, float b, float c, float d) {
 DCURVES_TEST_API void distortion(const Field& u, std::vector<float>* xi, int threads = 0);
 
 // The texture at continuous texel coordinates (s, t), bilinear, periodic;
-// texel centres at integers.
-inline float sample_periodic(const GreyTexture& T, float s, float t) {
+// texel centres at integers. *ax, *ay: the sub-texel offset, in [0,1).
+inline float sample_periodic(const GreyTexture& T, float s, float t, float* ax = nullptr, float* ay = nullptr) {
   const float W = float(T.width), H = float(T.height);
   float fs = s - W * std::floor(s / W), ft = t - H * std::floor(t / H);
   if (fs >= W) fs = 0;  // rounding of a tiny negative s
   if (ft >= H) ft = 0;
   const int i0 = int(fs), j0 = int(ft);
   const int i1 = i0 + 1 == T.width ? 0 : i0 + 1, j1 = j0 + 1 == T.height ? 0 : j0 + 1;
-  const float ax = fs - float(i0), ay = ft - float(j0);
+  const float fx = fs - float(i0), fy = ft - float(j0);
   const float* r0 = T.v.data() + std::size_t(j0) * T.width;
   const float* r1 = T.v.data() + std::size_t(j1) * T.width;
-  const float top = r0[i0] + ax * (r0[i1] - r0[i0]), bot = r1[i0] + ax * (r1[i1] - r1[i0]);
-  return top + ay * (bot - top);
+  const float top = r0[i0] + fx * (r0[i1] - r0[i0]), bot = r1[i0] + fx * (r1[i1] - r1[i0]);
+  if (ax) *ax = fx, *ay = fy;
+  return top + fy * (bot - top);
 }
 
 // A texture sampled bilinearly at fractional offset (fx, fy) has the
@@ -69,17 +70,9 @@ DCURVES_TEST_API std::vector<float> bilinear_inv_std(const GreyTexture& rho);
 
 // sample_periodic(T, s, t) times the table's entry nearest its offset.
 inline float sample_standardized(const GreyTexture& T, const std::vector<float>& inv_std, float s, float t) {
-  const float W = float(T.width), H = float(T.height);
-  float fs = s - W * std::floor(s / W), ft = t - H * std::floor(t / H);
-  if (fs >= W) fs = 0;
-  if (ft >= H) ft = 0;
-  const int i0 = int(fs), j0 = int(ft);
-  const int i1 = i0 + 1 == T.width ? 0 : i0 + 1, j1 = j0 + 1 == T.height ? 0 : j0 + 1;
-  const float ax = fs - float(i0), ay = ft - float(j0);
-  const float* r0 = T.v.data() + std::size_t(j0) * T.width;
-  const float* r1 = T.v.data() + std::size_t(j1) * T.width;
-  const float top = r0[i0] + ax * (r0[i1] - r0[i0]), bot = r1[i0] + ax * (r1[i1] - r1[i0]);
-  return (top + ay * (bot - top)) * inv_std[std::size_t(int(ay * 16 + 0.5f)) * 17 + int(ax * 16 + 0.5f)];
+  float ax, ay;
+  const float v = sample_periodic(T, s, t, &ax, &ay);
+  return v * inv_std[std::size_t(int(ay * 16 + 0.5f)) * 17 + int(ax * 16 + 0.5f)];
 }
 
 // The normalised periodic autocorrelation ρ(Δ) = mean_x T(x)T(x+Δ) / mean_x

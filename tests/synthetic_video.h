@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <random>
+#include <vector>
 
 namespace dcurves::testing {
 
@@ -60,6 +61,17 @@ inline float bilinear(const Image& im, double x, double y, int c) {
   auto v = [&](int i, int j) { return double(im.pixel(j, i)[c]); };
   return float((v(x0, y0) * (1 - fx) + v(x0 + 1, y0) * fx) * (1 - fy) +
                (v(x0, y0 + 1) * (1 - fx) + v(x0 + 1, y0 + 1) * fx) * fy);
+}
+
+// Pearson correlation of two equally long sequences.
+inline double correlation(const std::vector<float>& a, const std::vector<float>& b) {
+  double ma = 0, mb = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
+  ma /= double(a.size()), mb /= double(b.size());
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
+  return sab / std::sqrt(saa * sbb);
 }
 
 // A static spots background and a side×side square of another texture

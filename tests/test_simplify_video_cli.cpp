@@ -7,6 +7,7 @@
 #include <dcurves/image/frames.h>
 #include <dcurves/image/image_io.h>
 
+#include "frames_testing.h"
 #include "testing.h"
 
 #include <gtest/gtest.h>
@@ -21,7 +22,7 @@ namespace dcurves {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quote;
+using dcurves::testing::quote;
 
 int cli(const std::string& args, std::string* out) {
   return testing::run_command(quote(testing::cli_path().string()) + " simplify-video " + args, out);
@@ -60,42 +61,12 @@ Image clip_frame(int t, int w = kW, int h = kH) {
   return im;
 }
 
-// Writes `frames` frames of the clip as DIR/in/%03d.png; returns the pattern.
 std::string write_clip(const fs::path& dir, int frames, int w = kW, int h = kH) {
-  fs::create_directories(dir / "in");
-  for (int t = 0; t < frames; ++t) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%03d.png", t);
-    EXPECT_TRUE(write_image(clip_frame(t, w, h), (dir / "in" / name).string()).ok());
-  }
-  return (dir / "in" / "%03d.png").string();
+  return dcurves::testing::write_frames(dir, frames, [&](int t) { return clip_frame(t, w, h); });
 }
-
-// Every frame of a video or pattern, with its info.
-struct Clip {
-  FrameInfo info;
-  std::vector<Image> frames;
-};
-Clip read_all(const std::string& path, double fps = 25) {
-  Clip c;
-  FrameReadOptions ro;
-  ro.fps = fps;
-  auto r = FrameReader::open(path, ro);
-  EXPECT_TRUE(r.ok()) << r.error().to_string();
-  if (!r) return c;
-  c.info = r->info();
-  Image f;
-  while (true) {
-    auto got = r->read(&f);
-    EXPECT_TRUE(got.ok()) << got.error().to_string();
-    if (!got || !*got) break;
-    c.frames.push_back(f);
-  }
-  return c;
-}
-
-// The 8-bit value of a stored sample (v/255 as read, round(v·255) as written).
-int byte(float v) { return int(std::lround(std::clamp(v, 0.f, 1.f) * 255)); }
+using dcurves::testing::byte;
+using dcurves::testing::Clip;
+using dcurves::testing::read_all;
 
 TEST(SimplifyVideoCli, HelpExplainsTheMethodAndOptions) {
   std::string out;

@@ -31,16 +31,7 @@ MotionField constant_motion(int w, int h, float dx, float dy) {
   return m;
 }
 
-double correlation(const std::vector<float>& a, const std::vector<float>& b) {
-  double ma = 0, mb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
-  ma /= double(a.size()), mb /= double(b.size());
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
+using dcurves::testing::correlation;
 
 double rms(const std::vector<float>& a) {
   double s = 0;
@@ -213,6 +204,19 @@ std::vector<Image> pan_clip(int w, int h, int frames) {
   return clip;
 }
 
+// The watercolor of the pan along its exact motion: backward (−1.5, −0.5),
+// forward (1.5, 0.5).
+std::vector<WatercolorFrame> along_pan(const std::vector<Image>& clip, const WatercolorOptions& o) {
+  const int W = clip[0].width, H = clip[0].height;
+  auto w = WatercolorVideo::create(W, H, o);
+  EXPECT_TRUE(w);
+  const MotionField b = constant_motion(W, H, -1.5f, -0.5f), f = constant_motion(W, H, 1.5f, 0.5f);
+  std::vector<WatercolorFrame> out;
+  for (const Image& im : clip) EXPECT_TRUE(w->push(im, b, f, &out));
+  EXPECT_TRUE(w->finish(&out));
+  return out;
+}
+
 TEST(WatercolorVideo, StreamingEqualsOneShotAndMemoryIsBounded) {
   const auto clip = pan_clip(64, 48, 23);
   WatercolorOptions o;
@@ -245,12 +249,7 @@ TEST(WatercolorVideo, ThePigmentFollowsAnExactMotion) {
   const auto clip = pan_clip(W, H, N);
   WatercolorOptions o;
   o.keep_layers = true;
-  auto w = WatercolorVideo::create(W, H, o);
-  ASSERT_TRUE(w);
-  const MotionField b = constant_motion(W, H, -1.5f, -0.5f), f = constant_motion(W, H, 1.5f, 0.5f);
-  std::vector<WatercolorFrame> out;
-  for (const Image& im : clip) ASSERT_TRUE(w->push(im, b, f, &out));
-  ASSERT_TRUE(w->finish(&out));
+  const std::vector<WatercolorFrame> out = along_pan(clip, o);
   ASSERT_EQ(out.size(), std::size_t(N));
   double worst = 1;
   for (int t = 0; t + 1 < N; ++t) {
@@ -284,12 +283,7 @@ TEST(WatercolorVideo, NormalisedContrastIsConstant) {
     // A fine texture (cells of 8 texels): the frame holds many of them, so
     // its RMS measures the blend, not which part of the texture is in view.
     o.pigment_texture = *gradient_noise(128, 8, 1, 0.5, 3);
-    auto w = WatercolorVideo::create(W, H, o);
-    ASSERT_TRUE(w);
-    const MotionField b = constant_motion(W, H, -1.5f, -0.5f), f = constant_motion(W, H, 1.5f, 0.5f);
-    std::vector<WatercolorFrame> out;
-    for (const Image& im : clip) ASSERT_TRUE(w->push(im, b, f, &out));
-    ASSERT_TRUE(w->finish(&out));
+    const std::vector<WatercolorFrame> out = along_pan(clip, o);
     std::vector<double> c;
     for (const auto& fr : out) c.push_back(rms(fr.pigment));
     const double mean = std::accumulate(c.begin(), c.end(), 0.0) / double(c.size());

@@ -11,6 +11,8 @@
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
+#include "frames_testing.h"
+#include "synthetic_video.h"
 #include "testing.h"
 
 #include <gtest/gtest.h>
@@ -25,7 +27,7 @@ namespace dcurves {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quote;
+using dcurves::testing::quote;
 
 int cli(const std::string& args, std::string* out) {
   return testing::run_command(quote(testing::cli_path().string()) + " watercolor " + args, out);
@@ -61,43 +63,12 @@ Image clip_frame(int t, int w = kW, int h = kH) {
   return im;
 }
 
-// Writes `frames` frames of the clip as DIR/in/%03d.png; returns the pattern.
 std::string write_clip(const fs::path& dir, int frames, int w = kW, int h = kH) {
-  fs::create_directories(dir / "in");
-  for (int t = 0; t < frames; ++t) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%03d.png", t);
-    EXPECT_TRUE(write_image(clip_frame(t, w, h), (dir / "in" / name).string()).ok());
-  }
-  return (dir / "in" / "%03d.png").string();
+  return dcurves::testing::write_frames(dir, frames, [&](int t) { return clip_frame(t, w, h); });
 }
-
-// Every frame of a video or pattern, with its info.
-struct Clip {
-  FrameInfo info;
-  std::vector<Image> frames;
-};
-Clip read_all(const std::string& path, double fps = 25) {
-  Clip c;
-  FrameReadOptions ro;
-  ro.fps = fps;
-  auto r = FrameReader::open(path, ro);
-  EXPECT_TRUE(r.ok()) << r.error().to_string();
-  if (!r) return c;
-  c.info = r->info();
-  Image f;
-  while (true) {
-    auto got = r->read(&f);
-    EXPECT_TRUE(got.ok()) << got.error().to_string();
-    if (!got || !*got) break;
-    c.frames.push_back(f);
-  }
-  return c;
-}
-
-// The 8-bit value of a sample (v/255 as read, round(v·255) as written, in
-// double: 142.499999 is 142).
-int byte(float v) { return int(std::lround(double(std::clamp(v, 0.f, 1.f)) * 255)); }
+using dcurves::testing::byte;
+using dcurves::testing::Clip;
+using dcurves::testing::read_all;
 
 // Samples whose 8-bit values differ.
 long differing(const Image& a, const Image& b) {
@@ -291,15 +262,7 @@ std::vector<float> density(const Image& out, const Image& in, int shift) {
   return e;
 }
 
-double correlation(const std::vector<float>& a, const std::vector<float>& b) {
-  double ma = 0, mb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
-  ma /= double(a.size()), mb /= double(b.size());
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    sab += (a[k] - ma) * (b[k] - mb), saa += (a[k] - ma) * (a[k] - ma), sbb += (b[k] - mb) * (b[k] - mb);
-  return sab / std::sqrt(saa * sbb);
-}
+using dcurves::testing::correlation;
 
 // On a clip panning 1 px a frame, without paper grain: shower-door's pigment
 // is fixed on the screen (frames 1 and 5 have the same density at the same
