@@ -19,6 +19,14 @@
 
 namespace dcurves::testing {
 
+// What a folder holds, hidden files included (temporaries must not stay).
+inline std::vector<std::string> listing(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 // Writes frame(t), t < frames, as DIR/in/%03d.png; returns the pattern.
 inline std::string write_frames(const std::filesystem::path& dir, int frames, const std::function<Image(int)>& frame) {
   std::filesystem::create_directories(dir / "in");

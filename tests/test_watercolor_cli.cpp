@@ -35,13 +35,7 @@ int cli(const std::string& args, std::string* out) {
 
 bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
-// What a folder holds, hidden files included (temporaries must not stay).
-std::vector<std::string> listing(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using dcurves::testing::listing;
 
 constexpr int kW = 64, kH = 48;
 constexpr int kLineRow = 12;  // the thin line: rows 12 and 13
