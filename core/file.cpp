@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <cerrno>
 #include <csignal>
@@ -15,6 +16,7 @@
 #include <mutex>
 #include <random>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 namespace dcurves {
@@ -65,33 +67,71 @@ Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
 
 namespace {
 
+// The head of a getdents64 record (struct linux_dirent64 of getdents(2)).
+struct linux_dirent64_view {
+  std::uint64_t d_ino;
+  std::int64_t d_off;
+  unsigned short d_reclen;
+  unsigned char d_type;
+  char d_name[1];
+};
+
 constexpr int kTempSlots = 64;
 constexpr std::size_t kTempPathMax = 4096;
-// A slot is free (0), being filled (1) or live (2); the handler unlinks live ones.
+// A slot is free (0), being filled (1), a live file (2) or a live folder
+// (3); the handler unlinks live files, and empties and removes live folders.
 std::atomic<int> g_temp_state[kTempSlots];
 char g_temp_path[kTempSlots][kTempPathMax];
 
+// The files of a folder (not its subfolders) unlinked, then the folder:
+// open, getdents64, unlinkat, close and rmdir only (async-signal-safe).
+void remove_folder_in_handler(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    alignas(8) char buf[4096];
+    for (;;) {
+      const long n = ::syscall(SYS_getdents64, fd, buf, sizeof buf);
+      if (n <= 0) break;
+      for (long off = 0; off < n;) {
+        const auto* d = reinterpret_cast<const struct linux_dirent64_view*>(buf + off);
+        const char* name = buf + off + offsetof(linux_dirent64_view, d_name);
+        if (!(name[0] == '.' && (name[1] == 0 || (name[1] == '.' && name[2] == 0)))) ::unlinkat(fd, name, 0);
+        off += d->d_reclen;
+      }
+    }
+    ::close(fd);
+  }
+  ::rmdir(path);
+}
+
 extern "C" void temp_cleanup_handler(int sig) {
-  for (int i = 0; i < kTempSlots; ++i)
-    if (g_temp_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_temp_path[i]);
+  for (int i = 0; i < kTempSlots; ++i) {
+    const int state = g_temp_state[i].load(std::memory_order_acquire);
+    if (state == 2) ::unlink(g_temp_path[i]);
+    if (state == 3) remove_folder_in_handler(g_temp_path[i]);
+  }
   ::signal(sig, SIG_DFL);
   ::raise(sig);
 }
 
-}  // namespace
-
-int register_temp_path(const std::string& path) {
+int register_slot(const std::string& path, int live) {
   if (path.size() >= kTempPathMax) return -1;
   for (int i = 0; i < kTempSlots; ++i) {
     int expected = 0;
     if (g_temp_state[i].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
       std::memcpy(g_temp_path[i], path.c_str(), path.size() + 1);
-      g_temp_state[i].store(2, std::memory_order_release);
+      g_temp_state[i].store(live, std::memory_order_release);
       return i;
     }
   }
   return -1;
 }
+
+}  // namespace
+
+int register_temp_path(const std::string& path) { return register_slot(path, 2); }
+
+int register_temp_folder(const std::string& path) { return register_slot(path, 3); }
 
 void unregister_temp_path(int slot) {
   if (slot >= 0 && slot < kTempSlots) g_temp_state[slot].store(0, std::memory_order_release);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Frame sequences: videos and numbered images (include/dcurves/image/frames.h).
 #include <dcurves/image/frames.h>
+#include <dcurves/core/file.h>
 #include <dcurves/image/video.h>
 
 #include "codecs.h"
@@ -317,9 +318,12 @@ struct FrameWriter::Impl {
   // A pattern: frame k written as temps[k] in the hidden folder `temp_dir`.
   FramePattern pat;
   std::string folder, temp_dir;
+  int temp_slot = -1;  // temp_dir's signal-cleanup slot (register_temp_folder)
   std::vector<std::string> temps;
   void discard() noexcept {
     if (temp_dir.empty()) return;
+    unregister_temp_path(temp_slot);
+    temp_slot = -1;
     std::error_code ec;
     fs::remove_all(temp_dir, ec);
     temp_dir.clear();
@@ -376,6 +380,7 @@ Result<FrameWriter> FrameWriter::open(const std::string& path, double fps, int w
     return make_error(ErrorCode::Io, std::string("cannot create a temporary folder: ") + std::strerror(errno),
                       m.folder);
   m.temp_dir = tmpl;
+  m.temp_slot = register_temp_folder(tmpl);  // a kill empties and removes it
   m.open = true;
   return w;
 }

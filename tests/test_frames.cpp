@@ -2,6 +2,7 @@
 // Frame sequences (image/frames.h): videos read against OpenCV's own
 // VideoCapture, videos and numbered images written and read back, the
 // errors of patterns with gaps and odd frames, nothing half-written.
+#include <dcurves/core/file.h>
 #include <dcurves/image/frames.h>
 #include <dcurves/image/image_io.h>
 
@@ -11,9 +12,12 @@
 #include <opencv2/videoio.hpp>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
+#include <iterator>
 #include <cmath>
 #include <filesystem>
 
@@ -197,6 +201,32 @@ TEST(FrameWriter, PngPatternReadsBackExactly) {
   }
   EXPECT_EQ(k, 4);
   EXPECT_EQ(r->index(), 4);
+}
+
+// A kill (SIGINT) while a pattern is being written removes its hidden
+// folder with every frame in it: nothing of the sequence is left.
+TEST(FrameWriter, SigintRemovesThePatternsTemporaryFolder) {
+  const fs::path dir = testing::temp_dir();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    install_temp_cleanup_handlers();
+    auto w = FrameWriter::open((dir / "f%03d.png").string(), 30, 20, 10);
+    if (!w) ::_exit(3);
+    for (int k = 0; k < 5; ++k)
+      if (!w->write(frame(20, 10, k))) ::_exit(4);
+    std::error_code ec;
+    long hidden = 0;
+    for (const auto& e : fs::directory_iterator(dir, ec)) hidden += std::distance(fs::directory_iterator(e.path(), ec), {});
+    if (hidden != 5) ::_exit(5);  // the five frames wait in the hidden folder
+    ::raise(SIGINT);
+    ::_exit(6);  // not reached: the handler re-raises with the default action
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(files(dir).empty()) << files(dir).front();
 }
 
 TEST(FrameReader, PatternStartsAtOne) {

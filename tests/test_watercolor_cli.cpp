@@ -17,7 +17,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -459,6 +463,37 @@ TEST(WatercolorCli, NothingIsLeftWhenALaterFrameFails) {
   // Another size at frame 5.
   ASSERT_TRUE(write_image(clip_frame(5, 32, 24), (dir / "in" / "005.png").string()).ok());
   expect_refused(quote(in) + " --tau 2 -o " + quote((o / "x.mp4").string()), o, 1, "frame 5 is 32x24, the first 64x48");
+}
+
+// Ctrl-C (SIGINT) once frames wait in the output pattern's hidden folder:
+// the command dies of the signal and leaves nothing beside its input.
+TEST(WatercolorCli, InterruptLeavesNothing) {
+  const fs::path dir = testing::temp_dir();
+  const std::string in = write_clip(dir, 150);
+  fs::create_directories(dir / "out");
+  const std::string cli_bin = testing::cli_path().string(), out = (dir / "out" / "%03d.png").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(cli_bin.c_str(), cli_bin.c_str(), "watercolor", in.c_str(), "-o", out.c_str(), "--tau", "2", "-q",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until a frame sits in the hidden folder, then interrupt.
+  bool seen = false;
+  for (int i = 0; i < 20000 && !seen; ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "out", ec))
+      if (fs::is_directory(e.path(), ec) && !fs::is_empty(e.path(), ec)) seen = true;
+    if (!seen) ::usleep(1000);
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(seen) << "no frame was seen in the hidden folder";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "it finished first (exit " << WEXITSTATUS(status) << ")";
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(listing(dir / "out").empty()) << listing(dir / "out").front();
 }
 
 TEST(WatercolorCli, OutputThatIsAnInputIsRefused) {

@@ -99,10 +99,15 @@ DCURVES_API Status write_file_atomic(const std::string& path, std::string_view b
 // or SIGHUP (at most 64 at a time). register_temp_path() returns a slot
 // (-1 when full or the path is longer than 4095 bytes), release it with
 // unregister_temp_path(). The handler unlinks every registered path with
-// unlink(2) only (async-signal-safe), restores the default action and
+// unlink(2) only, and empties and removes every registered folder with
+// open, getdents64, unlinkat and rmdir (all async-signal-safe), restores
+// the default action and
 // re-raises the signal. install_temp_cleanup_handlers() installs it for the
 // three signals (idempotent; the command-line tool calls it at start).
 DCURVES_API int register_temp_path(const std::string& path);
+// The same for a temporary folder of files (no subfolders): the handler
+// unlinks its files, then removes it. Released by unregister_temp_path().
+DCURVES_API int register_temp_folder(const std::string& path);
 DCURVES_API void unregister_temp_path(int slot);
 DCURVES_API void install_temp_cleanup_handlers();
 
