@@ -92,6 +92,11 @@ endif()
 if(DCURVES_WITH_MESH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
   add_subdirectory(mesh)
 endif()
+# 3D scenes and the dynamic solid textures (Part III ch. 5; CGAL reads the
+# meshes; the watercolor style uses dcurves::convert).
+if(DCURVES_WITH_MESH AND TARGET dcurves_convert AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene/CMakeLists.txt)
+  add_subdirectory(scene)
+endif()
 # The C API for embedding (needs the vectorizer).
 if(TARGET dcurves_vectorize AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt)
   add_subdirectory(capi)

@@ -14,7 +14,7 @@ target_compile_definitions(dcurves_testing PUBLIC
 target_link_libraries(dcurves_testing PUBLIC dcurves::format GTest::gtest OpenImageIO::OpenImageIO Threads::Threads)
 
 set(DCURVES_TEST_LIBS dcurves::format)
-foreach(lib core image raster structure vectorize convert mesh)
+foreach(lib core image raster structure vectorize convert mesh scene)
   if(TARGET dcurves_${lib})
     list(APPEND DCURVES_TEST_LIBS dcurves::${lib})
   endif()
@@ -27,10 +27,14 @@ foreach(src ${DCURVES_TEST_SOURCES})
   if(name MATCHES "^test_mesh" AND NOT TARGET dcurves_mesh)
     continue()  # the mesh module is optional (DCURVES_WITH_MESH)
   endif()
+  if(name MATCHES "^test_(scene|gbuffer|solid|stylize)" AND NOT TARGET dcurves_scene)
+    continue()  # the scene module needs CGAL too
+  endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/image
-    ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize ${PROJECT_SOURCE_DIR}/convert)
+    ${PROJECT_SOURCE_DIR}/structure ${PROJECT_SOURCE_DIR}/vectorize ${PROJECT_SOURCE_DIR}/convert
+    ${PROJECT_SOURCE_DIR}/scene)
   target_link_libraries(${name} PRIVATE dcurves_testing ${DCURVES_TEST_LIBS} GTest::gtest_main
     pugixml::pugixml Eigen3::Eigen Threads::Threads)
   # Tests that drive external programs (Inkscape, rsvg-convert) or big direct
