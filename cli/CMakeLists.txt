@@ -17,6 +17,11 @@ install(TARGETS dcurves_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
   dcurves_add_plugin(vision vision_main.cpp cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
     cmd_watercolor.cpp ${DCURVES_CLI_COMMON})
+  if(TARGET dcurves_scene)
+    target_sources(dcurves_plugin_vision PRIVATE cmd_stylize3d.cpp)
+    target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::scene)
+    target_compile_definitions(dcurves_plugin_vision PRIVATE DCURVES_HAVE_scene)
+  endif()
   target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::vectorize dcurves::convert
     dcurves::structure dcurves::raster dcurves::image dcurves::format CLI11::CLI11 opencv_core)
   # The executable needs the plugin at run time.
@@ -45,6 +50,11 @@ endif()
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
   target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
     cmd_watercolor.cpp)
+  if(TARGET dcurves_scene)
+    target_sources(dcurves_docgen PRIVATE cmd_stylize3d.cpp)
+    target_link_libraries(dcurves_docgen PRIVATE dcurves::scene)
+    set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_HAVE_scene)
+  endif()
   target_link_libraries(dcurves_docgen PRIVATE dcurves::vectorize dcurves::convert dcurves::structure)
   set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_DOCGEN_VISION)
 endif()

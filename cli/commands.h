@@ -88,6 +88,7 @@ void add_structure_options(CLI::App* sub, StructureOptions& s);
 void add_abstract(CLI::App& app, int& status);
 void add_simplify_video(CLI::App& app, int& status);
 void add_watercolor(CLI::App& app, int& status);
+void add_stylize3d(CLI::App& app, int& status);
 
 // Puts the process heap in transparent huge pages (glibc only; a no-op where
 // GLIBC_TUNABLES is set, so a user's own malloc tuning wins). The CLI owns

@@ -559,6 +559,9 @@ int main(int argc, char** argv) {
     dcurves::cli::add_abstract(app, status);
     dcurves::cli::add_simplify_video(app, status);
     dcurves::cli::add_watercolor(app, status);
+#ifdef DCURVES_HAVE_scene
+    dcurves::cli::add_stylize3d(app, status);
+#endif
 #endif
     Commands commands;
     for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(s);

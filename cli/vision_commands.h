@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The commands built on OpenCV's photo and video analysis (vectorize,
-// sample-colors, abstract, simplify-video, watercolor) live in the "vision" plugin
+// sample-colors, abstract, simplify-video, watercolor, stylize-3d) live in the "vision" plugin
 // (dcurves-vision.so), so the other commands start without loading OpenCV.
 // Their --help text is here, shared by the placeholder the executable lists
 // and the command itself.
@@ -54,6 +54,13 @@ inline constexpr const char* kWatercolorHelp =
       "simplify-video): the abstracted video with advected pigment of Fig. 6.4. Streamed\n"
       "(memory independent of the length); size and frame rate kept.";
 
+inline constexpr const char* kStylize3dHelp =
+    "Stylize a 3D scene with temporal coherence (thesis Part III ch. 5): meshes rendered along\n"
+      "a camera path by a CPU rasterizer, shaded, and styled with solid textures carved in the\n"
+      "objects (so the marks follow them) under an infinite zoom (so the marks keep their size\n"
+      "on the screen at any distance: four octaves of the texture blended by the camera depth,\n"
+      "§2.2). Styles: watercolor, binary (hatching, stippling), collage.";
+
 struct VisionCommand {
   const char* name;
   const char* help;
@@ -64,6 +71,7 @@ inline constexpr VisionCommand kVisionCommands[] = {
     {"abstract", kAbstractHelp},
     {"simplify-video", kSimplifyVideoHelp},
     {"watercolor", kWatercolorHelp},
+    {"stylize-3d", kStylize3dHelp},
 };
 
 }  // namespace dcurves::cli

@@ -31,6 +31,9 @@ extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int ar
     dcurves::cli::add_abstract(app, status);
     dcurves::cli::add_simplify_video(app, status);
     dcurves::cli::add_watercolor(app, status);
+#ifdef DCURVES_HAVE_scene
+    dcurves::cli::add_stylize3d(app, status);
+#endif
     dcurves::cli::add_examples(app);
     return dcurves::cli::parse_and_run(app, argc, argv, status);
   });

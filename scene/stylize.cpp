@@ -1,2 +1,375 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// (being written)
+// Coherent stylization with dynamic solid textures (thesis Part III ch. 5 §3;
+// contract in include/dcurves/scene/stylize.h).
+#include <dcurves/scene/stylize.h>
+
+#include <dcurves/convert/watercolor.h>
+#include <dcurves/core/parallel.h>
+
+#include "solid_sample.h"
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace dcurves::scene {
+namespace {
+
+float srgb_decode(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float srgb_encode_exact(float c) {
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+glm::vec3 decode(const glm::vec3& c) { return {srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z)}; }
+
+// sRGB encoding of linear values in [0, 1] by a table of 4097 entries
+// (linear interpolation: error < 1e-4 above 0.01, where 8-bit output steps by 4e-3).
+struct Encoder {
+  std::array<float, 4097> t;
+  Encoder() {
+    for (int i = 0; i <= 4096; ++i) t[i] = srgb_encode_exact(float(i) / 4096.0f);
+  }
+  float operator()(float v) const {
+    if (!(v > 0.0f)) return 0.0f;
+    if (v >= 1.0f) return 1.0f;
+    if (v < 0.01f) return srgb_encode_exact(v);
+    const float x = v * 4096.0f;
+    const int i = int(x);
+    return t[i] + (x - float(i)) * (t[i + 1] - t[i]);
+  }
+};
+// f(y) for every row, in parallel chunks of 4 rows.
+template <class F>
+void for_rows(int height, int threads, F&& f) {
+  parallel_for(std::size_t(height), 4, [&](std::size_t b, std::size_t e) {
+    for (std::size_t y = b; y < e; ++y) f(long(y));
+  }, threads);
+}
+
+const Encoder& encoder() {
+  static const Encoder e;
+  return e;
+}
+
+// One object's style, resolved for a frame.
+struct Resolved {
+  Style style = Style::Watercolor;
+  const SolidTexture* tex = nullptr;
+  const Equalizer* eq = nullptr;
+  float sigma = 1;    // q = sigma · p (p object space): texture_scale / object radius
+  float inv_r = 1;    // 1 / world radius: z is measured in object radii
+  glm::vec3 lin{0.5f};  // linear base colour
+  std::array<const SolidTexture*, 16> tone_tex{};
+};
+
+bool check_style(const StyleOptions& o, std::string& why) {
+  if (!(o.texture_scale > 0.0f && o.texture_scale < 1e6f)) why = "texture scale must be positive";
+  else if (o.tones < 2 || o.tones > 16) why = "tones must be 2 to 16";
+  else if (!(o.pigment >= 0 && o.pigment <= 10) || !(o.paper >= 0 && o.paper <= 10))
+    why = "pigment and paper strengths must be 0 to 10";
+  else if (!(o.ambient >= 0 && o.ambient <= 1)) why = "ambient must be 0 to 1";
+  else if (!(o.wobble >= 0 && o.wobble <= 1)) why = "wobble must be 0 to 1";
+  else if (!(o.border >= 0 && o.border <= 64)) why = "border must be 0 to 64 pixels";
+  else return true;
+  return false;
+}
+
+}  // namespace
+
+Result<Style> parse_style(const std::string& name) {
+  static const std::pair<const char*, Style> kNames[] = {{"lambert", Style::Lambert}, {"toon", Style::Toon},
+                                                         {"watercolor", Style::Watercolor}, {"binary", Style::Binary},
+                                                         {"collage", Style::Collage}};
+  for (const auto& [n, s] : kNames)
+    if (name == n) return s;
+  return make_error(ErrorCode::Argument,
+                    "unknown style '" + name + "' (lambert, toon, watercolor, binary or collage)");
+}
+
+const char* style_name(Style style) {
+  switch (style) {
+    case Style::Lambert: return "lambert";
+    case Style::Toon: return "toon";
+    case Style::Watercolor: return "watercolor";
+    case Style::Binary: return "binary";
+    case Style::Collage: return "collage";
+  }
+  return "?";
+}
+
+struct Stylizer::Impl {
+  StylizeOptions opt;
+  Rasterizer raster;
+  GBuffer g;
+  StylizeStats stats;
+  std::map<std::string, std::unique_ptr<SolidTexture>> textures;
+  std::map<std::string, std::unique_ptr<Equalizer>> equalizers;
+  GreyTexture paper;
+  std::vector<float> paper_term;  // paper · P(x, y), for the frame size
+  int paper_w = 0, paper_h = 0;
+  std::vector<std::int32_t> label;  // collage: object·16 + tone, −1 background
+  std::vector<std::uint8_t> border;
+  std::vector<Resolved> resolved;
+
+  Result<const SolidTexture*> texture(const std::string& name, int variant) {
+    const std::string key = name + "#" + std::to_string(variant);
+    if (auto it = textures.find(key); it != textures.end()) return it->second.get();
+    const std::uint64_t seed = opt.seed * 1000 + std::uint64_t(variant);
+    SolidTexture t;
+    if (name == "noise") {
+      // Tone textures of the collage differ in grain: cells 16, 8 or 32.
+      static const int kCell[3] = {16, 8, 32};
+      t = *solid_noise(64, kCell[variant % 3], 3, 0.5, seed);
+    } else if (name == "hatching") {
+      t = solid_hatching(64, 4);
+    } else if (name == "stipple") {
+      t = solid_stipple(64, 4, seed);
+    } else if (name == "checker") {
+      t = solid_checker(64, 4);
+    } else if (name == "wobble") {
+      t = *solid_noise(32, 16, 1, 0.5, seed + 77);
+    } else {
+      auto r = read_solid_texture(name);
+      if (!r) return r.error();
+      t = std::move(*r);
+    }
+    auto p = std::make_unique<SolidTexture>(std::move(t));
+    const SolidTexture* raw = p.get();
+    textures.emplace(key, std::move(p));
+    return raw;
+  }
+
+  const Equalizer* equalize(const SolidTexture* t, const std::string& key) {
+    auto& e = equalizers[key];
+    if (!e) e = std::make_unique<Equalizer>(equalizer(*t, opt.style.mapping));
+    return e.get();
+  }
+
+  void make_paper(int w, int h) {
+    if (paper_w == w && paper_h == h) return;
+    if (paper.v.empty()) paper = paper_texture(opt.seed + 100);
+    paper_term.resize(std::size_t(w) * h);
+    const float inv = 1.0f / std::max(opt.paper_scale, 1e-3f);
+    const int pw = paper.width, ph = paper.height;
+    for_rows(h, opt.threads, [&](long y) {
+      for (int x = 0; x < w; ++x) {
+        // Bilinear, periodic, texel centres at integers.
+        const float u = float(x) * inv, v = float(y) * inv;
+        const float fu = std::floor(u), fv = std::floor(v);
+        const float a = u - fu, b = v - fv;
+        const int i0 = ((int(fu) % pw) + pw) % pw, j0 = ((int(fv) % ph) + ph) % ph;
+        const int i1 = (i0 + 1) % pw, j1 = (j0 + 1) % ph;
+        const auto P = [&](int i, int j) { return paper.v[std::size_t(j) * pw + i]; };
+        const float val = (1 - b) * ((1 - a) * P(i0, j0) + a * P(i1, j0)) + b * ((1 - a) * P(i0, j1) + a * P(i1, j1));
+        paper_term[std::size_t(y) * w + x] = val;
+      }
+    });
+    paper_w = w;
+    paper_h = h;
+  }
+
+  Status resolve(const Scene& scene) {
+    resolved.assign(scene.objects.size(), {});
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      const Object& obj = scene.objects[o];
+      StyleOptions so = opt.style;
+      if (!obj.style.style.empty()) {
+        auto s = parse_style(obj.style.style);
+        if (!s) return make_error(ErrorCode::Argument, obj.name + ": " + s.error().message);
+        so.style = *s;
+      }
+      if (!obj.style.texture.empty()) so.texture = obj.style.texture;
+      if (obj.style.texture_scale >= 0) so.texture_scale = obj.style.texture_scale;
+      if (obj.style.color.x >= 0) so.color = obj.style.color;
+      std::string why;
+      if (!check_style(so, why)) return make_error(ErrorCode::Argument, (obj.name.empty() ? "" : obj.name + ": ") + why);
+      Resolved& r = resolved[o];
+      r.style = so.style;
+      // Radii: object space (of the texture coordinates) and world space.
+      const std::vector<glm::vec3>& tc = obj.rest.empty() ? obj.mesh.positions : obj.rest;
+      Box ob, wb;
+      for (const glm::vec3& p : tc) {
+        ob.lo = glm::min(ob.lo, p);
+        ob.hi = glm::max(ob.hi, p);
+      }
+      for (const glm::vec3& p : obj.mesh.positions) {
+        const glm::vec3 w = glm::vec3(obj.model * glm::vec4(p, 1.0f));
+        wb.lo = glm::min(wb.lo, w);
+        wb.hi = glm::max(wb.hi, w);
+      }
+      const float ro = std::max(ob.radius(), 1e-20f), rw = std::max(wb.radius(), 1e-20f);
+      r.sigma = so.texture_scale / ro;
+      r.inv_r = 1.0f / rw;
+      r.lin = decode(glm::clamp(so.color, 0.0f, 1.0f));
+      const std::string name =
+          !so.texture.empty() ? so.texture : so.style == Style::Binary ? std::string("hatching") : std::string("noise");
+      if (so.style == Style::Lambert || so.style == Style::Toon) continue;
+      auto t = texture(name, 0);
+      if (!t) return t.error();
+      r.tex = *t;
+      if (so.style == Style::Binary) r.eq = equalize(r.tex, name + "#0");
+      if (so.style == Style::Collage) {
+        for (int m = 0; m < so.tones; ++m) {
+          auto tt = texture(name, m);
+          if (!tt) return tt.error();
+          r.tone_tex[m] = *tt;
+        }
+        auto w = texture("wobble", 0);
+        r.tone_tex[15] = *w;  // the wobble noise
+      }
+    }
+    return {};
+  }
+};
+
+Stylizer::Stylizer(StylizeOptions options) : impl_(std::make_unique<Impl>()) { impl_->opt = std::move(options); }
+Stylizer::~Stylizer() = default;
+Stylizer::Stylizer(Stylizer&&) noexcept = default;
+Stylizer& Stylizer::operator=(Stylizer&&) noexcept = default;
+const GBuffer& Stylizer::gbuffer() const { return impl_->g; }
+const StylizeStats& Stylizer::stats() const { return impl_->stats; }
+
+Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int height, Image& out) {
+  Impl& m = *impl_;
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  RasterOptions ro = m.opt.raster;
+  if (ro.threads == 0) ro.threads = m.opt.threads;
+  if (Status st = m.raster.render(scene, camera, width, height, m.g, ro); !st) return st;
+  m.stats.raster = m.raster.stats();
+  const auto t1 = clock::now();
+  if (Status st = m.resolve(scene); !st) return st;
+  const StyleOptions& so = m.opt.style;
+  bool any_watercolor = false, any_collage = false;
+  for (const Resolved& r : m.resolved) {
+    any_watercolor |= r.style == Style::Watercolor;
+    any_collage |= r.style == Style::Collage;
+  }
+  if (any_watercolor) m.make_paper(width, height);
+  const std::size_t npx = std::size_t(width) * height;
+  out.width = width;
+  out.height = height;
+  out.rgb.resize(3 * npx);
+  if (any_collage) m.label.assign(npx, -1);
+  const glm::vec3 light = default_light(camera);
+  const Encoder& enc = encoder();
+  const GBuffer& g = m.g;
+  const bool fixed = so.mapping == Mapping::Fixed;
+  const ZoomCycle fixed_c = detail::fixed_cycle();
+  const glm::vec3 bg = so.background;
+  for_rows(height, m.opt.threads, [&](long y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t k = std::size_t(y) * width + x;
+      float* c = out.rgb.data() + 3 * k;
+      const int o = g.object[k];
+      if (o < 0) {
+        c[0] = bg.x, c[1] = bg.y, c[2] = bg.z;
+        continue;
+      }
+      const Resolved& r = m.resolved[std::size_t(o)];
+      const float t = lambert(g.normal[k], light, so.ambient);
+      const glm::vec3 q = r.sigma * g.texcoord[k];
+      const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
+      glm::vec3 lin = r.lin * t;
+      switch (r.style) {
+        case Style::Lambert: break;
+        case Style::Toon: {
+          const float tq = (std::min(std::floor(t * float(so.tones)), float(so.tones - 1)) + 0.5f) / float(so.tones);
+          lin = r.lin * tq;
+          break;
+        }
+        case Style::Watercolor: {
+          // C' = C·(1 − (1 − C)·(d − 1)), d − 1 = pigment·D + paper·P (ch. 4 §1).
+          float d1 = so.pigment * detail::dynamic(*r.tex, q, zc) + so.paper * m.paper_term[k];
+          d1 = std::clamp(d1, -1.0f, 1.0f);
+          for (int ch = 0; ch < 3; ++ch) {
+            const float e = enc(lin[ch]);
+            c[ch] = e * (1.0f - (1.0f - e) * d1);
+          }
+          continue;
+        }
+        case Style::Binary: {
+          const float h = (*r.eq)(detail::dynamic(*r.tex, q, zc));
+          const glm::vec3& col = h > t ? so.ink : bg;
+          c[0] = col.x, c[1] = col.y, c[2] = col.z;
+          continue;
+        }
+        case Style::Collage: {
+          const float wob = so.wobble * detail::dynamic(*r.tone_tex[15], 0.5f * q, zc);
+          const int tone = std::clamp(int(std::floor((t + wob) * float(so.tones))), 0, so.tones - 1);
+          m.label[k] = o * 16 + tone;
+          const glm::vec3 strip = r.lin * ((float(tone) + 0.5f) / float(so.tones));
+          const float d1 = std::clamp(so.pigment * detail::dynamic(*r.tone_tex[tone], q, zc), -1.0f, 1.0f);
+          for (int ch = 0; ch < 3; ++ch) {
+            const float e = enc(strip[ch]);
+            c[ch] = e * (1.0f - (1.0f - e) * d1);
+          }
+          continue;
+        }
+      }
+      c[0] = enc(lin.x), c[1] = enc(lin.y), c[2] = enc(lin.z);
+    }
+  });
+  if (any_collage && so.border > 0.0f) {
+    // White border: a pixel whose disk of radius `border` holds another label
+    // (object, tone) than its own, where its own is a collage strip.
+    const int rad = int(std::ceil(so.border));
+    const float r2 = so.border * so.border;
+    for_rows(height, m.opt.threads, [&](long y) {
+      for (int x = 0; x < width; ++x) {
+        const std::size_t k = std::size_t(y) * width + x;
+        const int l = m.label[k];
+        if (l < 0) continue;
+        bool edge = false;
+        for (int dy = -rad; dy <= rad && !edge; ++dy) {
+          const long yy = y + dy;
+          if (yy < 0 || yy >= height) continue;
+          for (int dx = -rad; dx <= rad; ++dx) {
+            const int xx = x + dx;
+            if (xx < 0 || xx >= width || float(dx * dx + dy * dy) > r2) continue;
+            const int l2 = m.label[std::size_t(yy) * width + xx];
+            if (l2 != l && l2 >= 0) { edge = true; break; }
+          }
+        }
+        if (edge) {
+          float* c = out.rgb.data() + 3 * k;
+          c[0] = c[1] = c[2] = 1.0f;
+        }
+      }
+    });
+  }
+  const auto t2 = clock::now();
+  m.stats.raster_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  m.stats.shade_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  return {};
+}
+
+Status Stylizer::texture_image(const Scene& scene, std::vector<float>& out) {
+  Impl& m = *impl_;
+  if (m.resolved.size() != scene.objects.size())
+    if (Status st = m.resolve(scene); !st) return st;
+  const GBuffer& g = m.g;
+  out.assign(g.object.size(), 0.0f);
+  const bool fixed = m.opt.style.mapping == Mapping::Fixed;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const int o = g.object[k];
+    if (o < 0) continue;
+    const Resolved& r = m.resolved[std::size_t(o)];
+    if (!r.tex) continue;
+    const ZoomCycle zc = fixed ? detail::fixed_cycle() : zoom_cycle(g.depth[k] * r.inv_r);
+    out[k] = detail::dynamic(*r.tex, r.sigma * g.texcoord[k], zc);
+  }
+  return {};
+}
+
+Result<Image> stylize(const Scene& scene, const Camera& camera, int width, int height, const StylizeOptions& options) {
+  Stylizer s(options);
+  Image img;
+  if (Status st = s.render(scene, camera, width, height, img); !st) return st.error();
+  return img;
+}
+
+}  // namespace dcurves::scene
