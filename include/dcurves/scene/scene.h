@@ -41,11 +41,16 @@ struct MeshLimits {
 // Reads a PLY (ASCII or binary), OBJ or OFF file (by its extension, any
 // case) with CGAL::IO::read_polygon_soup: a polygon soup, so non-manifold
 // and non-oriented meshes are read as they are (each face drawn on its own).
-// Polygons of more than 3 vertices are split into a fan; faces with a repeated
-// or out-of-range index are errors. Then compute_normals.
+// Polygons of more than 3 vertices are split into a fan (v0, v_k, v_k+1).
+// Then compute_normals. A PLY body shorter than its header says is an error,
+// never a shorter mesh (spec/scene.md §6).
 // Errors: Io (missing, unreadable), Parse (CGAL refuses it: truncated,
-// malformed; a NaN or infinite coordinate, with the vertex number),
-// Invalid (no triangle), Limit (over `limits`), Unsupported (other extension).
+// malformed; a NaN or infinite coordinate, or one outside float range, with
+// the vertex number; an out-of-range index, with the face number), Invalid
+// (a face of fewer than 3 vertices or with a repeated index, with the face
+// number; no triangle), Limit (over `limits`), Unsupported (other extension).
+// Numbers in messages are 0-based. No exception escapes (Memory when an
+// allocation fails).
 DCURVES_API Result<TriangleMesh> read_mesh(const std::string& path, const MeshLimits& limits = {});
 
 // Per-vertex normals: the angle-weighted sum of the incident triangles'
@@ -117,7 +122,9 @@ DCURVES_API Projected project(const Camera& camera, int width, int height, const
 
 // A camera path: keyframes at increasing times (frame numbers, may be
 // fractional), interpolated linearly in eye, target, up and fov_y (Catmull-
-// Rom when `smooth`); clamped before the first and after the last.
+// Rom when `smooth`: Hermite with tangents (P_k+1 − P_k−1)/(t_k+1 − t_k−1),
+// one-sided at the ends), near and far always linearly; clamped before the
+// first and after the last. An empty path gives Camera{}.
 struct CameraKey {
   double time = 0;
   Camera camera;
@@ -137,6 +144,10 @@ struct CameraPath {
 //         first viewing direction reversed), so the camera depth of c goes from
 //         8d to d; the depth of frame f is geometric: 8d · 8^(−f/(frames−1)).
 // near/far from the distances (far = depth + 2r, near = max(depth − 2r, 1e-3·far)).
+// θ for the orbit is measured from +z toward +x. An empty box or a point is
+// framed as the unit sphere at c (at 0 when empty); frames < 1 gives no key;
+// one dolly frame is at depth_ratio·d; depth_ratio <= 0 or not finite means 8.
+// depth_ratio is the general 8 above: depth ratio·d · ratio^(−f/(frames−1)).
 DCURVES_API CameraPath orbit_path(const Box& b, int frames);
 DCURVES_API CameraPath dolly_path(const Box& b, int frames, double depth_ratio = 8.0);
 
@@ -146,18 +157,21 @@ DCURVES_API CameraPath dolly_path(const Box& b, int frames, double depth_ratio =
 // in any order of the named parts after TIME. Errors: Io, Parse (with line
 // and column), Invalid (times not increasing, eye == target, up parallel to
 // the view direction, fov outside (0, 180), near <= 0 or far <= near),
-// Limit (more than 100000 keys). parse_camera_path reads text (`name` for
-// messages).
+// Limit (more than 100000 keys); also Invalid when there is no key.
+// parse_camera_path reads text (`name` for messages).
 DCURVES_API Result<CameraPath> read_camera_path(const std::string& path);
 DCURVES_API Result<CameraPath> parse_camera_path(const std::string& text, const std::string& name = {});
 
 // Reads a scene file (spec/scene.md): '#' comments, then one object per line
 //   object PATH [translate X Y Z] [rotate DEG AX AY AZ] [scale S | scale SX SY SZ]
 //          [style NAME] [texture NAME|FILE] [texture-scale K] [color #RRGGBB]
-// PATH relative to the scene file's folder; transforms apply in the order
-// written (each one after the previous ones, in world space). Errors: those
-// of read_mesh (with the scene file's line), Parse, Invalid (empty scene, a
-// zero scale or rotation axis), Limit (more than 10000 objects).
+// PATH (double quotes allow spaces) and a texture FILE relative to the scene
+// file's folder; transforms apply in the order written (each one after the
+// previous ones, in world space: model = T_last ⋯ T_first). Errors: those of
+// read_mesh (with the scene file's line and PATH's column; the message names
+// the mesh), Parse, Invalid (empty scene, a zero scale or rotation axis, an
+// unknown style, texture-scale <= 0), Limit (more than 10000 objects, or the
+// meshes together over `limits`). A mesh used twice is read once.
 DCURVES_API Result<Scene> read_scene(const std::string& path, const MeshLimits& limits = {});
 DCURVES_API Result<Scene> parse_scene(const std::string& text, const std::string& folder,
                                       const std::string& name = {}, const MeshLimits& limits = {});
