@@ -79,7 +79,7 @@ struct Edge {
   bool tie;
   double row(double py) const { return dx * (py - uy); }
   double at(double row, double px) const { return g * (row - dy * (px - ux)); }
-  bool inside(double e) const { return e > 0.0 || (e == 0.0 && tie); }
+  bool inside(double e) const { return (e > 0.0) | ((e == 0.0) & tie); }  // branch-free
 };
 Edge make_edge(float ax, float ay, float bx, float by, double orientation) {
   const bool fwd = ax < bx || (ax == bx && ay < by);
@@ -164,6 +164,7 @@ Status check_arguments(const Camera& c, int width, int height) {
 Status render_impl(const Scene& scene, const Camera& camera, int W, int H, GBuffer& out, const RasterOptions& options,
                    std::vector<float>& rec, RasterStats& stats) {
   if (Status s = check_arguments(camera, W, H); !s) return s;
+  ThreadCountScope threads(options.threads);
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& ob = scene.objects[o];
     const std::size_t n = ob.mesh.positions.size();
@@ -311,7 +312,6 @@ Status render_impl(const Scene& scene, const Camera& camera, int W, int H, GBuff
   std::vector<std::size_t> fragments(bands, 0);
   const double inv_far = 1.0 / double(far);  // 1/z_cam >= inv_far: not beyond far
 
-  ThreadCountScope threads(options.threads);
   parallel_for(bands, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       const int r0 = int(b) * kBand, r1 = std::min(r0 + kBand, H);
@@ -343,7 +343,7 @@ Status render_impl(const Scene& scene, const Camera& camera, int W, int H, GBuff
           const double c = iz.row(py);
           for (int j = lo; j <= hi; ++j) {
             const double px = j + 0.5;
-            if (small && !(ed[0].inside(ed[0].at(q[0], px)) && ed[1].inside(ed[1].at(q[1], px)) &&
+            if (small && !(ed[0].inside(ed[0].at(q[0], px)) & ed[1].inside(ed[1].at(q[1], px)) &
                            ed[2].inside(ed[2].at(q[2], px))))
               continue;
             const double w = iz.at(c, px);

@@ -384,6 +384,16 @@ TEST(GBuffer, CameraInsideACubeSeesItsInside) {
       const auto span = hit_box(ray, dvec3(-1), dvec3(1));
       ASSERT_TRUE(span.has_value());
       EXPECT_NEAR(g.depth[k], span->out * ray.depth_per_length, 1e-4);
+      // The normal: the exit face's axis, turned to face the camera (the mesh's points outwards).
+      const dvec3 q = ray.at(span->out), nrm = g.normal[k];
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(q[a]) > std::abs(q[axis])) axis = a;
+      dvec3 want(0);
+      want[axis] = q[axis] > 0 ? -1 : 1;
+      if (std::abs(std::abs(q[axis]) - std::max(std::abs(q[(axis + 1) % 3]), std::abs(q[(axis + 2) % 3]))) > 1e-3) {
+        EXPECT_LT(glm::length(nrm - want), 1e-5) << i << "," << j;
+      }
     }
 }
 

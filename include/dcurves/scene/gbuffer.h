@@ -51,8 +51,9 @@ struct RasterStats {
 
 // Limits: width, height in [1, 32768] and width·height <= 2^28.
 // Errors: Argument (size, camera: near <= 0, far <= near, eye == target, fov
-// outside (0, 180)), Invalid (a NaN or infinite vertex after transformation),
-// Memory.
+// outside (0, 180), a non-finite eye, target or up, up zero or along the view
+// direction), Invalid (a NaN or infinite vertex after transformation, a vertex
+// index out of range, normals or rest not one per vertex), Memory.
 class DCURVES_API Rasterizer {
  public:
   // Fills `out` (its buffers are reused between calls).
