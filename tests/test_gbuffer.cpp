@@ -642,24 +642,27 @@ TEST(GBuffer, ProjectAgreesWithTheRasterizer) {
 }
 
 // Timing (not run by default): a sphere of about the bunny's size (3968
-// triangles) filling most of a 1280×1024 image, and 100k triangles.
+// triangles), and one of 100k, at 1280×1024, filling about 80% and 25% of it.
 TEST(GBuffer, DISABLED_Timing) {
-  const Camera c = camera({0.2f, 0.3f, 2.6f}, {0, 0, 0});
-  for (int rings : {32, 160}) {
-    const Scene s = one(make_sphere(1.0f, rings, 2 * rings));
-    for (int threads : {1, 2}) {
-      RasterOptions o;
-      o.threads = threads;
-      Rasterizer r;
-      GBuffer g;
-      double best = 1e30;
-      for (int rep = 0; rep < 20; ++rep) {
-        const auto t0 = std::chrono::steady_clock::now();
-        ASSERT_TRUE(r.render(s, c, 1280, 1024, g, o).ok());
-        best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  for (float d : {2.6f, 4.5f}) {
+    const Camera c = camera({0.2f, 0.3f, d}, {0, 0, 0});
+    for (int rings : {32, 160}) {
+      const Scene s = one(make_sphere(1.0f, rings, 2 * rings));
+      for (int threads : {1, 2}) {
+        RasterOptions o;
+        o.threads = threads;
+        Rasterizer r;
+        GBuffer g;
+        double best = 1e30;
+        for (int rep = 0; rep < 20; ++rep) {
+          const auto t0 = std::chrono::steady_clock::now();
+          ASSERT_TRUE(r.render(s, c, 1280, 1024, g, o).ok());
+          best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        const auto covered = std::count_if(g.object.begin(), g.object.end(), [](std::int32_t v) { return v >= 0; });
+        std::printf("  %zu triangles, %.0f%% covered, %d thread(s): %.2f ms\n", s.objects[0].mesh.triangles.size(),
+                    100.0 * double(covered) / double(g.object.size()), threads, best);
       }
-      std::printf("  %zu triangles, %d thread(s): %.2f ms (%zu fragments)\n", s.objects[0].mesh.triangles.size(),
-                  threads, best, r.stats().fragments);
     }
   }
 }
