@@ -384,6 +384,16 @@ TEST(GBuffer, CameraInsideACubeSeesItsInside) {
       const auto span = hit_box(ray, dvec3(-1), dvec3(1));
       ASSERT_TRUE(span.has_value());
       EXPECT_NEAR(g.depth[k], span->out * ray.depth_per_length, 1e-4);
+      // The normal: the exit face's axis, turned to face the camera (the mesh's points outwards).
+      const dvec3 q = ray.at(span->out), nrm = g.normal[k];
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(q[a]) > std::abs(q[axis])) axis = a;
+      dvec3 want(0);
+      want[axis] = q[axis] > 0 ? -1 : 1;
+      if (std::abs(std::abs(q[axis]) - std::max(std::abs(q[(axis + 1) % 3]), std::abs(q[(axis + 2) % 3]))) > 1e-3) {
+        EXPECT_LT(glm::length(nrm - want), 1e-5) << i << "," << j;
+      }
     }
 }
 
@@ -632,24 +642,27 @@ TEST(GBuffer, ProjectAgreesWithTheRasterizer) {
 }
 
 // Timing (not run by default): a sphere of about the bunny's size (3968
-// triangles) filling most of a 1280×1024 image, and 100k triangles.
+// triangles), and one of 100k, at 1280×1024, filling about 80% and 25% of it.
 TEST(GBuffer, DISABLED_Timing) {
-  const Camera c = camera({0.2f, 0.3f, 2.6f}, {0, 0, 0});
-  for (int rings : {32, 160}) {
-    const Scene s = one(make_sphere(1.0f, rings, 2 * rings));
-    for (int threads : {1, 2}) {
-      RasterOptions o;
-      o.threads = threads;
-      Rasterizer r;
-      GBuffer g;
-      double best = 1e30;
-      for (int rep = 0; rep < 20; ++rep) {
-        const auto t0 = std::chrono::steady_clock::now();
-        ASSERT_TRUE(r.render(s, c, 1280, 1024, g, o).ok());
-        best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  for (float d : {2.6f, 4.5f}) {
+    const Camera c = camera({0.2f, 0.3f, d}, {0, 0, 0});
+    for (int rings : {32, 160}) {
+      const Scene s = one(make_sphere(1.0f, rings, 2 * rings));
+      for (int threads : {1, 2}) {
+        RasterOptions o;
+        o.threads = threads;
+        Rasterizer r;
+        GBuffer g;
+        double best = 1e30;
+        for (int rep = 0; rep < 20; ++rep) {
+          const auto t0 = std::chrono::steady_clock::now();
+          ASSERT_TRUE(r.render(s, c, 1280, 1024, g, o).ok());
+          best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        const auto covered = std::count_if(g.object.begin(), g.object.end(), [](std::int32_t v) { return v >= 0; });
+        std::printf("  %zu triangles, %.0f%% covered, %d thread(s): %.2f ms\n", s.objects[0].mesh.triangles.size(),
+                    100.0 * double(covered) / double(g.object.size()), threads, best);
       }
-      std::printf("  %zu triangles, %d thread(s): %.2f ms (%zu fragments)\n", s.objects[0].mesh.triangles.size(),
-                  threads, best, r.stats().fragments);
     }
   }
 }
