@@ -103,8 +103,10 @@ int texel_size(const std::string& out, int W, int H, int frames) {
   const CameraPath path = dolly_path(bounds(sc), frames);
   std::vector<double> depth, fz, ff;
   const double d0 = glm::length(path.at(frames - 1).eye - bounds(sc).center());
-  std::vector<float> tex;
+  std::vector<float> tex, var;
   std::vector<Image> strip;
+  // Camera depth of the centre at the nearest frame, in object radii (the zoom's unit).
+  const float near_depth = glm::length(path.at(frames - 1).eye - bounds(sc).center()) / bounds(sc).radius();
   for (int f = 0; f < frames; ++f) {
     const Camera cam = path.at(f);
     depth.push_back(glm::length(cam.eye - bounds(sc).center()) / d0);
@@ -112,14 +114,42 @@ int texel_size(const std::string& out, int W, int H, int frames) {
       StylizeOptions o;
       o.style.style = Style::Watercolor;
       o.style.mapping = m;
+      // The fixed mapping is the zoom's texture at the nearest frame.
+      o.style.fixed_depth = near_depth;
+      o.style.texture_scale = 1.0f;
       Stylizer st(o);
       Image img;
       if (!st.render(sc, cam, W, H, img)) return 1;
-      if (!st.texture_image(sc, tex)) return 1;
-      (m == Mapping::Fixed ? ff : fz).push_back(testing::rms_frequency(st.gbuffer(), tex));
-      if (!out.empty() && (f == 0 || f == frames / 2 || f == frames - 1)) strip.push_back(img);
+      if (!st.texture_image(sc, tex, &var)) return 1;
+      (m == Mapping::Fixed ? ff : fz).push_back(testing::rms_frequency(st.gbuffer(), tex, var));
     }
   }
+  // The strips (Fig. 5.4): far, middle, near (columns), each a 256×256 crop
+  // at native pixels around the bunny's centre in a 1024×820 frame; the
+  // infinite zoom on top, the fixed mapping below; the noise, and a solid
+  // checkerboard (Fig. 5.2).
+  const int rw = 1024, rh = 820, sw = 256, sh = 256;
+  for (const char* texture : {"noise", "checker"})
+    for (int f : {0, frames / 2, frames - 1})
+      for (Mapping m : {Mapping::InfiniteZoom, Mapping::Fixed}) {
+        StylizeOptions o;
+        o.style.mapping = m;
+        o.style.fixed_depth = near_depth;
+        o.style.texture = texture;
+        o.style.texture_scale = 3.0f;
+        o.style.paper = 0;
+        o.style.pigment = std::string(texture) == "checker" ? 1.0f : 0.5f;
+        const Camera cam = path.at(f);
+        auto img = stylize(sc, cam, rw, rh, o);
+        if (!img) return 1;
+        const Projected c = project(cam, rw, rh, bounds(sc).center());
+        const int x0 = std::clamp(int(c.x) - sw / 2, 0, rw - sw), y0 = std::clamp(int(c.y) - sh / 2, 0, rh - sh);
+        Image crop;
+        crop.width = sw, crop.height = sh;
+        crop.rgb.resize(3 * std::size_t(sw) * sh);
+        for (int y = 0; y < sh; ++y) std::memcpy(crop.pixel(y, 0), img->pixel(y0 + y, x0), sizeof(float) * 3 * sw);
+        strip.push_back(std::move(crop));
+      }
   const auto ratio = [](const std::vector<double>& v) {
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
     return *hi / std::max(*lo, 1e-12);
@@ -134,18 +164,19 @@ int texel_size(const std::string& out, int W, int H, int frames) {
     csv << "depth_ratio,zoom_cycles_per_px,fixed_cycles_per_px\n";
     for (std::size_t i = 0; i < depth.size(); ++i) csv << depth[i] << ',' << fz[i] << ',' << ff[i] << '\n';
     write_plot(out + "/texel-size.svg", depth, fz, ff);
-    // Strip: far, middle, near (columns); zoom on top, fixed below.
-    Image s;
-    s.width = 3 * W;
-    s.height = 2 * H;
-    s.rgb.assign(3 * std::size_t(s.width) * s.height, 1.0f);
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 2; ++r) {
-        const Image& im = strip[std::size_t(2 * c + r)];
-        for (int y = 0; y < H; ++y)
-          std::memcpy(s.pixel(r * H + y, c * W), im.pixel(y, 0), sizeof(float) * 3 * W);
-      }
-    if (!write_image(s, out + "/dolly-strip.png")) return 1;
+    // Strips: far, middle, near (columns); zoom on top, fixed below.
+    for (int t = 0; t < 2; ++t) {
+      Image s;
+      s.width = 3 * sw;
+      s.height = 2 * sh;
+      s.rgb.assign(3 * std::size_t(s.width) * s.height, 1.0f);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 2; ++r) {
+          const Image& im = strip[std::size_t(6 * t + 2 * c + r)];
+          for (int y = 0; y < sh; ++y) std::memcpy(s.pixel(r * sh + y, c * sw), im.pixel(y, 0), sizeof(float) * 3 * sw);
+        }
+      if (!write_image(s, out + (t == 0 ? "/dolly-noise.jpg" : "/dolly-checker.png"))) return 1;
+    }
   }
   return 0;
 }
@@ -209,7 +240,8 @@ int figures(const std::string& out, int W, int H) {
     StylizeOptions o;
     o.style.style = s;
     auto img = stylize(bunny, cam, W, H, o);
-    if (!img || !write_image(*img, out + "/bunny-" + style_name(s) + ".png")) return 1;
+    const bool binary = s == Style::Binary;
+    if (!img || !write_image(*img, out + "/bunny-" + style_name(s) + (binary ? ".png" : ".jpg"))) return 1;
   }
   StylizeOptions so;
   so.style.style = Style::Binary;
@@ -238,11 +270,28 @@ int figures(const std::string& out, int W, int H) {
   c.eye = {2.5f, 3.2f, 6.5f};
   c.target = {0.0f, 0.6f, 0.0f};
   auto im2 = stylize(sc, c, W, H, StylizeOptions{});
-  if (!im2 || !write_image(*im2, out + "/scene-mixed.png")) return 1;
+  if (!im2 || !write_image(*im2, out + "/scene-mixed.jpg")) return 1;
   sc.objects[0].style.style = sc.objects[1].style.style = sc.objects[2].style.style = "binary";
   sc.objects[1].style.texture = "stipple";
   auto im3 = stylize(sc, c, W, H, StylizeOptions{});
   if (!im3 || !write_image(*im3, out + "/scene-binary.png")) return 1;
+  // An orbit strip: frames 0, 4, 8, 12 of 60, watercolor (the marks turn
+  // with the bunny).
+  {
+    const CameraPath orbit = orbit_path(bounds(bunny), 60);
+    Stylizer st{StylizeOptions{}};
+    const int w = 320, h = 256;
+    Image s;
+    s.width = 4 * w;
+    s.height = h;
+    s.rgb.assign(3 * std::size_t(s.width) * h, 1.0f);
+    for (int i = 0; i < 4; ++i) {
+      Image f;
+      if (!st.render(bunny, orbit.at(4 * i), w, h, f)) return 1;
+      for (int y = 0; y < h; ++y) std::memcpy(s.pixel(y, i * w), f.pixel(y, 0), sizeof(float) * 3 * w);
+    }
+    if (!write_image(s, out + "/orbit-strip.jpg")) return 1;
+  }
   std::printf("figures written to %s\n", out.c_str());
   return 0;
 }
@@ -252,7 +301,7 @@ int figures(const std::string& out, int W, int H) {
 int main(int argc, char** argv) {
   std::string mode = argc > 1 ? argv[1] : "all", out = argc > 2 ? argv[2] : "";
   int rc = 0;
-  if (mode == "texel" || mode == "all") rc |= texel_size(out, 640, 512, 25);
+  if (mode == "texel" || mode == "all") rc |= texel_size(out, 1280, 1024, 25);
   if (mode == "stick" || mode == "all") rc |= sticking(640, 512, 120);
   if ((mode == "figures" || mode == "all") && !out.empty()) rc |= figures(out, 640, 512);
   return rc;

@@ -22,6 +22,13 @@ namespace dcurves::cli {
 
 namespace {
 
+// A float option's default as written (0.3, not 0.30000001192092896).
+std::string num(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", double(v));
+  return b;
+}
+
 bool is_mesh_name(const std::string& path) {
   const std::string e = lower_extension(path);
   return e == ".ply" || e == ".obj" || e == ".off";
@@ -69,20 +76,19 @@ void add_stylize3d(CLI::App& app, int& status) {
                   "hatching (default of binary), stipple, checker, or a volume: a frame pattern of N\n"
                   "square NxN slices (vol/%03d.png), N a power of two, 4-512");
   sub->add_option("--texture-scale", o->s.style.texture_scale,
-                  "Texture periods per object radius: the coarsest octave's size (default " +
-                      message_number(d.texture_scale) + ")")
+                  "Texture periods per object radius: the coarsest octave's size (default 2; binary 6)")
       ->check(positive(1e6));
   sub->add_option("--mapping", o->mapping,
                   "zoom: the infinite zoom, marks keep their size on screen at any depth (the\n"
                   "default); fixed: a standard solid texture, for comparison")
       ->check(CLI::IsMember({"zoom", "fixed"}));
-  sub->add_option("--color", o->color, "The objects' base colour (SVG colour syntax; default #8fadd9)");
+  sub->add_option("--color", o->color, "The objects' base colour (SVG colour syntax; default #8faddb)");
   sub->add_option("--pigment-strength", o->s.style.pigment,
                   "watercolor, collage: the texture's strength in the pigment density, 0-10 (default " +
-                      message_number(d.pigment) + ")")
+                      num(d.pigment) + ")")
       ->check(range(0, 10));
   sub->add_option("--paper-strength", o->s.style.paper,
-                  "watercolor: the paper grain's strength, 0-10 (default " + message_number(d.paper) + ")")
+                  "watercolor: the paper grain's strength, 0-10 (default " + num(d.paper) + ")")
       ->check(range(0, 10));
   sub->add_option("--tones", o->s.style.tones, "toon, collage: shading tones, 2-16 (default 3)")->check(range(2, 16));
   sub->add_option("--seed", o->s.seed, "Seed of the generated textures (default 1)");

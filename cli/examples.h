@@ -87,6 +87,12 @@ inline constexpr Example kExamples[] = {
     {"watercolor", "dcurves watercolor -w 640 anim.svg -o frames/%04d.png", "An animation, its curves' exact motion"},
     {"watercolor", "dcurves watercolor --pigment scan.jpg --tau 10 in.avi -o out.avi", "A scanned texture, one period"},
     {"watercolor", "dcurves watercolor --advection shower-door in.avi -o fixed.avi", "Baseline: texture fixed on the screen"},
+    {"stylize-3d", "dcurves stylize-3d bunny.ply -o bunny/%04d.png", "Watercolor along an orbit, 60 frames"},
+    {"stylize-3d", "dcurves stylize-3d --camera dolly --style binary --texture stipple bunny.ply -o dolly.mp4",
+     "Stippling along an 8x dolly: marks keep their size"},
+    {"stylize-3d", "dcurves stylize-3d --camera path.txt --width 1280 --height 1024 room.scene -o room.mp4",
+     "A scene file, a keyframed camera (spec/scene.md)"},
+    {"stylize-3d", "dcurves stylize-3d --frames 1 --style collage cube.obj ball.off -o still.png", "One frame, two meshes"},
 };
 
 // The examples of `command` ("" for the top level), in table order.

@@ -47,7 +47,7 @@ Framing framing(const Box& b) {
   f.r = b.empty() ? 0.0 : double(b.radius());
   if (!(f.r > 0) || !std::isfinite(f.r)) f.r = 1.0;  // empty box or a point: the unit sphere
   const double half = glm::radians(double(Camera{}.fov_y)) / 2;
-  f.d = 1.25 * f.r / std::sin(half);
+  f.d = 1.05 * f.r / std::sin(half);
   return f;
 }
 

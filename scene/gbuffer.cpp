@@ -343,8 +343,9 @@ Status render_impl(const Scene& scene, const Camera& camera, int W, int H, GBuff
           const double c = iz.row(py);
           for (int j = lo; j <= hi; ++j) {
             const double px = j + 0.5;
-            if (small && !(ed[0].inside(ed[0].at(q[0], px)) & ed[1].inside(ed[1].at(q[1], px)) &
-                           ed[2].inside(ed[2].at(q[2], px))))
+            // All three edge tests, without branches between them.
+            if (small && (int(ed[0].inside(ed[0].at(q[0], px))) & int(ed[1].inside(ed[1].at(q[1], px))) &
+                          int(ed[2].inside(ed[2].at(q[2], px)))) == 0)
               continue;
             const double w = iz.at(c, px);
             if (!(w >= inv_far)) continue;

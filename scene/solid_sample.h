@@ -5,7 +5,15 @@
 
 #include <dcurves/scene/solid.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#endif
 
 namespace dcurves::scene::detail {
 
@@ -13,11 +21,14 @@ namespace dcurves::scene::detail {
 inline float trilinear(const SolidTexture& t, float qx, float qy, float qz) {
   const int n = t.size, m = n - 1;
   const float x = qx * float(n) - 0.5f, y = qy * float(n) - 0.5f, z = qz * float(n) - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
-  const float ax = x - fx, ay = y - fy, az = z - fz;
-  // Wrap in 64 bits: coordinates far from the origin stay exact modulo N.
-  const long long ix = static_cast<long long>(fx), iy = static_cast<long long>(fy),
-                  iz = static_cast<long long>(fz);
+  // ⌊x⌋ without libm (x86-64's baseline has no SSE4.1 round): truncate,
+  // then step down for negatives; 64 bits so far coordinates wrap exactly.
+  const auto floor64 = [](float v) {
+    const long long i = static_cast<long long>(v);
+    return i - static_cast<long long>(v < static_cast<float>(i));
+  };
+  const long long ix = floor64(x), iy = floor64(y), iz = floor64(z);
+  const float ax = x - float(ix), ay = y - float(iy), az = z - float(iz);
   const int x0 = int(ix & m), x1 = int((ix + 1) & m);
   const int y0 = int(iy & m), y1 = int((iy + 1) & m);
   const int z0 = int(iz & m), z1 = int((iz + 1) & m);
@@ -31,11 +42,175 @@ inline float trilinear(const SolidTexture& t, float qx, float qy, float qz) {
   return c0 + az * (c1 - c0);
 }
 
-// D(q, z) of ch. 5 §2.2 for a known zoom cycle.
-inline float dynamic(const SolidTexture& t, const glm::vec3& q, const ZoomCycle& c) {
-  float sum = 0.0f, rate = c.rate;
-  for (int i = 0; i < 4; ++i, rate *= 2.0f) sum += c.alpha[i] * trilinear(t, q.x * rate, q.y * rate, q.z * rate);
-  return sum;
+// D(q, z) of ch. 5 §2.2 for a known zoom cycle: the four octaves' trilinear
+// lookups side by side, one SSE2 lane per octave (x86-64's baseline; a
+// scalar loop elsewhere); the 32 texel loads stay scalar. Coordinates wrap
+// in 32-bit integers: exact while |q·rate·8·N| < 2^27, else the 64-bit path.
+inline float dynamic(const SolidTexture& t, const glm::vec3& q, const ZoomCycle& zc) {
+  const int n = t.size, m = n - 1;
+  const float scale = zc.rate * float(n);
+  constexpr float kLim = 134217728.0f / 8.0f;
+  if (!(std::fabs(q.x * scale) < kLim && std::fabs(q.y * scale) < kLim && std::fabs(q.z * scale) < kLim)) {
+    float sum = 0.0f, rate = zc.rate;
+    for (int i = 0; i < 4; ++i, rate *= 2.0f) sum += zc.alpha[i] * trilinear(t, q.x * rate, q.y * rate, q.z * rate);
+    return sum;
+  }
+  const int shift = __builtin_ctz(unsigned(n));  // n is a power of two
+  const float* v = t.v.data();
+  alignas(16) int i0[4], i1[4], j0[4], j1[4], k0[4], k1[4];
+  alignas(16) float c[8][4];
+#if defined(__SSE2__)
+  // Lanes = octaves: x_o = q·rate·N·2^o − ½.
+  const __m128 s4 = _mm_mul_ps(_mm_set1_ps(scale), _mm_set_ps(8.0f, 4.0f, 2.0f, 1.0f));
+  const __m128 half = _mm_set1_ps(0.5f);
+  // ⌊a⌋ into i, returns the fraction: truncate, then −1 where a < trunc(a).
+  const auto floor4 = [](__m128 a, __m128i& i) {
+    i = _mm_cvttps_epi32(a);
+    i = _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(a, _mm_cvtepi32_ps(i))));
+    return _mm_sub_ps(a, _mm_cvtepi32_ps(i));
+  };
+  __m128i ix, iy, iz;
+  const __m128 ax = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.x), s4), half), ix);
+  const __m128 ay = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.y), s4), half), iy);
+  const __m128 az = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.z), s4), half), iz);
+  const __m128i mask = _mm_set1_epi32(m), one = _mm_set1_epi32(1);
+  const __m128i sh1 = _mm_cvtsi32_si128(shift), sh2 = _mm_cvtsi32_si128(2 * shift);
+  const auto store = [](int* d, __m128i x) { _mm_store_si128(reinterpret_cast<__m128i*>(d), x); };
+  store(i0, _mm_and_si128(ix, mask));
+  store(i1, _mm_and_si128(_mm_add_epi32(ix, one), mask));
+  store(j0, _mm_sll_epi32(_mm_and_si128(iy, mask), sh1));
+  store(j1, _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iy, one), mask), sh1));
+  store(k0, _mm_sll_epi32(_mm_and_si128(iz, mask), sh2));
+  store(k1, _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iz, one), mask), sh2));
+#else
+  float ax[4], ay[4], az[4];
+  for (int o = 0; o < 4; ++o) {
+    const float f = scale * float(1 << o);
+    const float x = q.x * f - 0.5f, y = q.y * f - 0.5f, z = q.z * f - 0.5f;
+    int ix = int(x), iy = int(y), iz = int(z);
+    ix -= x < float(ix), iy -= y < float(iy), iz -= z < float(iz);
+    ax[o] = x - float(ix), ay[o] = y - float(iy), az[o] = z - float(iz);
+    i0[o] = ix & m, i1[o] = (ix + 1) & m;
+    j0[o] = (iy & m) << shift, j1[o] = ((iy + 1) & m) << shift;
+    k0[o] = (iz & m) << (2 * shift), k1[o] = ((iz + 1) & m) << (2 * shift);
+  }
+#endif
+  for (int o = 0; o < 4; ++o) {
+    c[0][o] = v[k0[o] + j0[o] + i0[o]], c[1][o] = v[k0[o] + j0[o] + i1[o]];
+    c[2][o] = v[k0[o] + j1[o] + i0[o]], c[3][o] = v[k0[o] + j1[o] + i1[o]];
+    c[4][o] = v[k1[o] + j0[o] + i0[o]], c[5][o] = v[k1[o] + j0[o] + i1[o]];
+    c[6][o] = v[k1[o] + j1[o] + i0[o]], c[7][o] = v[k1[o] + j1[o] + i1[o]];
+  }
+#if defined(__SSE2__)
+  const auto lerp = [](__m128 a, __m128 b, __m128 w) { return _mm_add_ps(a, _mm_mul_ps(w, _mm_sub_ps(b, a))); };
+  const auto ld = [&c](int i) { return _mm_load_ps(c[i]); };
+  const __m128 a00 = lerp(ld(0), ld(1), ax), a10 = lerp(ld(2), ld(3), ax);
+  const __m128 a01 = lerp(ld(4), ld(5), ax), a11 = lerp(ld(6), ld(7), ax);
+  const __m128 r4 = lerp(lerp(a00, a10, ay), lerp(a01, a11, ay), az);
+  alignas(16) float r[4];
+  _mm_store_ps(r, r4);
+#else
+  float r[4];
+  for (int o = 0; o < 4; ++o) {
+    const float a00 = c[0][o] + ax[o] * (c[1][o] - c[0][o]), a10 = c[2][o] + ax[o] * (c[3][o] - c[2][o]);
+    const float a01 = c[4][o] + ax[o] * (c[5][o] - c[4][o]), a11 = c[6][o] + ax[o] * (c[7][o] - c[6][o]);
+    const float b0 = a00 + ay[o] * (a10 - a00), b1 = a01 + ay[o] * (a11 - a01);
+    r[o] = b0 + az[o] * (b1 - b0);
+  }
+#endif
+  return zc.alpha[0] * r[0] + zc.alpha[1] * r[1] + zc.alpha[2] * r[2] + zc.alpha[3] * r[3];
+}
+
+// A texture laid out for fast trilinear lookups: at texel (x, y, z) the four
+// values (x, y), (x+1, y), (x, y+1), (x+1, y+1) of slice z (wrapped), so one
+// octave's 8 corners are two 8-byte loads; 16-bit fixed point over the
+// texture's range (steps of range/65535), so a 32³ texture is 256 KB and
+// stays in a core's L2 (the lookups are bound by memory, not arithmetic).
+struct Quads {
+  const SolidTexture* source = nullptr;
+  int shift = 0;
+  float lo = 0, step = 1;  // value = lo + step·u16
+  std::vector<std::uint16_t> v;
+};
+inline Quads make_quads(const SolidTexture& t) {
+  Quads q;
+  q.source = &t;
+  const int n = t.size, m = n - 1;
+  q.shift = __builtin_ctz(unsigned(n));
+  float lo = t.v[0], hi = t.v[0];
+  for (float x : t.v) lo = std::min(lo, x), hi = std::max(hi, x);
+  q.lo = lo;
+  q.step = hi > lo ? (hi - lo) / 65535.0f : 1.0f;
+  const float inv = 1.0f / q.step;
+  q.v.resize(std::size_t(n) * n * n * 4);
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        std::uint16_t* d = &q.v[((std::size_t(z) * n + y) * n + x) * 4];
+        const auto at = [&](int xx, int yy) {
+          const float u = (t.v[(std::size_t(z) * n + (yy & m)) * n + (xx & m)] - lo) * inv;
+          return std::uint16_t(std::min(65535.0f, std::max(0.0f, u + 0.5f)));
+        };
+        d[0] = at(x, y), d[1] = at(x + 1, y), d[2] = at(x, y + 1), d[3] = at(x + 1, y + 1);
+      }
+  return q;
+}
+
+// dynamic() on the quad layout: the same value up to the 16-bit steps and
+// float rounding (Σα = 1 puts lo back). One SSE2 lane per octave
+// throughout: the two quads of each octave are loaded, converted and
+// transposed so that the 7 lerps run on all four octaves at once.
+[[gnu::always_inline]] inline float dynamic(const Quads& t, const glm::vec3& q, const ZoomCycle& zc) {
+#if defined(__SSE2__)
+  const int n = 1 << t.shift, m = n - 1;
+  const float scale = zc.rate * float(n);
+  constexpr float kLim = 134217728.0f / 8.0f;
+  if (!(std::fabs(q.x * scale) < kLim && std::fabs(q.y * scale) < kLim && std::fabs(q.z * scale) < kLim))
+    return dynamic(*t.source, q, zc);
+  const __m128 s4 = _mm_mul_ps(_mm_set1_ps(scale), _mm_set_ps(8.0f, 4.0f, 2.0f, 1.0f));
+  const __m128 half = _mm_set1_ps(0.5f);
+  const auto floor4 = [](__m128 a, __m128i& i) {
+    i = _mm_cvttps_epi32(a);
+    i = _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(a, _mm_cvtepi32_ps(i))));
+    return _mm_sub_ps(a, _mm_cvtepi32_ps(i));
+  };
+  __m128i ix, iy, iz;
+  const __m128 ax = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.x), s4), half), ix);
+  const __m128 ay = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.y), s4), half), iy);
+  const __m128 az = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.z), s4), half), iz);
+  const __m128i mask = _mm_set1_epi32(m);
+  // Quad index ·4 (four u16 per quad) of (x, y, z0) and (x, y, z1).
+  const __m128i base = _mm_add_epi32(_mm_and_si128(ix, mask),
+                                     _mm_sll_epi32(_mm_and_si128(iy, mask), _mm_cvtsi32_si128(t.shift)));
+  const __m128i sh2 = _mm_cvtsi32_si128(2 * t.shift);
+  const __m128i z0 = _mm_sll_epi32(_mm_and_si128(iz, mask), sh2);
+  const __m128i z1 = _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iz, _mm_set1_epi32(1)), mask), sh2);
+  alignas(16) int b0[4], b1[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(b0), _mm_slli_epi32(_mm_add_epi32(base, z0), 2));
+  _mm_store_si128(reinterpret_cast<__m128i*>(b1), _mm_slli_epi32(_mm_add_epi32(base, z1), 2));
+  const std::uint16_t* v = t.v.data();
+  const __m128i zero = _mm_setzero_si128();
+  // Octave o's quads of slices z0 and z1 in one register, then as floats.
+  __m128 lo[4], hi[4];
+  for (int o = 0; o < 4; ++o) {
+    const __m128i raw = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(v + b0[o])),
+                                           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(v + b1[o])));
+    lo[o] = _mm_cvtepi32_ps(_mm_unpacklo_epi16(raw, zero));
+    hi[o] = _mm_cvtepi32_ps(_mm_unpackhi_epi16(raw, zero));
+  }
+  // Lanes = octaves: row c of the transposes holds corner c of every octave.
+  _MM_TRANSPOSE4_PS(lo[0], lo[1], lo[2], lo[3]);
+  _MM_TRANSPOSE4_PS(hi[0], hi[1], hi[2], hi[3]);
+  const auto lerp = [](__m128 a, __m128 b, __m128 w) { return _mm_add_ps(a, _mm_mul_ps(w, _mm_sub_ps(b, a))); };
+  const __m128 y0 = lerp(lerp(lo[0], lo[1], ax), lerp(lo[2], lo[3], ax), ay);
+  const __m128 y1 = lerp(lerp(hi[0], hi[1], ax), lerp(hi[2], hi[3], ax), ay);
+  const __m128 r = _mm_mul_ps(lerp(y0, y1, az), _mm_loadu_ps(zc.alpha));
+  const __m128 h = _mm_add_ps(r, _mm_movehl_ps(r, r));
+  const __m128 acc = _mm_add_ss(h, _mm_shuffle_ps(h, h, 1));
+  return t.lo + t.step * _mm_cvtss_f32(acc);
+#else
+  return dynamic(*t.source, q, zc);
+#endif
 }
 
 // The fixed mapping's cycle (k = 0, s = 0): weights 0, ½, ⅓, ⅙.

@@ -58,21 +58,23 @@ const Encoder& encoder() {
 struct Resolved {
   Style style = Style::Watercolor;
   const SolidTexture* tex = nullptr;
+  const detail::Quads* quads = nullptr;  // tex in the fast layout
   const Equalizer* eq = nullptr;
   float sigma = 1;    // q = sigma · p (p object space): texture_scale / object radius
   float inv_r = 1;    // 1 / world radius: z is measured in object radii
   glm::vec3 lin{0.5f};  // linear base colour
-  std::array<const SolidTexture*, 16> tone_tex{};
+  std::array<const detail::Quads*, 16> tone_tex{};
 };
 
 bool check_style(const StyleOptions& o, std::string& why) {
-  if (!(o.texture_scale > 0.0f && o.texture_scale < 1e6f)) why = "texture scale must be positive";
+  if (!(o.texture_scale >= 0.0f && o.texture_scale < 1e6f)) why = "texture scale must be positive (0: the style's)";
   else if (o.tones < 2 || o.tones > 16) why = "tones must be 2 to 16";
   else if (!(o.pigment >= 0 && o.pigment <= 10) || !(o.paper >= 0 && o.paper <= 10))
     why = "pigment and paper strengths must be 0 to 10";
   else if (!(o.ambient >= 0 && o.ambient <= 1)) why = "ambient must be 0 to 1";
   else if (!(o.wobble >= 0 && o.wobble <= 1)) why = "wobble must be 0 to 1";
   else if (!(o.border >= 0 && o.border <= 64)) why = "border must be 0 to 64 pixels";
+  else if (!(o.fixed_depth >= 0 && o.fixed_depth < 1e30f)) why = "fixed depth must be 0 or positive";
   else return true;
   return false;
 }
@@ -107,6 +109,7 @@ struct Stylizer::Impl {
   StylizeStats stats;
   std::map<std::string, std::unique_ptr<SolidTexture>> textures;
   std::map<std::string, std::unique_ptr<Equalizer>> equalizers;
+  std::map<const SolidTexture*, std::unique_ptr<detail::Quads>> quads;
   GreyTexture paper;
   std::vector<float> paper_term;  // paper · P(x, y), for the frame size
   int paper_w = 0, paper_h = 0;
@@ -120,15 +123,17 @@ struct Stylizer::Impl {
     const std::uint64_t seed = opt.seed * 1000 + std::uint64_t(variant);
     SolidTexture t;
     if (name == "noise") {
-      // Tone textures of the collage differ in grain: cells 16, 8 or 32.
-      static const int kCell[3] = {16, 8, 32};
-      t = *solid_noise(64, kCell[variant % 3], 3, 0.5, seed);
+      // 4, 8 and 16 cells per period on 32³ texels (small: the lookups are
+      // bound by memory); the collage's tone textures differ in grain.
+      static const int kCell[3] = {8, 4, 16};
+      static const int kOctaves[3] = {3, 2, 4};
+      t = *solid_noise(32, kCell[variant % 3], kOctaves[variant % 3], 0.5, seed);
     } else if (name == "hatching") {
-      t = solid_hatching(64, 4);
+      t = solid_hatching(32, 4);
     } else if (name == "stipple") {
-      t = solid_stipple(64, 4, seed);
+      t = solid_stipple(32, 4, seed);
     } else if (name == "checker") {
-      t = solid_checker(64, 4);
+      t = solid_checker(32, 4);
     } else if (name == "wobble") {
       t = *solid_noise(32, 16, 1, 0.5, seed + 77);
     } else {
@@ -140,6 +145,12 @@ struct Stylizer::Impl {
     const SolidTexture* raw = p.get();
     textures.emplace(key, std::move(p));
     return raw;
+  }
+
+  const detail::Quads* quad(const SolidTexture* t) {
+    auto& q = quads[t];
+    if (!q) q = std::make_unique<detail::Quads>(detail::make_quads(*t));
+    return q.get();
   }
 
   const Equalizer* equalize(const SolidTexture* t, const std::string& key) {
@@ -201,7 +212,8 @@ struct Stylizer::Impl {
         wb.hi = glm::max(wb.hi, w);
       }
       const float ro = std::max(ob.radius(), 1e-20f), rw = std::max(wb.radius(), 1e-20f);
-      r.sigma = so.texture_scale / ro;
+      const float scale = so.texture_scale > 0 ? so.texture_scale : so.style == Style::Binary ? 6.0f : 2.0f;
+      r.sigma = scale / ro;
       r.inv_r = 1.0f / rw;
       r.lin = decode(glm::clamp(so.color, 0.0f, 1.0f));
       const std::string name =
@@ -210,15 +222,17 @@ struct Stylizer::Impl {
       auto t = texture(name, 0);
       if (!t) return t.error();
       r.tex = *t;
+      r.quads = quad(r.tex);
       if (so.style == Style::Binary) r.eq = equalize(r.tex, name + "#0");
       if (so.style == Style::Collage) {
         for (int m = 0; m < so.tones; ++m) {
           auto tt = texture(name, m);
           if (!tt) return tt.error();
-          r.tone_tex[m] = *tt;
+          r.tone_tex[m] = quad(*tt);
         }
         auto w = texture("wobble", 0);
-        r.tone_tex[15] = *w;  // the wobble noise
+        if (!w) return w.error();
+        r.tone_tex[15] = quad(*w);  // the wobble noise
       }
     }
     return {};
@@ -258,7 +272,7 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
   const Encoder& enc = encoder();
   const GBuffer& g = m.g;
   const bool fixed = so.mapping == Mapping::Fixed;
-  const ZoomCycle fixed_c = detail::fixed_cycle();
+  const ZoomCycle fixed_c = so.fixed_depth > 0 ? zoom_cycle(so.fixed_depth) : detail::fixed_cycle();
   const glm::vec3 bg = so.background;
   for_rows(height, m.opt.threads, [&](long y) {
     for (int x = 0; x < width; ++x) {
@@ -271,9 +285,14 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
       }
       const Resolved& r = m.resolved[std::size_t(o)];
       const float t = lambert(g.normal[k], light, so.ambient);
-      const glm::vec3 q = r.sigma * g.texcoord[k];
-      const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
       glm::vec3 lin = r.lin * t;
+      // The texture coordinate and zoom cycle of the textured styles (§2.2).
+      const auto coords = [&](glm::vec3& q, ZoomCycle& zc) {
+        q = r.sigma * g.texcoord[k];
+        zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
+      };
+      glm::vec3 q;
+      ZoomCycle zc;
       switch (r.style) {
         case Style::Lambert: break;
         case Style::Toon: {
@@ -282,8 +301,9 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
           break;
         }
         case Style::Watercolor: {
+          coords(q, zc);
           // C' = C·(1 − (1 − C)·(d − 1)), d − 1 = pigment·D + paper·P (ch. 4 §1).
-          float d1 = so.pigment * detail::dynamic(*r.tex, q, zc) + so.paper * m.paper_term[k];
+          float d1 = so.pigment * detail::dynamic(*r.quads, q, zc) + so.paper * m.paper_term[k];
           d1 = std::clamp(d1, -1.0f, 1.0f);
           for (int ch = 0; ch < 3; ++ch) {
             const float e = enc(lin[ch]);
@@ -292,12 +312,14 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
           continue;
         }
         case Style::Binary: {
-          const float h = (*r.eq)(detail::dynamic(*r.tex, q, zc));
+          coords(q, zc);
+          const float h = (*r.eq)(detail::dynamic(*r.quads, q, zc));
           const glm::vec3& col = h > t ? so.ink : bg;
           c[0] = col.x, c[1] = col.y, c[2] = col.z;
           continue;
         }
         case Style::Collage: {
+          coords(q, zc);
           const float wob = so.wobble * detail::dynamic(*r.tone_tex[15], 0.5f * q, zc);
           const int tone = std::clamp(int(std::floor((t + wob) * float(so.tones))), 0, so.tones - 1);
           m.label[k] = o * 16 + tone;
@@ -347,20 +369,54 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
   return {};
 }
 
-Status Stylizer::texture_image(const Scene& scene, std::vector<float>& out) {
+Status Stylizer::texture_image(const Scene& scene, std::vector<float>& out, std::vector<float>* variance) {
   Impl& m = *impl_;
   if (m.resolved.size() != scene.objects.size())
     if (Status st = m.resolve(scene); !st) return st;
   const GBuffer& g = m.g;
   out.assign(g.object.size(), 0.0f);
   const bool fixed = m.opt.style.mapping == Mapping::Fixed;
+  const float fd = m.opt.style.fixed_depth;
+  const ZoomCycle fixed_c = fd > 0 ? zoom_cycle(fd) : detail::fixed_cycle();
   for (std::size_t k = 0; k < out.size(); ++k) {
     const int o = g.object[k];
     if (o < 0) continue;
     const Resolved& r = m.resolved[std::size_t(o)];
     if (!r.tex) continue;
-    const ZoomCycle zc = fixed ? detail::fixed_cycle() : zoom_cycle(g.depth[k] * r.inv_r);
-    out[k] = detail::dynamic(*r.tex, r.sigma * g.texcoord[k], zc);
+    const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
+    out[k] = detail::dynamic(*r.quads, r.sigma * g.texcoord[k], zc);
+  }
+  if (variance) {
+    variance->assign(g.object.size(), 0.0f);
+    std::map<const SolidTexture*, std::vector<float>> tables;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const int o = g.object[k];
+      if (o < 0 || !m.resolved[std::size_t(o)].tex) continue;
+      const Resolved& r = m.resolved[std::size_t(o)];
+      std::vector<float>& t = tables[r.tex];
+      if (t.empty()) {
+        t.resize(65);
+        for (int i = 0; i <= 64; ++i) {
+          const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(std::exp2(float(i) / 64.0f * 0.999999f));
+          std::uint64_t h = 12345;
+          double s1 = 0, s2 = 0;
+          for (int n = 0; n < 4096; ++n) {
+            glm::vec3 q;
+            for (int c = 0; c < 3; ++c) {
+              h = h * 6364136223846793005ull + 1442695040888963407ull;
+              q[c] = float(h >> 40) / float(1 << 24) * 16.0f;
+            }
+            const double v = detail::dynamic(*r.tex, q, zc);
+            s1 += v, s2 += v * v;
+          }
+          t[i] = float(s2 / 4096 - (s1 / 4096) * (s1 / 4096));
+        }
+      }
+      const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
+      const float x = zc.s * 64.0f;
+      const int i = std::min(int(x), 63);
+      (*variance)[k] = t[i] + (x - float(i)) * (t[i + 1] - t[i]);
+    }
   }
   return {};
 }

@@ -15,11 +15,14 @@ namespace dcurves::testing {
 
 // The RMS frequency of a texture image d (cycles per pixel) over pixel pairs
 // inside one object: √(E|∇d|²) / (2π·σ_d), Rice's formula for the dominant
-// frequency of a stationary random texture. Pairs across an occlusion
-// (depths differing by > 2 %) are left out. 0 with too few pixels.
-inline double rms_frequency(const scene::GBuffer& g, const std::vector<float>& d) {
+// frequency of a stationary random texture, σ_d² the texture's own variance
+// at each pixel (`variance`, Stylizer::texture_image) — the sample variance
+// of a small object that shows less than a period would be too small. Pairs
+// across an occlusion (depths differing by > 2 %) are left out. 0 with too
+// few pixels.
+inline double rms_frequency(const scene::GBuffer& g, const std::vector<float>& d, const std::vector<float>& variance) {
   const int W = g.width, H = g.height;
-  double s = 0, s2 = 0, gx = 0, gy = 0;
+  double s = 0, gx = 0, gy = 0;
   long n = 0, nx = 0, ny = 0;
   const auto same = [&](std::size_t a, std::size_t b) {
     return g.object[a] >= 0 && g.object[a] == g.object[b] && std::fabs(g.depth[a] - g.depth[b]) < 0.02f * g.depth[a];
@@ -28,12 +31,12 @@ inline double rms_frequency(const scene::GBuffer& g, const std::vector<float>& d
     for (int x = 0; x < W; ++x) {
       const std::size_t k = std::size_t(y) * W + x;
       if (g.object[k] < 0) continue;
-      s += d[k], s2 += double(d[k]) * d[k], ++n;
+      s += variance[k], ++n;
       if (x + 1 < W && same(k, k + 1)) gx += double(d[k + 1] - d[k]) * (d[k + 1] - d[k]), ++nx;
       if (y + 1 < H && same(k, k + W)) gy += double(d[k + W] - d[k]) * (d[k + W] - d[k]), ++ny;
     }
   if (n < 100 || nx < 50 || ny < 50) return 0;
-  const double var = s2 / n - (s / n) * (s / n);
+  const double var = s / n;
   return std::sqrt(gx / nx + gy / ny) / (2 * M_PI * std::sqrt(std::max(var, 1e-12)));
 }
 

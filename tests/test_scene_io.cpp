@@ -336,7 +336,7 @@ TEST(CameraPaths, OrbitDistanceElevationFirstAndLast) {
   const Box b = test_box();
   const glm::vec3 c(1, 0, -1);
   const double r = std::sqrt(12.0);  // half of |(4,4,4)|
-  const double d = 1.25 * r / std::sin(glm::radians(20.0));
+  const double d = 1.05 * r / std::sin(glm::radians(20.0));
   const int n = 36;
   const CameraPath p = orbit_path(b, n);
   ASSERT_EQ(p.keys.size(), std::size_t(n));
@@ -361,7 +361,7 @@ TEST(CameraPaths, OrbitDistanceElevationFirstAndLast) {
 TEST(CameraPaths, DollyDepthIsGeometricFrom8dToD) {
   const Box b = test_box();
   const glm::vec3 c(1, 0, -1);
-  const double d = 1.25 * std::sqrt(12.0) / std::sin(glm::radians(20.0));
+  const double d = 1.05 * std::sqrt(12.0) / std::sin(glm::radians(20.0));
   const int n = 25;
   const CameraPath p = dolly_path(b, n);
   ASSERT_EQ(p.keys.size(), std::size_t(n));

@@ -10,6 +10,7 @@
 #include "scene_measures.h"
 #include "testing.h"
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
@@ -190,7 +191,7 @@ TEST(Stylize, TextureSticksToATurningObject) {
     ASSERT_TRUE(st.texture_image(s, d));
     if (f > 0) {
       long n = 0;
-      const double mse = testing::moved_mse(st.gbuffer(), d, prev, prev_d, prev_model, c, &n, [](auto...) {});
+      const double mse = dcurves::testing::moved_mse(st.gbuffer(), d, prev, prev_d, prev_model, c, &n, [](auto...) {});
       ASSERT_GT(n, 10000);
       // D has unit variance: 35 dB on the texture as a watercolor shows it
       // (amplitude 0.5·0.5·pigment = 0.075) is an error of 0.0178/0.075 in D.
@@ -218,14 +219,16 @@ TEST(Stylize, InfiniteZoomKeepsTheTexelSize) {
     StylizeOptions o;
     o.style.mapping = m;
     o.style.texture_scale = 0.5f;  // coarse: the far end stays below Nyquist
+    // The fixed mapping: the zoom's texture at the nearest frame.
+    o.style.fixed_depth = glm::length(path.at(6).eye - bounds(s).center()) / bounds(s).radius();
     Stylizer st(o);
     std::vector<double> f;
-    std::vector<float> d;
+    std::vector<float> d, var;
     for (int k = 0; k < 7; ++k) {
       Image img;
       ASSERT_TRUE(st.render(s, path.at(k), 480, 480, img));
-      ASSERT_TRUE(st.texture_image(s, d));
-      f.push_back(testing::rms_frequency(st.gbuffer(), d));
+      ASSERT_TRUE(st.texture_image(s, d, &var));
+      f.push_back(dcurves::testing::rms_frequency(st.gbuffer(), d, var));
       ASSERT_GT(f.back(), 0.0);
     }
     const double ratio = *std::max_element(f.begin(), f.end()) / *std::min_element(f.begin(), f.end());
@@ -265,7 +268,7 @@ TEST(Stylize, PerObjectStylesAndErrors) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().code, ErrorCode::Argument);
   s.objects[1].style.style = "watercolor";
-  s.objects[1].style.texture = (testing::temp_dir() / "missing%03d.png").string();
+  s.objects[1].style.texture = (dcurves::testing::temp_dir() / "missing%03d.png").string();
   auto missing = Stylizer(StylizeOptions{}).render(s, c, 240, 120, img);
   ASSERT_FALSE(missing);
   EXPECT_EQ(missing.error().code, ErrorCode::Io);

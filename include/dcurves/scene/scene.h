@@ -138,7 +138,7 @@ struct CameraPath {
 // Built-in paths over `frames` frames (frame f at time f), framing the scene
 // bounds b (centre c, radius r) with the default fov_y:
 //  orbit: one turn around the vertical axis through c, at the distance that
-//         fits the sphere (c, r) with a margin (d = 1.25·r / sin(fov_y/2)),
+//         fits the sphere (c, r) with a margin (d = 1.05·r / sin(fov_y/2)),
 //         from a 20° elevation; frame f at angle 2π·f/frames.
 //  dolly: along the fixed line from c + d·8·v to c + d·v (v: the orbit's
 //         first viewing direction reversed), so the camera depth of c goes from

@@ -23,6 +23,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -67,7 +69,12 @@ DCURVES_API Result<SolidTexture> read_solid_texture(const std::string& pattern);
 // place; a constant texture becomes 0).
 DCURVES_API void standardize(SolidTexture& t);
 
-// The zoom cycle at camera depth z > 0 (§2.2).
+// The zoom cycle at camera depth z > 0 (§2.2). k is the exponent of z's
+// float (exact); s = log₂ m of its mantissa m = 1 + t ∈ [1, 2) by
+// s = t + t(t − 1)·q(t), q a degree-4 least-squares fit (|error| < 3.3e-6,
+// increasing), so s(0) = 0 and s(1) = 1 exactly: D is continuous across
+// cycles (no libm call or division: it runs per pixel).
+// z not positive and finite, or subnormal: the cycle of z = 1.
 struct ZoomCycle {
   int k = 0;           // ⌊log₂ z⌋
   float s = 0;         // log₂ z − k
@@ -76,16 +83,21 @@ struct ZoomCycle {
 };
 inline ZoomCycle zoom_cycle(float z) {
   ZoomCycle c;
-  const float l = std::log2(z);
-  const float f = std::floor(l);
-  c.k = static_cast<int>(f);
-  c.s = l - f;
-  if (c.s >= 1.0f) { c.s = 0.0f; ++c.k; }  // rounding at exact powers of two
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(z);
+  const int e = int((bits >> 23) & 0xffu);
+  if ((bits >> 31) == 0 && e > 0 && e < 255) {
+    c.k = e - 127;
+    const float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f;
+    const float q = -0.44250168f + t * (0.27516645f + t * (-0.18057648f + t * (0.09425584f + t * -0.02512557f)));
+    c.s = std::min(t + t * (t - 1.0f) * q, 0.99999994f);
+    // 2^−k as a float's bits (k within ±126: every normal z).
+    c.rate = std::bit_cast<float>(std::uint32_t(127 - c.k) << 23);
+    if (c.k > 126) c.rate = std::ldexp(1.0f, -c.k);  // 2^−127 is subnormal
+  }
   c.alpha[0] = c.s / 2.0f;
   c.alpha[1] = 0.5f - c.s / 6.0f;
   c.alpha[2] = 1.0f / 3.0f - c.s / 6.0f;
   c.alpha[3] = 1.0f / 6.0f - c.s / 6.0f;
-  c.rate = std::ldexp(1.0f, -c.k);
   return c;
 }
 

@@ -56,9 +56,13 @@ struct StyleOptions {
   // binary), "stipple", "checker", or a volume pattern (read_solid_texture).
   std::string texture;
   // σ: texture periods per object radius (the radius of the object's
-  // object-space bounding sphere); the coarsest octave.
-  float texture_scale = 2.0f;
+  // object-space bounding sphere); the coarsest octave. 0: the style's
+  // default, 2 (watercolor, collage) or 6 (binary: finer strokes).
+  float texture_scale = 0.0f;
   Mapping mapping = Mapping::InfiniteZoom;
+  // Mapping::Fixed keeps the zoom cycle of this camera depth (in object
+  // radii, as the zoom measures it) at every depth; 0: depth 1 (k = 0, s = 0).
+  float fixed_depth = 0.0f;
   glm::vec3 color{0.56f, 0.68f, 0.86f};  // sRGB
   float ambient = 0.15f;
   float pigment = 0.3f;  // watercolor, collage: strength of D
@@ -86,7 +90,7 @@ struct StylizeStats {
 // Renders frames of one scene with reused buffers and textures (a texture
 // is made or read once per name). Errors: those of the rasterizer, of a
 // texture file, Argument (a bad option or object style: unknown style,
-// texture_scale <= 0, tones outside [2, 16]).
+// texture_scale < 0, tones outside [2, 16]).
 class DCURVES_API Stylizer {
  public:
   explicit Stylizer(StylizeOptions options = {});
@@ -101,7 +105,11 @@ class DCURVES_API Stylizer {
 
   // The dynamic texture value D of each pixel of the last frame's G-buffer
   // (0 where no object), for measures: the style's texture of each object.
-  Status texture_image(const Scene& scene, std::vector<float>& out);
+  // variance (if given): per pixel, the variance of D over all texture
+  // points at that pixel's zoom weights (a table over s of 65 values, each
+  // from 4096 random points), so measures need not estimate it from the
+  // few periods a small object shows.
+  Status texture_image(const Scene& scene, std::vector<float>& out, std::vector<float>* variance = nullptr);
 
  private:
   struct Impl;
