@@ -7,6 +7,8 @@
 #include <dcurves/image/image_io.h>
 #include <dcurves/raster/render.h>
 
+#include "bench_data.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,12 +18,6 @@
 #include <string>
 
 namespace dcurves::bench {
-
-inline std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("DCURVES_DATA")) return std::filesystem::path(d) / "opencv";
-  const char* home = std::getenv("HOME");
-  return std::filesystem::path(home ? home : ".") / ".cache" / "dcurves" / "opencv";
-}
 
 // img resized to width×height (height 0: keep the aspect ratio); area
 // filter when shrinking, cubic when enlarging.

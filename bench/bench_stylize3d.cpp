@@ -7,6 +7,8 @@
 // BM_Raster is the G-buffer alone. docs/PERFORMANCE.md, "Dynamic solid textures".
 #include <dcurves/scene/stylize.h>
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -18,19 +20,12 @@ using namespace dcurves::scene;
 
 namespace {
 
-std::string bunny_path() {
-  const char* d = std::getenv("DCURVES_DATA");
-  const char* home = std::getenv("HOME");
-  const std::string base = d ? d : std::string(home ? home : ".") + "/.cache/dcurves";
-  return base + "/opencv/viz/data/bunny.ply";
-}
-
 const Scene* bunny() {
   static Scene s;
   static bool done = false;
   if (!done) {
     done = true;
-    auto m = read_mesh(bunny_path());
+    auto m = read_mesh((bench::data_dir() / "viz/data/bunny.ply").string());
     if (!m) return nullptr;
     Object o;
     o.mesh = std::move(*m);

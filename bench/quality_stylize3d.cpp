@@ -20,6 +20,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "bench_data.h"
 #include "scene_measures.h"
 
 #include <algorithm>
@@ -37,14 +38,8 @@ using namespace dcurves::scene;
 
 namespace {
 
-std::string data_dir() {
-  const char* d = std::getenv("DCURVES_DATA");
-  const char* home = std::getenv("HOME");
-  return d ? d : std::string(home ? home : ".") + "/.cache/dcurves";
-}
-
 Scene load_bunny() {
-  auto m = read_mesh(data_dir() + "/opencv/viz/data/bunny.ply");
+  auto m = read_mesh((bench::data_dir() / "viz/data/bunny.ply").string());
   if (!m) {
     std::fprintf(stderr, "quality_stylize3d: %s\n", m.error().to_string().c_str());
     std::exit(1);

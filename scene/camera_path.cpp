@@ -177,15 +177,7 @@ Result<CameraPath> parse_camera_path(const std::string& text, const std::string&
       return fail(ErrorCode::Limit, "more than " + std::to_string(kMaxKeys) + " keys", ln, w[0].column);
     std::size_t k = 1;
     // One number at w[k], or Parse at its column (or at the line's end).
-    auto number = [&](double* v, const char* what) {
-      if (k >= w.size())
-        return fail(ErrorCode::Parse, std::string("missing ") + what, ln, static_cast<int>(line.size()) + 1);
-      if (!text::parse_number(w[k].text, v))
-        return fail(ErrorCode::Parse, std::string("expected ") + what + ", not '" + w[k].text + "'", ln,
-                    w[k].column);
-      ++k;
-      return true;
-    };
+    auto number = [&](double* v, const char* what) { return text::next_number(w, k, v, what, ln, line.size(), fail); };
     auto vec3 = [&](glm::vec3* out, const char* what) {
       double x, y, z;
       if (!number(&x, what) || !number(&y, what) || !number(&z, what)) return false;

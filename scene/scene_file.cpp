@@ -92,15 +92,7 @@ Result<Scene> parse_scene(const std::string& source, const std::string& folder, 
     if (w[1].text.empty()) return fail(ErrorCode::Parse, "empty mesh path", ln, w[1].column);
     Object obj;
     std::size_t k = 2;
-    auto number = [&](double* v, const char* what) {
-      if (k >= w.size())
-        return fail(ErrorCode::Parse, std::string("missing ") + what, ln, static_cast<int>(line.size()) + 1);
-      if (!text::parse_number(w[k].text, v))
-        return fail(ErrorCode::Parse, std::string("expected ") + what + ", not '" + w[k].text + "'", ln,
-                    w[k].column);
-      ++k;
-      return true;
-    };
+    auto number = [&](double* v, const char* what) { return text::next_number(w, k, v, what, ln, line.size(), fail); };
     auto is_number = [&](std::size_t i) {
       double v;
       return i < w.size() && text::parse_number(w[i].text, &v);

@@ -60,6 +60,19 @@ inline bool parse_number(const std::string& w, double* v) {
   return r.ec == std::errc() && r.ptr == e && b != e && std::isfinite(*v);
 }
 
+// Reads the number w[k] (then ++k) into *v, or calls fail(code, message,
+// line, column) with Parse: "missing WHAT" at the line's end, or "expected
+// WHAT, not 'word'" at the word. Returns what fail returns on an error.
+template <class Fail>
+bool next_number(const std::vector<Word>& w, std::size_t& k, double* v, const char* what, int line,
+                 std::size_t line_size, Fail&& fail) {
+  if (k >= w.size()) return fail(ErrorCode::Parse, std::string("missing ") + what, line, static_cast<int>(line_size) + 1);
+  if (!parse_number(w[k].text, v))
+    return fail(ErrorCode::Parse, std::string("expected ") + what + ", not '" + w[k].text + "'", line, w[k].column);
+  ++k;
+  return true;
+}
+
 // Calls f(line_number, line) for every line of `text` ('\n' separated).
 template <class F>
 void for_each_line(std::string_view text, F&& f) {

@@ -42,83 +42,12 @@ inline float trilinear(const SolidTexture& t, float qx, float qy, float qz) {
   return c0 + az * (c1 - c0);
 }
 
-// D(q, z) of ch. 5 §2.2 for a known zoom cycle: the four octaves' trilinear
-// lookups side by side, one SSE2 lane per octave (x86-64's baseline; a
-// scalar loop elsewhere); the 32 texel loads stay scalar. Coordinates wrap
-// in 32-bit integers: exact while |q·rate·8·N| < 2^27, else the 64-bit path.
+// D(q, z) of ch. 5 §2.2 for a known zoom cycle: the reference, four
+// trilinear lookups (dynamic_sample, the equaliser, the quads' fallback).
 inline float dynamic(const SolidTexture& t, const glm::vec3& q, const ZoomCycle& zc) {
-  const int n = t.size, m = n - 1;
-  const float scale = zc.rate * float(n);
-  constexpr float kLim = 134217728.0f / 8.0f;
-  if (!(std::fabs(q.x * scale) < kLim && std::fabs(q.y * scale) < kLim && std::fabs(q.z * scale) < kLim)) {
-    float sum = 0.0f, rate = zc.rate;
-    for (int i = 0; i < 4; ++i, rate *= 2.0f) sum += zc.alpha[i] * trilinear(t, q.x * rate, q.y * rate, q.z * rate);
-    return sum;
-  }
-  const int shift = __builtin_ctz(unsigned(n));  // n is a power of two
-  const float* v = t.v.data();
-  alignas(16) int i0[4], i1[4], j0[4], j1[4], k0[4], k1[4];
-  alignas(16) float c[8][4];
-#if defined(__SSE2__)
-  // Lanes = octaves: x_o = q·rate·N·2^o − ½.
-  const __m128 s4 = _mm_mul_ps(_mm_set1_ps(scale), _mm_set_ps(8.0f, 4.0f, 2.0f, 1.0f));
-  const __m128 half = _mm_set1_ps(0.5f);
-  // ⌊a⌋ into i, returns the fraction: truncate, then −1 where a < trunc(a).
-  const auto floor4 = [](__m128 a, __m128i& i) {
-    i = _mm_cvttps_epi32(a);
-    i = _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(a, _mm_cvtepi32_ps(i))));
-    return _mm_sub_ps(a, _mm_cvtepi32_ps(i));
-  };
-  __m128i ix, iy, iz;
-  const __m128 ax = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.x), s4), half), ix);
-  const __m128 ay = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.y), s4), half), iy);
-  const __m128 az = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.z), s4), half), iz);
-  const __m128i mask = _mm_set1_epi32(m), one = _mm_set1_epi32(1);
-  const __m128i sh1 = _mm_cvtsi32_si128(shift), sh2 = _mm_cvtsi32_si128(2 * shift);
-  const auto store = [](int* d, __m128i x) { _mm_store_si128(reinterpret_cast<__m128i*>(d), x); };
-  store(i0, _mm_and_si128(ix, mask));
-  store(i1, _mm_and_si128(_mm_add_epi32(ix, one), mask));
-  store(j0, _mm_sll_epi32(_mm_and_si128(iy, mask), sh1));
-  store(j1, _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iy, one), mask), sh1));
-  store(k0, _mm_sll_epi32(_mm_and_si128(iz, mask), sh2));
-  store(k1, _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iz, one), mask), sh2));
-#else
-  float ax[4], ay[4], az[4];
-  for (int o = 0; o < 4; ++o) {
-    const float f = scale * float(1 << o);
-    const float x = q.x * f - 0.5f, y = q.y * f - 0.5f, z = q.z * f - 0.5f;
-    int ix = int(x), iy = int(y), iz = int(z);
-    ix -= x < float(ix), iy -= y < float(iy), iz -= z < float(iz);
-    ax[o] = x - float(ix), ay[o] = y - float(iy), az[o] = z - float(iz);
-    i0[o] = ix & m, i1[o] = (ix + 1) & m;
-    j0[o] = (iy & m) << shift, j1[o] = ((iy + 1) & m) << shift;
-    k0[o] = (iz & m) << (2 * shift), k1[o] = ((iz + 1) & m) << (2 * shift);
-  }
-#endif
-  for (int o = 0; o < 4; ++o) {
-    c[0][o] = v[k0[o] + j0[o] + i0[o]], c[1][o] = v[k0[o] + j0[o] + i1[o]];
-    c[2][o] = v[k0[o] + j1[o] + i0[o]], c[3][o] = v[k0[o] + j1[o] + i1[o]];
-    c[4][o] = v[k1[o] + j0[o] + i0[o]], c[5][o] = v[k1[o] + j0[o] + i1[o]];
-    c[6][o] = v[k1[o] + j1[o] + i0[o]], c[7][o] = v[k1[o] + j1[o] + i1[o]];
-  }
-#if defined(__SSE2__)
-  const auto lerp = [](__m128 a, __m128 b, __m128 w) { return _mm_add_ps(a, _mm_mul_ps(w, _mm_sub_ps(b, a))); };
-  const auto ld = [&c](int i) { return _mm_load_ps(c[i]); };
-  const __m128 a00 = lerp(ld(0), ld(1), ax), a10 = lerp(ld(2), ld(3), ax);
-  const __m128 a01 = lerp(ld(4), ld(5), ax), a11 = lerp(ld(6), ld(7), ax);
-  const __m128 r4 = lerp(lerp(a00, a10, ay), lerp(a01, a11, ay), az);
-  alignas(16) float r[4];
-  _mm_store_ps(r, r4);
-#else
-  float r[4];
-  for (int o = 0; o < 4; ++o) {
-    const float a00 = c[0][o] + ax[o] * (c[1][o] - c[0][o]), a10 = c[2][o] + ax[o] * (c[3][o] - c[2][o]);
-    const float a01 = c[4][o] + ax[o] * (c[5][o] - c[4][o]), a11 = c[6][o] + ax[o] * (c[7][o] - c[6][o]);
-    const float b0 = a00 + ay[o] * (a10 - a00), b1 = a01 + ay[o] * (a11 - a01);
-    r[o] = b0 + az[o] * (b1 - b0);
-  }
-#endif
-  return zc.alpha[0] * r[0] + zc.alpha[1] * r[1] + zc.alpha[2] * r[2] + zc.alpha[3] * r[3];
+  float sum = 0.0f, rate = zc.rate;
+  for (int i = 0; i < 4; ++i, rate *= 2.0f) sum += zc.alpha[i] * trilinear(t, q.x * rate, q.y * rate, q.z * rate);
+  return sum;
 }
 
 // A texture laid out for fast trilinear lookups: at texel (x, y, z) the four

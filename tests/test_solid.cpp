@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "solid_sample.h"
 #include "testing.h"
 
 #include <algorithm>
@@ -100,6 +101,29 @@ TEST(DynamicTexture, FixedMappingIgnoresTheDepth) {
   const float v = dynamic_sample(t, q, 1.0f, Mapping::Fixed);
   for (float z : {0.1f, 3.0f, 77.0f}) EXPECT_EQ(dynamic_sample(t, q, z, Mapping::Fixed), v);
   EXPECT_EQ(dynamic_sample(t, q, 1.0f, Mapping::InfiniteZoom), v);
+}
+
+// The renderer's fast lookup (16-bit quads, SSE2 lanes per octave) against
+// the reference four trilinear lookups, at any coordinate (negative, far
+// from the origin: the 64-bit fallback) and zoom cycle.
+TEST(DynamicTexture, FastLookupEqualsTheReference) {
+  const SolidTexture t = *dcurves::scene::solid_noise(32, 8, 3, 0.5, 4);
+  const auto quads = dcurves::scene::detail::make_quads(t);
+  const auto [lo, hi] = std::minmax_element(t.v.begin(), t.v.end());
+  const float step = (*hi - *lo) / 65535.0f;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-4.0f, 4.0f), zd(-3.0f, 8.0f);
+  double worst = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const float far = n % 100 == 0 ? 3e6f : 1.0f;
+    const glm::vec3 q(u(rng) * far, u(rng), u(rng));
+    const auto zc = zoom_cycle(std::exp2(zd(rng)));
+    const float want = dcurves::scene::detail::dynamic(t, q, zc);
+    const float got = dcurves::scene::detail::dynamic(quads, q, zc);
+    worst = std::max(worst, double(std::fabs(got - want)));
+  }
+  EXPECT_LT(worst, step + 1e-5);  // half a step of rounding each way, and float rounding
+  EXPECT_GT(worst, 0.0);          // it is a second implementation
 }
 
 TEST(SolidTexture, TrilinearHitsTexelCentresAndWraps) {
