@@ -67,7 +67,7 @@ DCURVES_API TriangleMesh make_cube(float size);
 DCURVES_API TriangleMesh make_plane(float size, int n = 1);
 
 // An axis-aligned box; empty when lo > hi.
-struct Box {
+struct DCURVES_API Box {
   glm::vec3 lo{1e30f}, hi{-1e30f};
   bool empty() const { return lo.x > hi.x; }
   glm::vec3 center() const { return 0.5f * (lo + hi); }
@@ -101,7 +101,7 @@ struct Scene {
 // The world-space bounds of all the objects' vertices.
 DCURVES_API Box bounds(const Scene& scene);
 
-struct Camera {
+struct DCURVES_API Camera {
   glm::vec3 eye{0.0f, 0.0f, 5.0f};
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
@@ -129,7 +129,7 @@ struct CameraKey {
   double time = 0;
   Camera camera;
 };
-struct CameraPath {
+struct DCURVES_API CameraPath {
   std::vector<CameraKey> keys;
   bool smooth = false;
   Camera at(double time) const;
