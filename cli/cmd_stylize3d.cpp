@@ -163,7 +163,7 @@ void add_stylize3d(CLI::App& app, int& status) {
     if (o->verbose) {
       std::size_t tris = 0;
       for (const auto& ob : sc.objects) tris += ob.mesh.triangles.size();
-      std::fprintf(stderr, "stylize-3d: %zu objects, %zu triangles; %ld frames %dx%d px, %s style, %s camera\n",
+      std::fprintf(stderr, "stylize-3d: %zu objects, %zu triangles; %ld frames %dx%d px, style %s (where an object sets none), %s camera\n",
                    sc.objects.size(), tris, frames, o->width, o->height, o->style.c_str(), o->camera.c_str());
     }
     if (single && frames != 1)
