@@ -59,17 +59,7 @@ inline std::uint16_t to_u16(float v) {
   const float c = std::min(std::max(0.f, v), 1.f);
   return std::uint16_t(int(double(c) * 65535.0 + 0.5));
 }
-// The sRGB transfer functions (IEC 61966-2-1), odd-symmetric.
-inline float srgb_to_linear(float v) {
-  const float a = std::fabs(v);
-  const float l = a <= 0.04045f ? a / 12.92f : std::pow((a + 0.055f) / 1.055f, 2.4f);
-  return std::copysign(l, v);
-}
-inline float linear_to_srgb(float v) {
-  const float a = std::fabs(v);
-  const float e = a <= 0.0031308f ? a * 12.92f : 1.055f * std::pow(a, 1.0f / 2.4f) - 0.055f;
-  return std::copysign(e, v);
-}
+// srgb_to_linear() and linear_to_srgb() are in <dcurves/core/image.h>.
 // One pixel of n channels (1: grey, 2: grey+alpha, 3: RGB, 4: RGBA) in [0,1]
 // to RGB: grey replicated, alpha composited over `bg` in the encoded values
 // (what viewers show), non-finite values to 0, clamped to [0,1].
