@@ -9,6 +9,7 @@
 if(TARGET dcurves_structure AND TARGET dcurves_vectorize)
   dcurves_add_module(convert
     abstract.cpp
+    intrinsic.cpp
     lines.cpp
     motion.cpp
     poisson.cpp
@@ -19,5 +20,5 @@ if(TARGET dcurves_structure AND TARGET dcurves_vectorize)
   )
   target_link_libraries(dcurves_convert
     PUBLIC dcurves::structure dcurves::raster dcurves::format dcurves::vectorize
-    PRIVATE opencv_core opencv_imgproc opencv_video)
+    PRIVATE opencv_core opencv_imgproc opencv_video Eigen3::Eigen)
 endif()

@@ -92,6 +92,7 @@ struct Intrinsic {
   int channels = 1;                // 1, or 3 when colored
   std::vector<float> illumination; // s, linear, channels per pixel, row-major
   Image reflectance;               // R = I/s, sRGB-encoded (linear when linear_input)
+  bool linear = false;             // linear_input was set: reflectance holds linear values
   IntrinsicStats stats;
 };
 
