@@ -8,11 +8,14 @@
 //   R = I/s (§5).
 #include <dcurves/convert/intrinsic.h>
 #include "intrinsic_parts.h"
+#include <dcurves/core/big_alloc.h>
 #include <dcurves/core/parallel.h>
 #include <dcurves/structure/thread_scope.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <opencv2/core.hpp>
 
 #include <algorithm>
@@ -37,6 +40,7 @@ constexpr std::size_t kGrain = 2048;  // pixels per parallel chunk
 constexpr std::size_t kMaxPixels = std::size_t(1) << 26;
 constexpr int kMinAutoSide = 64;  // automatic levels: the coarsest short side
 constexpr int kMaxLevels = 6;
+constexpr std::size_t kDirectMaxPixels = 40000;  // the coarsest level is factored up to this size
 
 using Vec3d = std::array<double, 3>;
 
@@ -52,32 +56,32 @@ void inverse_sym3(const double m[9], double out[9]) {
   o = G;
 }
 
-// One level of the pyramid: the image and the matrix L of its windows.
+// One level of the pyramid: the image and the windows' matrices.
 struct Level {
   int w = 0, h = 0;
   std::vector<double> I;  // linear RGB, 3 per pixel
   int r = 1;              // window radius: windows are (2r+1)²
   int span = 5;           // 4r+1: L couples pixels up to 2r apart
-  // Row p of L as a span×span stencil: L[p·span² + (dy+2r)·span + dx+2r].
+  BigVector<double> G;    // (M_kᵀM_k)⁻¹ per window centre k (9 each; interior centres only)
+  std::vector<double> diagL;  // L_pp
+  // L written out (coarsest level only, for its direct solve): row p as a
+  // span×span stencil, L[p·span² + (dy+2r)·span + dx+2r].
   std::vector<double> L;
-  std::vector<double> G;  // (M_kᵀM_k)⁻¹ per window centre k (9 each; interior centres only)
   // This level's pixel → the next coarser level's pixel holding its
   // k-means representative (empty at the coarsest).
   std::vector<std::uint32_t> up;
+  mutable BigVector<double> scratch_a, scratch_b, scratch_c;  // 3 per pixel, for apply_L
   std::size_t n() const { return std::size_t(w) * h; }
   bool interior(int i, int j) const { return i >= r && i < h - r && j >= r && j < w - r; }
 };
 
-// G and L of a level (eqs. 7.8–7.11). For a window k with colours X (n×3),
-// N_kᵀN_k = N_k (an orthogonal projector) and its pixel block is
-// Id − X G_k Xᵀ, G_k = (XᵀX + ε·Id)⁻¹; rows are gathered (each row sums
-// over the windows containing its pixel), so the assembly runs in parallel
-// without write conflicts.
-void build_matrix(Level& lv, double eps) {
-  const int w = lv.w, h = lv.h, r = lv.r, sp = lv.span;
-  const std::size_t n = lv.n(), s2 = std::size_t(sp) * sp;
+// G_k = (XᵀX + ε·Id)⁻¹ for the windows k whose (2r+1)² pixels lie in the
+// image (eq. 7.8: M_kᵀM_k, the √ε rows giving ε·Id), and L's diagonal.
+void build_windows(Level& lv, double eps) {
+  const int w = lv.w, h = lv.h, r = lv.r;
+  const std::size_t n = lv.n();
   lv.G.assign(9 * n, 0.0);
-  lv.L.assign(s2 * n, 0.0);
+  lv.diagL.assign(n, 0.0);
   const double* I = lv.I.data();
   parallel_for(n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
@@ -93,6 +97,34 @@ void build_matrix(Level& lv, double eps) {
       inverse_sym3(m, &lv.G[9 * k]);
     }
   });
+  parallel_for(n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p) {
+      const int pi = int(p / w), pj = int(p % w);
+      const double* Ip = I + 3 * p;
+      double d = 0;
+      for (int ci = std::max(pi - r, r); ci <= std::min(pi + r, h - 1 - r); ++ci)
+        for (int cj = std::max(pj - r, r); cj <= std::min(pj + r, w - 1 - r); ++cj) {
+          const double* Gk = &lv.G[9 * (std::size_t(ci) * w + cj)];
+          const double g[3] = {dot3(Gk, Ip), dot3(Gk + 3, Ip), dot3(Gk + 6, Ip)};
+          d += 1.0 - dot3(g, Ip);
+        }
+      lv.diagL[p] = d;
+    }
+  });
+  lv.scratch_a.resize(3 * n);
+  lv.scratch_b.resize(3 * n);
+  lv.scratch_c.resize(3 * n);
+}
+
+// L written out (eq. 7.11). For a window k with colours X (n×3), N_kᵀN_k =
+// N_k (an orthogonal projector) and its pixel block is Id − X G_k Xᵀ; rows
+// are gathered (each sums over the windows containing its pixel), so the
+// assembly runs in parallel without write conflicts.
+void build_explicit(Level& lv) {
+  const int w = lv.w, h = lv.h, r = lv.r, sp = lv.span;
+  const std::size_t n = lv.n(), s2 = std::size_t(sp) * sp;
+  lv.L.assign(s2 * n, 0.0);
+  const double* I = lv.I.data();
   parallel_for(n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
       const int pi = int(p / w), pj = int(p % w);
@@ -113,22 +145,75 @@ void build_matrix(Level& lv, double eps) {
   });
 }
 
-// y = L x (x, y: one value per pixel).
-void apply_L(const Level& lv, const double* x, double* y) {
-  const int w = lv.w, h = lv.h, R = 2 * lv.r, sp = lv.span;
-  const std::size_t s2 = std::size_t(sp) * sp;
-  parallel_for(lv.n(), kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      const int pi = int(p / w), pj = int(p % w);
-      const int j0 = std::max(-R, -pj), j1 = std::min(R, w - 1 - pj);
-      const double* row = &lv.L[s2 * p];
-      double acc = 0;
-      for (int dy = std::max(-R, -pi); dy <= std::min(R, h - 1 - pi); ++dy) {
-        const double* c = row + std::size_t(dy + R) * sp + R;
-        const double* xv = x + (std::size_t(pi + dy) * w + pj);
-        for (int dx = j0; dx <= j1; ++dx) acc += c[dx] * xv[dx];
+// out = the sum of a 3-channel field over the (2r+1)² box around each pixel,
+// clipped to the image (separable: rows into tmp, then columns).
+void box_sum3(const double* in, double* tmp, double* out, int w, int h, int r) {
+  parallel_for(std::size_t(h), 16, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const double* src = in + 3 * i * w;
+      double* dst = tmp + 3 * i * w;
+      double acc[3] = {0, 0, 0};
+      for (int j = 0; j < std::min(r, w); ++j)
+        for (int c = 0; c < 3; ++c) acc[c] += src[3 * j + c];
+      for (int j = 0; j < w; ++j) {
+        if (j + r < w)
+          for (int c = 0; c < 3; ++c) acc[c] += src[3 * (j + r) + c];
+        if (j - r - 1 >= 0)
+          for (int c = 0; c < 3; ++c) acc[c] -= src[3 * (j - r - 1) + c];
+        for (int c = 0; c < 3; ++c) dst[3 * j + c] = acc[c];
       }
-      y[p] = acc;
+    }
+  });
+  parallel_for(std::size_t(h), 16, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      double* dst = out + 3 * i * w;
+      const int i0 = std::max(0, int(i) - r), i1 = std::min(h - 1, int(i) + r);
+      std::fill(dst, dst + 3 * std::size_t(w), 0.0);
+      for (int q = i0; q <= i1; ++q) {
+        const double* src = tmp + 3 * std::size_t(q) * w;
+        for (int k = 0; k < 3 * w; ++k) dst[k] += src[k];
+      }
+    }
+  });
+}
+
+// y = L x, matrix-free (the idea of He, Sun and Tang's large-kernel matting
+// Laplacian, CVPR 2010): with N_k's pixel block Id − X G_k Xᵀ,
+//     (L x)_p = c_p x_p − I_p · Σ_{k∋p} g_k,   g_k = G_k Σ_{j∈W_k} I_j x_j,
+// c_p the number of windows containing p; both sums are box sums, so the
+// cost per pixel does not depend on the window size.
+void apply_L(const Level& lv, const double* x, double* y) {
+  const int w = lv.w, h = lv.h, r = lv.r;
+  const std::size_t n = lv.n();
+  double* a = lv.scratch_a.data();
+  double* b = lv.scratch_b.data();
+  const double* I = lv.I.data();
+  parallel_for(n, kGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t p = lo; p < hi; ++p)
+      for (int c = 0; c < 3; ++c) a[3 * p + c] = I[3 * p + c] * x[p];
+  });
+  double* tmp = lv.scratch_c.data();
+  box_sum3(a, tmp, b, w, h, r);  // b_k = Σ_{j∈W_k} I_j x_j
+  parallel_for(n, kGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      const int ci = int(k / w), cj = int(k % w);
+      double* g = a + 3 * k;
+      if (!lv.interior(ci, cj)) {
+        g[0] = g[1] = g[2] = 0.0;
+        continue;
+      }
+      const double* Gk = &lv.G[9 * k];
+      const double* m = b + 3 * k;
+      g[0] = dot3(Gk, m), g[1] = dot3(Gk + 3, m), g[2] = dot3(Gk + 6, m);
+    }
+  });
+  box_sum3(a, tmp, b, w, h, r);  // b_p = Σ_{k∋p} g_k
+  parallel_for(n, kGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t p = lo; p < hi; ++p) {
+      const int pi = int(p / w), pj = int(p % w);
+      const int cnt = (std::min(pi + r, h - 1 - r) - std::max(pi - r, r) + 1) *
+                      (std::min(pj + r, w - 1 - r) - std::max(pj - r, r) + 1);
+      y[p] = double(std::max(cnt, 0)) * x[p] - dot3(I + 3 * p, b + 3 * p);
     }
   });
 }
@@ -273,9 +358,7 @@ struct Operator {
     cons = &c;
     ch = channel;
     weight = w;
-    const std::size_t n = level.n(), s2 = std::size_t(level.span) * level.span, mid = s2 / 2;
-    diag.resize(n);
-    for (std::size_t p = 0; p < n; ++p) diag[p] = level.L[s2 * p + mid];
+    diag = level.diagL;
     T.assign(c.groups.size(), Vec3d{0, 0, 0});
     for (std::size_t g = 0; g < c.groups.size(); ++g) {
       const Group& gr = c.groups[g];
@@ -329,7 +412,9 @@ struct Operator {
   }
 };
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
+using Vec = BigVector<double>;
+
+double dot(const Vec& a, const Vec& b) {
   return parallel_reduce(
       a.size(), kGrain, 0.0,
       [&](std::size_t lo, std::size_t hi) {
@@ -343,18 +428,26 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // Preconditioned (Jacobi) conjugate gradients on the free pixels: x holds the
 // start on entry (fixed entries = their values), the solution on return.
 // Returns the iterations; *residual = |r|/|b| at the end.
+struct CgWork {
+  Vec t, b, r, z, p, q, xf;
+  void reserve(std::size_t n) {
+    for (Vec* v : {&t, &b, &r, &z, &p, &q, &xf}) v->reserve(n);
+  }
+};
+
 int solve_cg(const Operator& op, const Constraints& cons, int ch, std::vector<double>& x, double tol, int max_it,
-             double* residual) {
+             double* residual, CgWork& wk) {
   const std::size_t n = x.size();
   const auto& fixed = cons.fixed;
-  std::vector<double> t(n, 0.0), b(n), r(n), z(n), p(n), q(n);
+  for (Vec* v : {&wk.t, &wk.b, &wk.r, &wk.z, &wk.p, &wk.q, &wk.xf}) v->resize(n);
+  Vec &t = wk.t, &b = wk.b, &r = wk.r, &z = wk.z, &p = wk.p, &q = wk.q, &xf = wk.xf;
+  std::fill(t.begin(), t.end(), 0.0);
   // b = −A_FC t̄
   for (std::size_t k = 0; k < n; ++k)
     if (fixed[k]) t[k] = cons.value[3 * k + (ch < 0 ? 0 : ch)];
   op.apply(t.data(), b.data());
   for (std::size_t k = 0; k < n; ++k) b[k] = fixed[k] ? 0.0 : -b[k];
   const double bnorm = std::sqrt(dot(b, b));
-  std::vector<double> xf(n);
   for (std::size_t k = 0; k < n; ++k) xf[k] = fixed[k] ? 0.0 : x[k];
   op.apply(xf.data(), q.data());
   for (std::size_t k = 0; k < n; ++k) r[k] = fixed[k] ? 0.0 : b[k] - q[k];
@@ -365,7 +458,7 @@ int solve_cg(const Operator& op, const Constraints& cons, int ch, std::vector<do
     rnorm = 0;
   } else {
     for (std::size_t k = 0; k < n; ++k) z[k] = r[k] / op.diag[k];
-    p = z;
+    std::copy(z.begin(), z.end(), p.begin());
     double rz = dot(r, z);
     while (rnorm > tol * bnorm && it < max_it) {
       for (std::size_t k = 0; k < n; ++k)
@@ -396,6 +489,76 @@ int solve_cg(const Operator& op, const Constraints& cons, int ch, std::vector<do
   for (std::size_t k = 0; k < n; ++k) x[k] = fixed[k] ? t[k] : xf[k];
   if (residual) *residual = bnorm > 0 ? rnorm / bnorm : 0.0;
   return it;
+}
+
+// The coarsest level's exact solve: A_FF x_F = −A_FC t̄ assembled as a sparse
+// matrix (the stroke groups' blocks written out: they are small at that
+// level) and factored by Eigen's simplicial LDLᵀ (AMD ordering). False when
+// the factorisation fails (the caller falls back to PCG).
+bool solve_direct(const Operator& op, const Constraints& cons, int ch, std::vector<double>& x) {
+  const Level& lv = *op.lv;
+  const std::size_t n = lv.n(), s2 = std::size_t(lv.span) * lv.span;
+  const int w = lv.w, h = lv.h, R = 2 * lv.r, sp = lv.span;
+  std::vector<int> col(n, -1);
+  int nf = 0;
+  for (std::size_t p = 0; p < n; ++p)
+    if (!cons.fixed[p]) col[p] = nf++;
+  if (nf == 0) {
+    for (std::size_t p = 0; p < n; ++p) x[p] = cons.value[3 * p + (ch < 0 ? 0 : ch)];
+    return true;
+  }
+  auto tv = [&](std::size_t p) { return cons.value[3 * p + (ch < 0 ? 0 : ch)]; };
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(n * s2 / 2);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(nf);
+  for (std::size_t p = 0; p < n; ++p) {
+    const int pi = int(p / w), pj = int(p % w);
+    for (int dy = -R; dy <= R; ++dy)
+      for (int dx = -R; dx <= R; ++dx) {
+        const int qi = pi + dy, qj = pj + dx;
+        if (qi < 0 || qi >= h || qj < 0 || qj >= w) continue;
+        const double v = lv.L[s2 * p + std::size_t(dy + R) * sp + dx + R];
+        if (v == 0.0) continue;
+        const std::size_t q = std::size_t(qi) * w + qj;
+        if (col[p] < 0) continue;
+        if (col[q] >= 0) {
+          if (col[q] <= col[p]) trip.emplace_back(col[p], col[q], v);
+        } else {
+          b[col[p]] -= v * tv(q);
+        }
+      }
+  }
+  const double* I = lv.I.data();
+  for (std::size_t g = 0; g < cons.groups.size(); ++g) {
+    const Group& gr = cons.groups[g];
+    if (gr.px.empty()) continue;
+    const double z = 1.0 / double(gr.px.size()), wt = op.weight;
+    for (std::uint32_t i : gr.px)
+      for (std::uint32_t j : gr.px) {
+        double v;
+        if (gr.kind == StrokeKind::ConstantIllumination) {
+          v = wt * 2.0 * ((i == j ? 1.0 : 0.0) - z);
+        } else {
+          const double t = ch < 0 ? op.T[g][0] + op.T[g][1] + op.T[g][2] : op.T[g][ch];
+          const double ii = ch < 0 ? dot3(&I[3 * i], &I[3 * j]) : I[3 * i + ch] * I[3 * j + ch];
+          v = wt * 2.0 * z * ((i == j ? t : 0.0) - ii);
+        }
+        if (col[i] < 0) continue;
+        if (col[j] >= 0) {
+          if (col[j] <= col[i]) trip.emplace_back(col[i], col[j], v);
+        } else {
+          b[col[i]] -= v * tv(j);
+        }
+      }
+  }
+  Eigen::SparseMatrix<double> A(nf, nf);
+  A.setFromTriplets(trip.begin(), trip.end());  // lower triangle; duplicates summed
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd xf = ldlt.solve(b);
+  if (ldlt.info() != Eigen::Success || !xf.allFinite()) return false;
+  for (std::size_t p = 0; p < n; ++p) x[p] = col[p] >= 0 ? xf[col[p]] : tv(p);
+  return true;
 }
 
 // a_k = G_k Σ_{j∈W_k} s_j I_j (eq. 7.8 with the fitted s), per pixel p from
@@ -529,7 +692,8 @@ Status IntrinsicSolver::set_image(const Image& image, const IntrinsicOptions& o)
       Level c = downsample(f);
       impl_->levels.push_back(std::move(c));
     }
-    for (Level& lv : impl_->levels) build_matrix(lv, o.epsilon);
+    for (Level& lv : impl_->levels) build_windows(lv, o.epsilon);
+    if (impl_->levels.back().n() <= kDirectMaxPixels) build_explicit(impl_->levels.back());
   } catch (const std::bad_alloc&) {
     impl_->levels.clear();
     return make_error(ErrorCode::Memory, "intrinsic: out of memory building the matrices");
@@ -561,7 +725,17 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
   out.linear = o.linear_input;
   IntrinsicStats& st = out.stats;
   st.matrix_seconds = impl_->matrix_seconds;
-  for (double v : fine.L) st.nonzeros += v != 0.0;
+  // Structural non-zeros of L: row p couples the pixels of the windows
+  // containing p.
+  for (int i = 0; i < fine.h; ++i)
+    for (int j = 0; j < fine.w; ++j) {
+      const int r = fine.r;
+      const auto extent = [r](int x, int size) {
+        const int c0 = std::max(x - r, r), c1 = std::min(x + r, size - 1 - r);
+        return c1 < c0 ? 0 : (c1 + r) - (c0 - r) + 1;
+      };
+      st.nonzeros += std::size_t(extent(i, fine.h)) * std::size_t(extent(j, fine.w));
+    }
 
   // Strokes outside: no point of a stroke's brush within the canvas.
   for (const Stroke& s : strokes.strokes) {
@@ -667,6 +841,8 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
   out.illumination.assign(std::size_t(nch) * n, 0.0f);
   std::vector<std::vector<double>> prev_a(nch);  // the last level's a-vectors, per channel
   std::vector<std::vector<double>> sol(nch);
+  CgWork work;
+  work.reserve(n);
   try {
     for (int l = nlev - 1; l >= 0; --l) {
       const Level& lv = impl_->levels[l];
@@ -687,7 +863,10 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
           std::fill(x.begin(), x.end(), cnt ? sum / double(cnt) : 1.0);
         }
         double res = 0;
-        const int it = solve_cg(op, cons[l], ch, x, o.tolerance, o.max_iterations, &res);
+        int it = 0;
+        const bool coarsest = l == nlev - 1;
+        if (!(coarsest && !lv.L.empty() && solve_direct(op, cons[l], ch, x)))
+          it = solve_cg(op, cons[l], ch, x, o.tolerance, coarsest ? o.max_iterations : o.refine_iterations, &res, work);
         st.iterations[l] += it;
         if (l == 0) st.residual = std::max(st.residual, res);
         if (l > 0) prev_a[c] = a_vectors(lv, x);
@@ -792,7 +971,8 @@ std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, 
   lv.r = r;
   lv.span = 4 * r + 1;
   lv.I = rgb;
-  build_matrix(lv, eps);
+  build_windows(lv, eps);
+  build_explicit(lv);
   const std::size_t n = lv.n(), s2 = std::size_t(lv.span) * lv.span;
   std::vector<double> A(n * n, 0.0);
   for (std::size_t p = 0; p < n; ++p)
@@ -803,6 +983,31 @@ std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, 
         A[p * n + std::size_t(qi) * w + qj] = lv.L[s2 * p + std::size_t(dy + 2 * r) * lv.span + dx + 2 * r];
       }
   return A;
+}
+
+std::vector<double> matting_apply(const std::vector<double>& rgb, int w, int h, int r, double eps,
+                                  const std::vector<double>& x) {
+  Level lv;
+  lv.w = w;
+  lv.h = h;
+  lv.r = r;
+  lv.span = 4 * r + 1;
+  lv.I = rgb;
+  build_windows(lv, eps);
+  std::vector<double> y(lv.n());
+  apply_L(lv, x.data(), y.data());
+  return y;
+}
+
+std::vector<double> matting_diagonal(const std::vector<double>& rgb, int w, int h, int r, double eps) {
+  Level lv;
+  lv.w = w;
+  lv.h = h;
+  lv.r = r;
+  lv.span = 4 * r + 1;
+  lv.I = rgb;
+  build_windows(lv, eps);
+  return lv.diagL;
 }
 
 }  // namespace dcurves::detail

@@ -23,4 +23,11 @@ DCURVES_TEST_API void distribution_downsample(const std::vector<double>& rgb, in
 DCURVES_TEST_API std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, int h, int r,
                                                           double eps);
 
+// L x computed matrix-free (box sums), and L's diagonal, as the solver uses
+// them.
+DCURVES_TEST_API std::vector<double> matting_apply(const std::vector<double>& rgb, int w, int h, int r, double eps,
+                                                   const std::vector<double>& x);
+DCURVES_TEST_API std::vector<double> matting_diagonal(const std::vector<double>& rgb, int w, int h, int r,
+                                                      double eps);
+
 }  // namespace dcurves::detail

@@ -208,6 +208,30 @@ TEST(Intrinsic, MatrixEqualsTheLiteralDefinition) {
   }
 }
 
+// The solver applies L without writing it out (box sums): the same product
+// as the literal matrix, for several window sizes, and the same diagonal.
+TEST(Intrinsic, MatrixFreeProductEqualsTheMatrix) {
+  const Scene sc = make_scene(23, 17, 12);
+  const auto I = as_double(sc.image);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<double> x(23 * 17);
+  for (double& v : x) v = U(rng);
+  for (int r : {1, 2, 3}) {
+    const Eigen::MatrixXd L = literal_L(I, 23, 17, r, 1e-6);
+    const Eigen::VectorXd ref = L * Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(x.size()));
+    const std::vector<double> y = detail::matting_apply(I, 23, 17, r, 1e-6, x);
+    const std::vector<double> d = detail::matting_diagonal(I, 23, 17, r, 1e-6);
+    double worst = 0, worstd = 0;
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      worst = std::max(worst, std::fabs(y[p] - ref[Eigen::Index(p)]));
+      worstd = std::max(worstd, std::fabs(d[p] - L(Eigen::Index(p), Eigen::Index(p))));
+    }
+    EXPECT_LT(worst, 1e-7) << "window radius " << r;
+    EXPECT_LT(worstd, 1e-7) << "window radius " << r;
+  }
+}
+
 TEST(Intrinsic, MonochromeSolveEqualsADirectSolve) {
   const Scene sc = make_scene(20, 16, 2);
   const int w = sc.w, h = sc.h;
@@ -346,8 +370,9 @@ TEST(Intrinsic, DownsamplingKeepsTheColoursOfEachBlock) {
     }
 }
 
-// Warm starts from the pyramid converge to the same solution as the single
-// level solve, in fewer finest-level iterations.
+// Refined to convergence, the coarse-to-fine solve reaches the single-level
+// (direct) solution: the a-vector upsampling and the constraints moved down
+// the pyramid change the start, not the problem.
 TEST(Intrinsic, PyramidConvergesToTheSameSolution) {
   const Scene sc = make_scene(128, 96, 6, 6);
   const int w = sc.w;
@@ -363,6 +388,7 @@ TEST(Intrinsic, PyramidConvergesToTheSameSolution) {
   one.tolerance = 1e-9;
   IntrinsicOptions pyr = one;
   pyr.levels = 3;
+  pyr.refine_iterations = 100000;
   auto a = run(sc.image, set, cov, one);
   auto b = run(sc.image, set, cov, pyr);
   ASSERT_TRUE(a && b);
@@ -371,7 +397,8 @@ TEST(Intrinsic, PyramidConvergesToTheSameSolution) {
   for (std::size_t p = 0; p < a.value().illumination.size(); ++p)
     worst = std::max(worst, double(std::fabs(a.value().illumination[p] - b.value().illumination[p])));
   EXPECT_LT(worst, 1e-4);
-  EXPECT_LT(b.value().stats.iterations[0], a.value().stats.iterations[0]);
+  EXPECT_EQ(a.value().stats.iterations[0], 0);  // factored
+  EXPECT_GT(b.value().stats.iterations[0], 0);
 }
 
 TEST(Intrinsic, ResultDoesNotDependOnTheThreadCount) {

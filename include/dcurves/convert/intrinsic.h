@@ -19,15 +19,15 @@
 // Coloured illumination (§3.3): one solve per channel c, with I_j^c in
 // place of I_j in U^R and t̄_i^c.
 //
-// Solve. The system restricted to the free pixels is SPD when every
-// connected part has a fixed pixel. It is solved by conjugate gradients
-// preconditioned by the diagonal (matrix-free for the stroke terms), warm
-// started from a coarse-to-fine pyramid (§4): each level halves the image by
+// Solve. The system restricted to the free pixels is SPD (ε > 0). It is
+// solved coarse to fine on a pyramid (§4): each level halves the image by
 // the distribution-preserving downsampling (4×4 blocks → 2×2 k-means
-// representatives in the layout nearest in L²), is solved, and its a-vectors
-// (a_k = (M_kᵀM_k)⁻¹M_kᵀS_k, eq. 7.8) are upsampled bilinearly and applied,
-// s↑ = a↑·I, as the next level's start. Constraints move down the pyramid
-// with the pixels they cover.
+// representatives in the layout nearest in L²); the coarsest level is
+// solved exactly, and each finer level starts from the coarser level's
+// a-vectors (a_k = (M_kᵀM_k)⁻¹M_kᵀS_k, eq. 7.8) upsampled bilinearly and
+// applied, s↑ = a↑·I, then is refined by a few conjugate-gradient
+// iterations preconditioned by the diagonal (matrix-free for the stroke
+// terms). Constraints move down the pyramid with the pixels they cover.
 //
 // Colours. Image holds sRGB-encoded values (core/image.h); the model needs
 // linear light, so the input is linearised by the sRGB transfer function
@@ -57,11 +57,18 @@ struct IntrinsicOptions {
   // Pyramid levels (§4): 1 = solve at full size only; 0 = automatic (halve
   // while the coarse image keeps ≥ 64 pixels on its short side, at most 6).
   int levels = 0;
-  // Conjugate-gradient iterations at the finest level stop when the
-  // residual's norm is below tolerance × the right-hand side's, or after
-  // max_iterations; coarser levels are solved to the same tolerance.
-  double tolerance = 1e-5;
-  int max_iterations = 2000;
+  // The coarsest level is solved exactly (sparse LDLᵀ) when it has at most
+  // 40000 pixels, else by PCG until the residual's norm is below
+  // tolerance × the right-hand side's, or max_iterations. Each finer level
+  // starts from the upsampled a-vectors and is refined by at most
+  // refine_iterations PCG iterations (thesis §4: "refined with a few
+  // Gauss-Seidel iterations"), stopping early at the same tolerance; so
+  // levels = 1 on a large image is the fully converged (slow) solution of
+  // the finest windows, and the pyramid's result keeps the larger effective
+  // windows of its coarse levels (§4, Fig. 7.9).
+  double tolerance = 1e-6;
+  int max_iterations = 5000;
+  int refine_iterations = 20;
   // s is clamped below at this value when R = I/s is formed (R = 0 where
   // I = 0), and s ≥ 0 in the output.
   double min_illumination = 1e-4;
