@@ -40,7 +40,6 @@ constexpr std::size_t kGrain = 2048;  // pixels per parallel chunk
 constexpr std::size_t kMaxPixels = std::size_t(1) << 26;
 constexpr int kMinAutoSide = 64;  // automatic levels: the coarsest short side
 constexpr int kMaxLevels = 6;
-constexpr std::size_t kDirectMaxPixels = 40000;  // the coarsest level is factored up to this size
 
 using Vec3d = std::array<double, 3>;
 
@@ -693,7 +692,7 @@ Status IntrinsicSolver::set_image(const Image& image, const IntrinsicOptions& o)
       impl_->levels.push_back(std::move(c));
     }
     for (Level& lv : impl_->levels) build_windows(lv, o.epsilon);
-    if (impl_->levels.back().n() <= kDirectMaxPixels) build_explicit(impl_->levels.back());
+    if (impl_->levels.back().n() <= o.direct_max_pixels) build_explicit(impl_->levels.back());
   } catch (const std::bad_alloc&) {
     impl_->levels.clear();
     return make_error(ErrorCode::Memory, "intrinsic: out of memory building the matrices");

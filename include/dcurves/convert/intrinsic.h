@@ -57,8 +57,8 @@ struct IntrinsicOptions {
   // Pyramid levels (§4): 1 = solve at full size only; 0 = automatic (halve
   // while the coarse image keeps ≥ 64 pixels on its short side, at most 6).
   int levels = 0;
-  // The coarsest level is solved exactly (sparse LDLᵀ) when it has at most
-  // 40000 pixels, else by PCG until the residual's norm is below
+  // The coarsest level is solved exactly (Eigen's sparse LDLᵀ) when it has
+  // at most direct_max_pixels pixels, else by PCG until the residual's norm is below
   // tolerance × the right-hand side's, or max_iterations. Each finer level
   // starts from the upsampled a-vectors and is refined by at most
   // refine_iterations PCG iterations (thesis §4: "refined with a few
@@ -69,6 +69,7 @@ struct IntrinsicOptions {
   double tolerance = 1e-6;
   int max_iterations = 5000;
   int refine_iterations = 20;
+  std::size_t direct_max_pixels = 40000;
   // s is clamped below at this value when R = I/s is formed (R = 0 where
   // I = 0), and s ≥ 0 in the output.
   double min_illumination = 1e-4;
