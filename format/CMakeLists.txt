@@ -10,12 +10,14 @@ dcurves_add_module(format
   svg_path.cpp
   svg_transform.cpp
   svg_color.cpp
+  svg_values.cpp
   svg_reader.cpp
   svg_writer.cpp
   svg_preview.cpp
   animation.cpp
   base64.cpp
   orzan2008.cpp
+  strokes.cpp
   witness.cpp
 )
 find_package(ZLIB REQUIRED)

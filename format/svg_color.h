@@ -19,6 +19,7 @@
 #include <dcurves/core/result.h>
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,5 +39,11 @@ DCURVES_TEST_API Result<std::vector<BlurStop>> parse_blur_stops(std::string_view
 DCURVES_TEST_API void append_color(std::string& out, const Rgb& c, int precision);
 // "#rrggbb", each component rounded to the nearest k/255 (clamped to [0,1]).
 DCURVES_TEST_API std::string hex_color(const Rgb& c);
+
+// A CSS named colour (CSS Color 4 §6.1: the 148 keywords, ASCII case-
+// insensitive), e.g. "red" -> (1, 0, 0); nullopt for any other text. Not part
+// of the format's colour grammar above: the stroke files (spec/strokes.md)
+// accept them, as any SVG viewer does.
+DCURVES_TEST_API std::optional<Rgb> named_color(std::string_view name);
 
 }  // namespace dcurves::detail

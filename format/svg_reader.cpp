@@ -21,6 +21,7 @@
 #include "svg_color.h"
 #include "svg_path.h"
 #include "svg_transform.h"
+#include "svg_values.h"
 #include "witness.h"
 #include "xml_util.h"
 
@@ -40,6 +41,7 @@ namespace dcurves {
 namespace {
 
 using detail::Affine;
+using detail::trim;
 
 constexpr const char* kSvgNs = "http://www.w3.org/2000/svg";
 constexpr const char* kXlinkNs = "http://www.w3.org/1999/xlink";
@@ -78,13 +80,6 @@ bool is_id_token(std::string_view s) {
           c == '.' || c == ':' || c == '-'))
       return false;
   return true;
-}
-
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && detail::is_xml_space(s[b])) ++b;
-  while (e > b && detail::is_xml_space(s[e - 1])) --e;
-  return std::string(s.substr(b, e - b));
 }
 
 // The value of sorted stops just before position s: where stops coincide at
@@ -268,20 +263,12 @@ class Reader {
     bool has_vb = false;
     double vb[4] = {0, 0, 0, 0};
     if (pugi::xml_attribute a = plain_attr(root, "viewBox")) {
-      std::string_view s = a.value();
-      std::size_t pos = 0;
-      detail::skip_space(s, pos);
-      for (int i = 0; i < 4; ++i) {
-        if (i > 0) detail::skip_comma_space(s, pos);
-        if (!detail::parse_number(s, pos, vb[i]))
-          return err(root, ErrorCode::Parse,
-                     "attribute viewBox: expected 4 numbers (min-x min-y width height)");
-      }
-      detail::skip_space(s, pos);
-      if (pos != s.size())
-        return err(root, ErrorCode::Parse, "attribute viewBox: unexpected text after 4 numbers");
-      if (!(vb[2] > 0) || !(vb[3] > 0))
-        return err(root, ErrorCode::Invalid, "attribute viewBox: width and height must be > 0");
+      auto box = detail::parse_view_box(a.value());
+      if (!box) return attr_err(root, a, box.error());
+      vb[0] = box->x;
+      vb[1] = box->y;
+      vb[2] = box->width;
+      vb[3] = box->height;
       has_vb = true;
     }
     double size[2];
@@ -295,7 +282,7 @@ class Reader {
         size[i] = vb[2 + i];
         continue;
       }
-      auto len = parse_length(a.value());
+      auto len = detail::parse_length(a.value());
       if (!len) return attr_err(root, a, len.error());
       if (!(*len > 0)) return err(root, ErrorCode::Invalid, std::string("attribute ") + names[i] + ": must be > 0");
       size[i] = *len;
@@ -314,25 +301,6 @@ class Reader {
       view = view_transform(vb, size, *par);
     }
     return Ok{};
-  }
-
-  // A <length>: number with px (default), in, cm, mm, pt or pc, at 96 dpi.
-  static Result<double> parse_length(std::string_view s) {
-    std::size_t pos = 0;
-    detail::skip_space(s, pos);
-    double v;
-    if (!detail::parse_number(s, pos, v))
-      return make_error(ErrorCode::Parse, "expected a length (a number with an optional unit)");
-    std::string unit = trim(s.substr(pos));
-    static const std::pair<const char*, double> kUnits[] = {
-        {"", 1.0},          {"px", 1.0},         {"in", 96.0},      {"cm", 96.0 / 2.54},
-        {"mm", 96.0 / 25.4}, {"pt", 96.0 / 72.0}, {"pc", 96.0 / 6.0}};
-    for (const auto& [name, scale] : kUnits)
-      if (unit == name) return v * scale;
-    if (unit == "%" || unit == "em" || unit == "ex")
-      return make_error(ErrorCode::Unsupported,
-                        "unit '" + unit + "' is not supported (use px, in, cm, mm, pt or pc)");
-    return make_error(ErrorCode::Parse, "unknown unit '" + unit + "'");
   }
 
   struct Aspect {
