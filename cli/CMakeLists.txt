@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The dcurves command-line tool, built at build/dcurves. The commands built on
-# OpenCV (vectorize, sample-colors, abstract, simplify-video, watercolor) are in the vision plugin
+# OpenCV (vectorize, sample-colors, abstract, simplify-video, watercolor,
+# stylize-3d) and on the convert module (intrinsic, relight) are in the vision plugin
 # (dcurves-vision.so), loaded only when one of them runs.
 set(DCURVES_CLI_COMMON common.cpp files.cpp color_option.cpp progress.cpp)
 add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
@@ -16,7 +17,7 @@ install(TARGETS dcurves_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
   dcurves_add_plugin(vision vision_main.cpp cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
-    cmd_watercolor.cpp ${DCURVES_CLI_COMMON})
+    cmd_watercolor.cpp cmd_intrinsic.cpp ${DCURVES_CLI_COMMON})
   if(TARGET dcurves_scene)
     target_sources(dcurves_plugin_vision PRIVATE cmd_stylize3d.cpp)
     target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::scene)
@@ -49,7 +50,7 @@ if(TARGET dcurves_mesh)
 endif()
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
   target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
-    cmd_watercolor.cpp)
+    cmd_watercolor.cpp cmd_intrinsic.cpp)
   if(TARGET dcurves_scene)
     target_sources(dcurves_docgen PRIVATE cmd_stylize3d.cpp)
     target_link_libraries(dcurves_docgen PRIVATE dcurves::scene)

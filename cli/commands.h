@@ -89,6 +89,8 @@ void add_abstract(CLI::App& app, int& status);
 void add_simplify_video(CLI::App& app, int& status);
 void add_watercolor(CLI::App& app, int& status);
 void add_stylize3d(CLI::App& app, int& status);
+void add_intrinsic(CLI::App& app, int& status);
+void add_relight(CLI::App& app, int& status);
 
 // Puts the process heap in transparent huge pages (glibc only; a no-op where
 // GLIBC_TUNABLES is set, so a user's own malloc tuning wins). The CLI owns

@@ -562,6 +562,8 @@ int main(int argc, char** argv) {
 #ifdef DCURVES_HAVE_scene
     dcurves::cli::add_stylize3d(app, status);
 #endif
+    dcurves::cli::add_intrinsic(app, status);
+    dcurves::cli::add_relight(app, status);
 #endif
     Commands commands;
     for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(s);

@@ -93,6 +93,19 @@ inline constexpr Example kExamples[] = {
     {"stylize-3d", "dcurves stylize-3d --camera path.txt --width 1280 --height 1024 room.scene -o room.mp4",
      "A scene file, a keyframed camera (spec/scene.md)"},
     {"stylize-3d", "dcurves stylize-3d --frames 1 --style collage cube.obj ball.off -o still.png", "One frame, two meshes"},
+
+    {"intrinsic", "dcurves intrinsic photo.jpg --strokes s.svg -o refl.png --illumination illum.png",
+     "Reflectance and illumination (spec/strokes.md)"},
+    {"intrinsic", "dcurves intrinsic --colored photo.jpg --strokes s.svg --illumination light.exr",
+     "Coloured illumination, values above 1 kept"},
+    {"intrinsic", "dcurves intrinsic --window 5 -v photo.jpg --strokes s.svg -o refl.png",
+     "Larger windows (textured reflectance), statistics"},
+    {"intrinsic", "dcurves intrinsic --preview p.png big.jpg --strokes s.svg -o refl.png",
+     "The coarse illumination first, refined per level"},
+    {"relight", "dcurves relight --invert day.jpg --strokes s.svg -o night.png", "Daylight to night (Fig. 7.14)"},
+    {"relight", "dcurves relight --invert --tint 1,0.6,0.3 day.jpg --strokes s.svg -o dusk.png",
+     "The new light orange"},
+    {"relight", "dcurves relight --gain 1.5 photo.jpg --strokes s.svg -o bright.png", "The light 1.5 times stronger"},
 };
 
 // The examples of `command` ("" for the top level), in table order.

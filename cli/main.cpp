@@ -62,7 +62,7 @@ std::string version_text() {
   const std::pair<const char*, const char*> plugins[] = {
       {"oiio", "TIFF, EXR, WebP, ... through OpenImageIO"},
       {"videoio", ".mp4 and .avi through OpenCV"},
-      {"vision", "vectorize, abstract, sample-colors, simplify-video, watercolor, stylize-3d"}};
+      {"vision", "vectorize, abstract, sample-colors, simplify-video, watercolor, stylize-3d, intrinsic, relight"}};
   for (const auto& [name, what] : plugins) {
     const std::string f = dcurves::find_plugin(name);
     v += std::string("  ") + name + ": " + what + ": " + (f.empty() ? "not installed" : f) + "\n";

@@ -387,6 +387,15 @@ void ProgressReporter::abandon() {
   stage_.open = group_.open = false;
 }
 
+void ProgressReporter::note(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const bool redraw = drawn_;
+  clear_line();
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+  if (redraw) emit(true);
+}
+
 void progress_abandon_active() {
   if (ProgressReporter* p = g_active.load()) p->abandon();
 }

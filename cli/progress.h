@@ -97,6 +97,9 @@ class ProgressReporter {
   void finish();
   // An error is about to be printed: the line is cleared, no last lines.
   void abandon();
+  // Prints `line` and a newline to stderr (a -v line or a warning during
+  // the work): a terminal's progress line is cleared first and redrawn after.
+  void note(const std::string& line);
 
   // A callback for the library functions that take a ProgressFn.
   std::function<void(double)> fraction_fn() {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The commands built on OpenCV's photo and video analysis (vectorize,
-// sample-colors, abstract, simplify-video, watercolor, stylize-3d) live in the "vision" plugin
+// sample-colors, abstract, simplify-video, watercolor, stylize-3d), and the
+// photo decompositions (intrinsic, relight), live in the "vision" plugin
 // (dcurves-vision.so), so the other commands start without loading OpenCV.
 // Their --help text is here, shared by the placeholder the executable lists
 // and the command itself.
@@ -61,6 +62,23 @@ inline constexpr const char* kStylize3dHelp =
       "on the screen at any distance: four octaves of the texture blended by the camera depth,\n"
       "§2.2). Styles: watercolor, binary (hatching, stippling), collage.";
 
+inline constexpr const char* kIntrinsicHelp =
+    "Split a photo I = s·R into an illumination s and a reflectance R from a few strokes (thesis\n"
+      "Part IV ch. 7): in every small window the reflectances are assumed to lie on a plane, which\n"
+      "makes s the minimum of a sparse least-squares energy; the strokes add what a photo cannot\n"
+      "tell. The stroke file is an SVG of ordinary paths, drawn in any editor over the photo: each\n"
+      "path says constant reflectance (its pixels have one colour under varying light), constant\n"
+      "illumination (one light over varying colours) or fixed illumination with its value (1 =\n"
+      "fully lit); paths of one kind and one stroke colour form one constraint (spec/strokes.md).\n"
+      "Every part of the photo needs a fixed stroke; where one has none, its brightest pixel is\n"
+      "taken as fully lit, with a warning. Solved coarse to fine on a pyramid of the photo.";
+
+inline constexpr const char* kRelightHelp =
+    "Relight a photo: decompose it as `dcurves intrinsic` does (the same stroke file, spec/strokes.md,\n"
+      "and options), then put its reflectance back under a new illumination s': the inverted\n"
+      "illumination 1 - s (--invert: daylight to night, thesis Fig. 7.14), tinted (--tint) and\n"
+      "scaled (--gain).";
+
 struct VisionCommand {
   const char* name;
   const char* help;
@@ -72,6 +90,8 @@ inline constexpr VisionCommand kVisionCommands[] = {
     {"simplify-video", kSimplifyVideoHelp},
     {"watercolor", kWatercolorHelp},
     {"stylize-3d", kStylize3dHelp},
+    {"intrinsic", kIntrinsicHelp},
+    {"relight", kRelightHelp},
 };
 
 }  // namespace dcurves::cli

@@ -34,6 +34,8 @@ extern "C" __attribute__((visibility("default"))) int dcurves_vision_main(int ar
 #ifdef DCURVES_HAVE_scene
     dcurves::cli::add_stylize3d(app, status);
 #endif
+    dcurves::cli::add_intrinsic(app, status);
+    dcurves::cli::add_relight(app, status);
     dcurves::cli::add_examples(app);
     return dcurves::cli::parse_and_run(app, argc, argv, status);
   });

@@ -30,6 +30,9 @@ foreach(src ${DCURVES_TEST_SOURCES})
   if(name MATCHES "^test_(scene|gbuffer|solid|stylize)" AND NOT TARGET dcurves_scene)
     continue()  # the scene module needs CGAL too
   endif()
+  if(name MATCHES "^test_intrinsic" AND NOT TARGET dcurves_convert)
+    continue()  # the convert module needs OpenCV
+  endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/format ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/image

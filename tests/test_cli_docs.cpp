@@ -42,7 +42,7 @@ std::string help(const std::string& command) {
 
 [[maybe_unused]] bool is_vision(const std::string& c) {
   return c == "vectorize" || c == "sample-colors" || c == "abstract" || c == "simplify-video" ||
-         c == "watercolor";
+         c == "watercolor" || c == "intrinsic" || c == "relight";
 }
 
 // The commands of `dcurves --help` ("Subcommands:" section).
