@@ -69,33 +69,36 @@ Status write_output(Image image, bool linear_values, const Output& out) {
   return write_image(image, out.path, out.write);
 }
 
-void add_decompose_options(CLI::App* sub, DecomposeOpts& o, const std::string& preview_what) {
-  const IntrinsicOptions d;
-  sub->add_option("input", o.in,
-                  "The photo (PNG, JPEG, or any format OpenImageIO reads; - for standard input)")
+// The photo and the stroke file (the outputs come next in --help).
+void add_input_options(CLI::App* sub, DecomposeOpts& o) {
+  sub->add_option("input", o.in, "The photo (PNG, JPEG, or any format OpenImageIO reads; - for standard input)")
       ->required();
   sub->add_option("--strokes", o.strokes,
-                  "The stroke file: an SVG of ordinary paths (spec/strokes.md), each marked\n"
+                  "The stroke file (spec/strokes.md): an SVG of ordinary paths, each marked\n"
                   "dcv:constraint=\"reflectance\", \"illumination\" or \"fixed\" (or class dcv-reflectance,\n"
-                  "dcv-illumination, dcv-fixed); a fixed stroke's dcv:illumination is its value, \"v\" or\n"
-                  "\"r g b\" (default 1, fully lit); paths of one kind and one stroke colour are one\n"
-                  "constraint; stroke-width is the brush size. Drawn on a canvas of the photo's size, or of\n"
-                  "its aspect ratio (scaled)")
+                  "dcv-illumination, dcv-fixed). A fixed path's dcv:illumination is its value, \"v\" or\n"
+                  "\"r g b\" (default 1: fully lit); the paths of one kind and one stroke colour are one\n"
+                  "constraint; stroke-width is the brush size. Drawn on a canvas of the photo's size, or\n"
+                  "of its aspect ratio (then scaled)")
       ->required();
-  add_background_option(sub, o.background, "The colour under the photo's transparent pixels (default white)");
+}
+
+// The solver's options and the common flags.
+void add_solver_options(CLI::App* sub, DecomposeOpts& o, const std::string& preview_what) {
+  const IntrinsicOptions d;
   sub->add_flag("--colored", o.io.colored,
                 "Coloured illumination (§3.3): one solve per channel, the illumination RGB");
   sub->add_option("--window", o.io.window,
-                  "The local windows' side w, pixels: odd, 3-15 (default 3; larger windows suit textured\n"
-                  "reflectance and cost little with the pyramid)")
+                  "The local windows' side w, pixels: odd, 3-15 (default 3; larger windows suit\n"
+                  "textured reflectance and cost little with the pyramid)")
       ->check(range(3, 15))
       ->check(odd_number());
   sub->add_option("--levels", o.io.levels,
-                  "Pyramid levels, solved coarse to fine (§4): 1 = full size only; 0 = automatic (halve\n"
-                  "while the short side keeps >= 64 px, at most 6; the default)")
+                  "Pyramid levels, solved coarse to fine (§4): 1 = full size only; 0 = automatic\n"
+                  "(halve while the short side keeps >= 64 px, at most 6; the default)")
       ->check(range(0, kMaxLevels));
   sub->add_option("--epsilon", o.io.epsilon,
-                  "epsilon of eq. 7.6: the regularisation of the windows' planes (default " +
+                  "epsilon of eq. 7.6, the regularisation of the windows' planes (default " +
                       message_number(d.epsilon) + ")")
       ->check(positive(1));
   sub->add_option("--weight", o.io.weight,
@@ -112,20 +115,20 @@ void add_decompose_options(CLI::App* sub, DecomposeOpts& o, const std::string& p
       ->check(range(1, 1e7));
   sub->add_flag("--linear-input", o.io.linear_input,
                 "The photo's values are linear light (a linear 16-bit PNG or TIFF), not sRGB; the\n"
-                "reflectance and illumination are then linear too. EXR and HDR are linear already:\n"
-                "they need no flag");
+                "outputs are then linear too. EXR and HDR are read as linear: they need no flag");
+  add_background_option(sub, o.background, "The colour under the photo's transparent pixels (default white)");
   sub->add_option("--preview", o.preview,
-                  preview_what + ", rewritten after each pyramid level (coarsest\n"
-                  "first, at once on large photos), so that a viewer shows it early");
+                  preview_what + ", rewritten after each pyramid level\n"
+                  "(coarsest first: at once on a large photo), for a viewer to show early");
   add_threads_option(sub, o.io.threads, "-j,--threads");
   sub->add_option("--bits", o.bits,
-                  "Bits per channel of the outputs: PNG/TIFF 8 (default) or 16; EXR 16 (half, default)\n"
-                  "or 32")
+                  "Bits per channel of the outputs: PNG/TIFF 8 (default) or 16; EXR 16 (half,\n"
+                  "default) or 32")
       ->check(CLI::IsMember({8, 16, 32}));
   add_quality_option(sub, o.quality);
   sub->add_flag("-v,--verbose", o.verbose,
-                "Print each pyramid level as it is solved, and the statistics (levels, iterations,\n"
-                "residual, non-zeros, constrained pixels, times) to stderr");
+                "Print each pyramid level as it is solved, then the levels, iterations, residual,\n"
+                "non-zeros, constrained pixels and times to stderr");
   sub->add_flag("-q,--quiet", o.quiet, "Print nothing but errors (no warnings, no progress)");
   add_progress_option(sub, o.progress);
   add_force_flag(sub, o.force);
@@ -382,9 +385,9 @@ Result<std::array<float, 3>> parse_tint(const std::string& text) {
   if (numbers && n == 3 && text.back() != ',') return t;
   auto c = parse_background(text);
   if (!c)
-    return make_error(ErrorCode::Argument,
-                      "--tint: give three factors R,G,B (such as 1,0.6,0.3) or a colour (such as #ffa050): " +
-                          c.error().message);
+    return make_error(ErrorCode::Argument, "--tint '" + text +
+                                               "': give three factors R,G,B (such as 1,0.6,0.3) or a colour "
+                                               "(such as orange or #ffa050)");
   return std::array<float, 3>{srgb_to_linear(float(c->x)), srgb_to_linear(float(c->y)), srgb_to_linear(float(c->z))};
 }
 
@@ -396,12 +399,13 @@ void add_intrinsic(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("intrinsic", kIntrinsicHelp);
-  add_decompose_options(sub, *o, "The coarse illumination");
+  add_input_options(sub, *o);
   sub->add_option("-o,--output", o->out,
-                  "The reflectance R = I / s (an image: .png, .jpg, .tif, .exr, ...; written atomically)");
+                  "The reflectance R = I / s: an image (.png, .jpg, .tif, .exr, ...), written atomically");
   sub->add_option("--illumination", o->illumination,
-                  "The illumination s (grey, or RGB with --colored; 1 = fully lit; .exr keeps values above\n"
-                  "1); written atomically");
+                  "The illumination s: grey, or RGB with --colored; 1 = fully lit (.exr keeps the\n"
+                  "values above 1); written atomically. Give -o, --illumination or both");
+  add_solver_options(sub, *o, "The coarse illumination");
   set_callback(
       sub, "intrinsic", o,
       [o]() -> Status {
@@ -430,8 +434,8 @@ void add_relight(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("relight", kRelightHelp);
-  add_decompose_options(sub, *o, "The photo relit from the coarse illumination");
-  sub->add_option("-o,--output", o->out, "The relit photo (.png, .jpg, .tif, .exr, ...; written atomically)")
+  add_input_options(sub, *o);
+  sub->add_option("-o,--output", o->out, "The relit photo: an image (.png, .jpg, .tif, .exr, ...), written atomically")
       ->required();
   sub->add_flag("--invert", o->r.invert,
                 "Light where the photo is dark: s' = 1 - s (daylight to night, thesis Fig. 7.14)");
@@ -440,6 +444,7 @@ void add_relight(CLI::App& app, int& status) {
                   "1,0.6,0.3) or a colour in SVG syntax (#ffa050, orange; its linear values)");
   sub->add_option("--gain", o->r.gain, "Multiply the new illumination by G, 0-1000 (default 1)")
       ->check(range(0, 1000));
+  add_solver_options(sub, *o, "The photo relit from the coarse illumination");
   set_callback(
       sub, "relight", o,
       [o]() -> Status {

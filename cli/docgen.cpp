@@ -223,10 +223,10 @@ std::string roff_option(const CLI::Option* o) {
   std::string desc = join_lines(o->get_description());
   std::vector<std::string> notes;
   if (const std::string check = type_parts(o).second; !check.empty() && check.front() == '[') {
-    // range(): "[A - B]"
-    std::string r = check.substr(1, check.size() - 2);
+    // range(): "[A - B]", then odd_number()'s ":ODD" where both check
+    std::string r = check.substr(1, check.find(']') - 1);
     if (const auto d = r.find(" - "); d != std::string::npos) r = r.substr(0, d) + " to " + r.substr(d + 3);
-    notes.push_back("Range: " + r + ".");
+    notes.push_back("Range: " + r + (check.find(":ODD") != std::string::npos ? ", odd." : "."));
   }
   if (!o->get_default_str().empty()) notes.push_back("Default: " + o->get_default_str() + ".");
   if (o->get_required() && !is_positional(o)) notes.push_back("Required.");

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imageio.h>
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -219,8 +221,19 @@ TEST(IntrinsicCli, ColoredWritesAColourIllumination) {
   EXPECT_NEAR(srgb_to_linear(p[2]), 0.25f, 0.01f);
 }
 
+// An EXR's linear RGB as OpenImageIO reads it (read_image clamps to [0,1]).
+std::vector<float> exr_rgb(const fs::path& p, int& w, int& h) {
+  auto in = OIIO::ImageInput::open(p.string());
+  if (!in) return {};
+  w = in->spec().width, h = in->spec().height;
+  std::vector<float> v(std::size_t(w) * h * 3);
+  in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, v.data());
+  in->close();
+  return v;
+}
+
 // relight --invert: R·(1 - s), from the same decomposition as intrinsic's
-// two outputs (EXR, so that nothing is clamped or quantised to 8 bits).
+// two outputs (float EXR: linear, nothing clamped or quantised).
 TEST(IntrinsicCli, RelightInvertIsOneMinusSTimesR) {
   const fs::path dir = testing::temp_dir();
   const fs::path photo = write_photo(dir), strokes = write_strokes(dir, kFixedTop + kReflectance);
@@ -232,21 +245,22 @@ TEST(IntrinsicCli, RelightInvertIsOneMinusSTimesR) {
             0)
       << out;
   ASSERT_EQ(cli("relight", args + " --invert -o " + quote((dir / "n.exr").string()), &out), 0) << out;
-  const Image r = read(dir / "r.exr"), s = read(dir / "s.exr"), n = read(dir / "n.exr");
-  ASSERT_EQ(n.width, kW);
-  ASSERT_EQ(n.height, kH);
+  int w = 0, h = 0, ws = 0, hs = 0, wn = 0, hn = 0;
+  const std::vector<float> r = exr_rgb(dir / "r.exr", w, h), s = exr_rgb(dir / "s.exr", ws, hs),
+                           n = exr_rgb(dir / "n.exr", wn, hn);
+  ASSERT_EQ(w, kW);
+  ASSERT_EQ(h, kH);
+  ASSERT_EQ(ws, kW);
+  ASSERT_EQ(wn, kW);
+  ASSERT_EQ(hn, kH);
   int checked = 0;
-  for (int i = 0; i < kH; ++i)
-    for (int j = 0; j < kW; ++j) {
-      const float sl = srgb_to_linear(s.pixel(i, j)[0]);
-      if (sl > 1) continue;  // 1 - s < 0: how it is clamped is relight's
-      for (int c = 0; c < 3; ++c) {
-        const float want = srgb_to_linear(r.pixel(i, j)[c]) * (1 - sl);
-        ASSERT_NEAR(srgb_to_linear(n.pixel(i, j)[c]), want, 1e-3f + 1e-3f * want) << i << "," << j << " c" << c;
-      }
-      ++checked;
-    }
-  EXPECT_GT(checked, kW * kH / 2);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    if (s[k] > 1) continue;  // 1 - s < 0: how it is clamped is relight's
+    const float want = r[k] * (1 - s[k]);
+    ASSERT_NEAR(n[k], want, 1e-4f + 1e-4f * want) << "pixel " << k / 3 << " channel " << k % 3;
+    ++checked;
+  }
+  EXPECT_GT(checked, kW * kH);
 }
 
 TEST(IntrinsicCli, RelightRefusesABadTint) {
