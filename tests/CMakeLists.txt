@@ -31,7 +31,7 @@ foreach(src ${DCURVES_TEST_SOURCES})
     continue()  # the scene module needs CGAL too
   endif()
   if(name MATCHES "^test_intrinsic" AND NOT TARGET dcurves_convert)
-    continue()  # the convert module needs OpenCV
+    continue()  # intrinsic images are in the convert module
   endif()
   add_executable(${name} ${src})
   # Tests may include private headers of the modules they test.
