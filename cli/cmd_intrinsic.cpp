@@ -201,6 +201,7 @@ Intrinsic partial_intrinsic(const Image& photo, const IntrinsicOptions& io, cons
   d.width = photo.width, d.height = photo.height;
   const std::size_t n = std::size_t(photo.width) * photo.height;
   d.channels = s.size() == 3 * n ? 3 : 1;
+  d.linear = io.linear_input;
   d.illumination = s;
   for (float& v : d.illumination) v = std::max(v, 0.f);
   d.reflectance = photo;
@@ -238,7 +239,7 @@ class LevelReporter {
     line += t;
     if (preview_ && !preview_failed_ && !s.empty()) {
       const Image img = preview_image_(partial_intrinsic(photo_, o_.io, s));
-      if (Status st = write_output(img, false, *preview_); !st) {
+      if (Status st = write_output(img, o_.io.linear_input, *preview_); !st) {
         preview_failed_ = true;
         if (!o_.quiet)
           bar_.note("dcurves " + std::string(command_) + ": warning: --preview not written: " +
@@ -415,7 +416,8 @@ void add_intrinsic(CLI::App& app, int& status) {
         if (!o->out.empty()) outputs.push_back({"-o", o->out, {}});
         if (!o->illumination.empty()) outputs.push_back({"--illumination", o->illumination, {}});
         const bool linear = o->io.linear_input;
-        auto d = decompose("intrinsic", *o, outputs, [](const Intrinsic& p) { return illumination_image(p); });
+        auto d = decompose("intrinsic", *o, outputs,
+                           [linear](const Intrinsic& p) { return illumination_image(p, linear); });
         if (!d) return d.error();
         for (const Output& out : outputs) {
           const bool reflectance = out.option == std::string("-o");
@@ -457,7 +459,7 @@ void add_relight(CLI::App& app, int& status) {
         std::vector<Output> outputs{{"-o", o->out, {}}};
         auto d = decompose("relight", *o, outputs, [r](const Intrinsic& p) { return relight(p, r); });
         if (!d) return d.error();
-        return write_output(relight(*d, r), false, outputs.front());
+        return write_output(relight(*d, r), o->io.linear_input, outputs.front());
       },
       status);
 }
