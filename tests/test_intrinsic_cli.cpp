@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace dcurves {
@@ -323,6 +324,28 @@ TEST(IntrinsicCli, VerboseReportsLevelsAndPreviewIsWritten) {
   const Image p = read(dir / "p.png");
   EXPECT_EQ(p.width, 96);
   EXPECT_EQ(p.height, 64);
+}
+
+// JSON lines only (-q: no warnings; --progress json wins over it).
+TEST(IntrinsicCli, JsonProgressEndsEachStageAtOne) {
+  const fs::path dir = testing::temp_dir();
+  const fs::path photo = write_photo(dir), strokes = write_strokes(dir, kFixedTop);
+  std::string out;
+  ASSERT_EQ(cli("intrinsic", quote(photo.string()) + " --strokes " + quote(strokes.string()) + " -o " +
+                                 quote((dir / "r.png").string()) + " --progress json -q",
+                &out),
+            0)
+      << out;
+  std::istringstream lines(out);
+  bool matrices = false, solve = false;
+  for (std::string l; std::getline(lines, l);) {
+    ASSERT_TRUE(l.starts_with("{\"stage\":\"") && l.ends_with("}")) << l;
+    const bool last = has(l, "\"fraction\":1,");
+    matrices |= last && has(l, "\"stage\":\"matrices\"");
+    solve |= last && has(l, "\"stage\":\"solve\"");
+  }
+  EXPECT_TRUE(matrices) << out;
+  EXPECT_TRUE(solve) << out;
 }
 
 }  // namespace

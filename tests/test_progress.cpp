@@ -133,6 +133,39 @@ TEST(ProgressLine, CountedStagesAndDurations) {
                   "\"elapsed_s\":3.200}");
 }
 
+// note(): on a terminal the progress line is cleared, the note printed on a
+// line of its own, and the progress line drawn again.
+TEST(ProgressReporter, ANoteClearsTheLineAndRedrawsIt) {
+  int master = -1, slave = -1;
+  winsize ws{};
+  ws.ws_row = 24;
+  ws.ws_col = 80;
+  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, &ws), 0) << std::strerror(errno);
+  std::fflush(stderr);
+  const int saved = ::dup(STDERR_FILENO);
+  ASSERT_GE(saved, 0);
+  ::dup2(slave, STDERR_FILENO);
+  {
+    dcurves::cli::ProgressReporter bar("test", dcurves::cli::ProgressMode::Auto, false, false);
+    bar.stage("solve");
+    bar.note("level 1: solved");
+    bar.finish();
+  }
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  ::close(slave);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) out.append(buf, std::size_t(n));
+  ::close(master);
+  // The terminal turns "\n" into "\r\n".
+  const std::size_t at = out.find("\r\x1b[Klevel 1: solved\r\n");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NE(out.find("\rsolve", at), std::string::npos) << "not drawn again: " << out;
+  EXPECT_LT(out.find("solve"), at) << out;  // drawn before the note
+}
+
 // --- the raster renderer's callback ------------------------------------
 
 struct Call {
