@@ -195,7 +195,7 @@ Result<PlacedStrokes> read_placed_strokes(const char* command, const std::string
 }
 
 // The decomposition as the illumination of one pyramid level makes it (for
-// --preview): s ≥ 0, R = I / max(s, min_illumination), R = 0 where I = 0.
+// --preview): s ≥ 0, R = I / max(s, min_illumination), R = 0 where I ≤ 0.
 Intrinsic partial_intrinsic(const Image& photo, const IntrinsicOptions& io, const std::vector<float>& s) {
   Intrinsic d;
   d.width = photo.width, d.height = photo.height;
@@ -210,7 +210,7 @@ Intrinsic partial_intrinsic(const Image& photo, const IntrinsicOptions& io, cons
       float& r = d.reflectance.rgb[3 * k + c];
       const float i = io.linear_input ? r : srgb_to_linear(r);
       const float sk = std::max(d.illumination[d.channels == 3 ? 3 * k + c : k], float(io.min_illumination));
-      const float lin = i == 0 ? 0.f : i / sk;
+      const float lin = i > 0 ? i / sk : 0.f;
       r = io.linear_input ? lin : linear_to_srgb(lin);
     }
   return d;
