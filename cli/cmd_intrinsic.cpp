@@ -34,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kMaxLevels = 10;
+constexpr int kMaxLevels = 6;  // IntrinsicSolver::set_image's bound
 constexpr std::size_t kMaxRegionWarnings = 10;  // unconstrained regions named one by one
 
 // The options both commands share: the photo, the strokes, the solver.
@@ -110,9 +110,14 @@ void add_solver_options(CLI::App* sub, DecomposeOpts& o, const std::string& prev
                   "(default " + message_number(d.tolerance) + ")")
       ->check(positive(1));
   sub->add_option("--max-iterations", o.io.max_iterations,
-                  "Conjugate-gradient iterations per level at most (default " +
-                      std::to_string(d.max_iterations) + ")")
+                  "Conjugate-gradient iterations of the coarsest level at most, where it is too large\n"
+                  "to factor (default " + std::to_string(d.max_iterations) + ")")
       ->check(range(1, 1e7));
+  sub->add_option("--refine-iterations", o.io.refine_iterations,
+                  "Conjugate-gradient iterations refining each finer level at most (default " +
+                      std::to_string(d.refine_iterations) + ";\n"
+                      "more: closer to the converged solution of the finest windows, slower)")
+      ->check(range(0, 1e7));
   sub->add_flag("--linear-input", o.io.linear_input,
                 "The photo's values are linear light (a linear 16-bit PNG or TIFF), not sRGB; the\n"
                 "outputs are then linear too. EXR and HDR are read as linear: they need no flag");
