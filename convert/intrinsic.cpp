@@ -620,9 +620,10 @@ struct UnionFind {
 };
 
 constexpr double kChromaLink = 0.05;    // |c_p − c_q|₁ of neighbours of one material
+constexpr double kStepLink = 0.01;      // or a step below this in every channel (noise in the dark)
 constexpr double kDarkSum = 1e-4;       // ΣI below: black, s = 0 is determined
 constexpr double kMinPartFraction = 0.005;
-constexpr std::size_t kMinPartPixels = 16;
+constexpr std::size_t kMinPartPixels = 64;
 
 }  // namespace
 
@@ -779,7 +780,7 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
   }
 
   // Parts with no fixed pixel: 4-neighbours of one material (chromaticity
-  // within kChromaLink) are joined, and so are all pixels of a reflectance
+  // within kChromaLink, or a step below kStepLink: dark noise) are joined, and so are all pixels of a reflectance
   // or illumination group; a part of at least kMinPartFraction of the image
   // with no fixed pixel gets s = 1 at its brightest pixel (what the thesis'
   // user does first, §5 "User Interactions"), and is reported.
@@ -793,10 +794,13 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
       for (int k = 0; k < 3; ++k) chroma[p][k] = dark[p] ? 0.f : float(I[3 * p + k] / s);
     }
     auto near = [&](std::size_t a, std::size_t b) {
-      return !dark[a] && !dark[b] &&
-             std::fabs(chroma[a][0] - chroma[b][0]) + std::fabs(chroma[a][1] - chroma[b][1]) +
-                     std::fabs(chroma[a][2] - chroma[b][2]) <=
-                 kChromaLink;
+      if (dark[a] || dark[b]) return false;
+      const double* x = I + 3 * a;
+      const double* y = I + 3 * b;
+      const double step = std::max({std::fabs(x[0] - y[0]), std::fabs(x[1] - y[1]), std::fabs(x[2] - y[2])});
+      return step <= kStepLink || std::fabs(chroma[a][0] - chroma[b][0]) + std::fabs(chroma[a][1] - chroma[b][1]) +
+                                          std::fabs(chroma[a][2] - chroma[b][2]) <=
+                                      kChromaLink;
     };
     UnionFind uf(n);
     for (int i = 0; i < fine.h; ++i)

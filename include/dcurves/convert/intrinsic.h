@@ -86,10 +86,13 @@ struct IntrinsicStats {
   double residual = 0;               // relative residual at the finest level
   std::size_t nonzeros = 0;          // of L at the finest level
   std::size_t fixed_pixels = 0, reflectance_pixels = 0, illumination_pixels = 0;
-  // Connected parts of the image (4-neighbours, joined also by each stroke
-  // group) with no fixed pixel: their illumination is not determined; they
-  // are solved with s = 1 fixed at their brightest pixel, and listed here as
-  // one pixel of each (k = i·width + j) with their size.
+  // Parts of one material with no fixed pixel: their illumination has no
+  // scale (§5: "each component needs a fixed stroke"). A part joins
+  // 4-neighbours whose chromaticities I/ΣI differ by ≤ 0.05 (L1) or whose
+  // colours differ by ≤ 0.01 in every linear channel, and all the pixels of
+  // a reflectance or illumination group. Parts of at least max(64, 0.5 % of
+  // the image) pixels are solved with s = 1 fixed at their brightest pixel
+  // and listed here as that pixel (k = i·width + j) with their size.
   std::vector<std::pair<std::size_t, std::size_t>> unconstrained;  // (pixel, pixel count)
   std::size_t strokes_outside = 0;   // strokes that cover no pixel of the image
   double matrix_seconds = 0, solve_seconds = 0;
