@@ -27,7 +27,7 @@ foreach(src ${DCURVES_TEST_SOURCES})
   if(name MATCHES "^test_mesh" AND NOT TARGET dcurves_mesh)
     continue()  # the mesh module is optional (DCURVES_WITH_MESH)
   endif()
-  if(name MATCHES "^test_(scene|gbuffer|solid|stylize)" AND NOT TARGET dcurves_scene)
+  if(name MATCHES "^test_(scene|gbuffer|solid|stylize|intrinsic_truth)" AND NOT TARGET dcurves_scene)
     continue()  # the scene module needs CGAL too
   endif()
   if(name MATCHES "^test_intrinsic" AND NOT TARGET dcurves_convert)
@@ -69,6 +69,12 @@ if(TARGET test_progress)
   target_sources(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli/progress.cpp)
   target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
   target_link_libraries(test_progress PRIVATE CLI11::CLI11 util)
+endif()
+# The intrinsic-image ground truth (bench/intrinsic_truth.cpp) is compiled
+# into its test: bench/ comes after tests/ and may be off.
+if(TARGET test_intrinsic_truth)
+  target_sources(test_intrinsic_truth PRIVATE ${PROJECT_SOURCE_DIR}/bench/intrinsic_truth.cpp)
+  target_include_directories(test_intrinsic_truth PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 endif()
 # The animate CLI test reads its videos back with OpenCV; the frames test
 # compares its video reader with OpenCV's.
