@@ -643,17 +643,19 @@ namespace {
 
 // (pixel, stroke value) for every pixel of every fixed-illumination group.
 Result<std::vector<std::pair<std::uint32_t, std::array<float, 3>>>> fixed_pixels(const Image& image,
-                                                                                const StrokeSet& strokes) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != 3 * std::size_t(image.width) * std::size_t(image.height))
-    return make_error(ErrorCode::Argument, "baseline: empty image");
+                                                                                const StrokeSet& strokes,
+                                                                                const StrokeCoverage& cov) {
+  const std::size_t n = std::size_t(std::max(image.width, 0)) * std::size_t(std::max(image.height, 0));
+  if (n == 0 || image.rgb.size() != 3 * n) return make_error(ErrorCode::Argument, "baseline: empty image");
+  if (cov.pixels.size() != strokes.groups.size())
+    return make_error(ErrorCode::Argument, "baseline: the coverage is not of these strokes");
   std::vector<std::pair<std::uint32_t, std::array<float, 3>>> out;
-  if (strokes.strokes.empty()) return out;
-  auto cov = cover_strokes(strokes, image.width, image.height);
-  if (!cov) return cov.error();
-  for (std::size_t g = 0; g < strokes.groups.size() && g < cov->pixels.size(); ++g)
+  for (std::size_t g = 0; g < strokes.groups.size(); ++g)
     if (strokes.groups[g].kind == StrokeKind::FixedIllumination)
-      for (std::uint32_t k : cov->pixels[g]) out.push_back({k, strokes.groups[g].value});
+      for (std::uint32_t k : cov.pixels[g]) {
+        if (k >= n) return make_error(ErrorCode::Argument, "baseline: a covered pixel outside the image");
+        out.push_back({k, strokes.groups[g].value});
+      }
   return out;
 }
 
@@ -661,8 +663,9 @@ float luminance(const float* rgb) { return 0.2126f * rgb[0] + 0.7152f * rgb[1] +
 
 }  // namespace
 
-Result<Field> luminance_illumination(const Image& image, const StrokeSet& strokes, bool colored) {
-  auto fixed = fixed_pixels(image, strokes);
+Result<Field> luminance_illumination(const Image& image, const StrokeSet& strokes, const StrokeCoverage& coverage,
+                                     bool colored) {
+  auto fixed = fixed_pixels(image, strokes, coverage);
   if (!fixed) return fixed.error();
   const Field lin = linear_field(image);
   const std::size_t N = lin.v.size() / 3;
@@ -686,8 +689,9 @@ Result<Field> luminance_illumination(const Image& image, const StrokeSet& stroke
   return s;
 }
 
-Result<Field> retinex_illumination(const Image& image, const StrokeSet& strokes, const RetinexOptions& opt) {
-  auto fixed = fixed_pixels(image, strokes);
+Result<Field> retinex_illumination(const Image& image, const StrokeSet& strokes, const StrokeCoverage& coverage,
+                                   const RetinexOptions& opt) {
+  auto fixed = fixed_pixels(image, strokes, coverage);
   if (!fixed) return fixed.error();
   const Field lin = linear_field(image);
   const int W = lin.width, H = lin.height;

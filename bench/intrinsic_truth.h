@@ -140,15 +140,18 @@ Field reflectance_of(const Field& linear, const Field& illumination);
 Image field_image(const Field& f, float gain = 1.0f);
 
 // Baselines: illumination estimates from the same input as the solver (the
-// sRGB-encoded image, linearised) and the same fixed-illumination strokes
-// (their pixels by cover_strokes). Errors: Argument (empty image; strokes on
-// another aspect ratio).
+// sRGB-encoded image, linearised) and the same fixed-illumination strokes:
+// their pixels are `coverage` (cover_strokes(strokes, width, height), as
+// the solver's IntrinsicSolver::solve(strokes, coverage)). Errors: Argument
+// (an empty image; a coverage of another number of groups, or a pixel
+// outside the image).
 //
 // Luminance: s = k·Y(I), Y the Rec. 709 luminance of linear I, k by least
 // squares on the fixed pixels, k = Σ Y t / Σ Y² (t: the stroke value; per
 // channel of t when colored, giving three channels); k = 1 without fixed
 // strokes.
-Result<Field> luminance_illumination(const Image& image, const StrokeSet& strokes, bool colored = false);
+Result<Field> luminance_illumination(const Image& image, const StrokeSet& strokes, const StrokeCoverage& coverage,
+                                     bool colored = false);
 
 // Retinex (Horn's, with the chromaticity classifier of Tappen, Freeman and
 // Adelson 2005): the difference of log I between 4-neighbours is a
@@ -159,9 +162,13 @@ Result<Field> luminance_illumination(const Image& image, const StrokeSet& stroke
 // links set to 0; s = exp, scaled by least squares in log to the fixed
 // pixels (log k = mean of log t − log s); without fixed strokes max s = 1.
 struct RetinexOptions {
+  // A middle value; on our scene (bench/quality_intrinsic) the smaller the
+  // better under white light, where shading keeps the chromaticity exactly:
+  // the quality program reports the best of 0.0003 … 0.1.
   double threshold = 0.02;
   bool colored = false;
 };
-Result<Field> retinex_illumination(const Image& image, const StrokeSet& strokes, const RetinexOptions& options = {});
+Result<Field> retinex_illumination(const Image& image, const StrokeSet& strokes, const StrokeCoverage& coverage,
+                                   const RetinexOptions& options = {});
 
 }  // namespace dcurves::bench

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -258,17 +259,18 @@ int run(const Args& a) {
     }
     add("ours, strokes moved ≤ 15 px (thesis 7.12)", moved);
     add("ours, fixed values off ≤ 5 % (thesis 5.19)", off);
-    const Field lum = need(luminance_illumination(t.image, script, colored), "luminance");
+    const StrokeCoverage cov = need(cover_strokes(script, t.width, t.height), "cover_strokes");
+    const Field lum = need(luminance_illumination(t.image, script, cov, colored), "luminance");
     add("luminance, scaled to the fixed strokes", {score(lum, reflectance_of(measured, lum), t)});
     double best_threshold = 0;
     Score best_retinex;
     Field retinex;
     best_retinex.err_s = 1e30;
-    for (double th : {0.001, 0.0025, 0.005, 0.01, 0.02, 0.04}) {
+    for (double th : {0.0003, 0.001, 0.003, 0.01, 0.03, 0.1}) {
       RetinexOptions ro;
       ro.threshold = th;
       ro.colored = colored;
-      Field s = need(retinex_illumination(t.image, script, ro), "retinex");
+      Field s = need(retinex_illumination(t.image, script, cov, ro), "retinex");
       const Score sc_r = score(s, reflectance_of(measured, s), t);
       if (sc_r.err_s < best_retinex.err_s) best_retinex = sc_r, best_threshold = th, retinex = std::move(s);
     }
@@ -276,6 +278,24 @@ int run(const Args& a) {
     std::snprintf(name, sizeof name, "Retinex, chromaticity threshold %g (best of 6)", best_threshold);
     add(name, {best_retinex});
     print_table(rows);
+    // Where the error is: ours (ground-truth values) by object.
+    {
+      const Field s = illumination_of(best);
+      std::vector<double> sum(t.scene.objects.size(), 0.0);
+      std::vector<std::size_t> count(t.scene.objects.size(), 0);
+      for (std::size_t k = 0; k < t.gbuffer.object.size(); ++k) {
+        const auto o = std::size_t(t.gbuffer.object[k]);
+        for (int c = 0; c < t.illumination.channels; ++c)
+          sum[o] += std::abs(double(s.at(k, c)) - t.illumination.at(k, c)) / t.illumination.channels;
+        ++count[o];
+      }
+      std::printf("\nours (ground-truth values) by object, per-pixel error of s (%%) and share of the image:");
+      for (std::size_t o = 0; o < sum.size(); ++o)
+        std::printf("%s %s %.2f (%.0f %%)", o ? "," : "", t.scene.objects[o].name.c_str(),
+                    100.0 * sum[o] / double(std::max<std::size_t>(count[o], 1)),
+                    100.0 * double(count[o]) / double(t.gbuffer.object.size()));
+      std::printf("; parts the solver found unconstrained and fixed at s = 1: %zu\n", best.stats.unconstrained.size());
+    }
 
     // Speed: a one-shot solve of the full script (matrix + solve).
     t0 = std::chrono::steady_clock::now();

@@ -309,10 +309,11 @@ struct Synthetic {
   Image image;
   Field s;
   StrokeSet strokes;
+  StrokeCoverage coverage;
 };
 
-// I = R·s sRGB-encoded; one fixed stroke over pixels (rows 4..8, columns
-// 2..12) where s = 1.
+// I = R·s sRGB-encoded; one fixed stroke of value 1 (rows 5..6, columns
+// 3..11) where s = 1.
 Synthetic synthetic(int W, int H, const std::function<glm::vec3(int, int)>& refl,
                     const std::function<float(int, int)>& illum) {
   Synthetic z;
@@ -336,6 +337,9 @@ Synthetic synthetic(int W, int H, const std::function<glm::vec3(int, int)>& refl
   g.kind = StrokeKind::FixedIllumination;
   g.value = {1, 1, 1};
   z.strokes.groups.push_back(g);
+  z.coverage.pixels.resize(1);
+  for (int i = 5; i <= 6; ++i)
+    for (int j = 3; j <= 11; ++j) z.coverage.pixels[0].push_back(std::uint32_t(i * W + j));
   return z;
 }
 
@@ -350,14 +354,24 @@ TEST(TruthBaselines, LuminanceIsExactForAGreyReflectance) {
   const int W = 64, H = 48;
   const Synthetic z = synthetic(W, H, [](int, int) { return glm::vec3(0.6f); },
                                 [&](int i, int j) { return smooth_illumination(i, j, W, H); });
-  auto s = luminance_illumination(z.image, z.strokes);
+  auto s = luminance_illumination(z.image, z.strokes, z.coverage);
   ASSERT_TRUE(s.ok()) << s.error().to_string();
   ASSERT_EQ(s->channels, 1);
   EXPECT_LT(*per_pixel_error(*s, z.s), 1e-3);
-  auto s3 = luminance_illumination(z.image, z.strokes, true);
+  auto s3 = luminance_illumination(z.image, z.strokes, z.coverage, true);
   ASSERT_TRUE(s3.ok());
   EXPECT_EQ(s3->channels, 3);
   EXPECT_LT(*per_pixel_error(*s3, z.s), 1e-3);
+}
+
+TEST(TruthBaselines, ACoverageOfOtherStrokesIsAnArgumentError) {
+  Synthetic z = synthetic(16, 16, [](int, int) { return glm::vec3(0.5f); }, [](int, int) { return 1.0f; });
+  StrokeCoverage none;
+  auto r = luminance_illumination(z.image, z.strokes, none);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::Argument);
+  z.coverage.pixels[0].push_back(16 * 16);
+  EXPECT_FALSE(retinex_illumination(z.image, z.strokes, z.coverage).ok());
 }
 
 // A Mondrian: rectangles of saturated colours (distinct chromaticities) ×
@@ -378,16 +392,16 @@ TEST(TruthBaselines, RetinexRecoversTheIlluminationOfAMondrian) {
   const Synthetic z = synthetic(W, H, refl, [&](int i, int j) { return smooth_illumination(i, j, W, H); });
   RetinexOptions ro;
   ro.threshold = 0.02;
-  auto s = retinex_illumination(z.image, z.strokes, ro);
+  auto s = retinex_illumination(z.image, z.strokes, z.coverage, ro);
   ASSERT_TRUE(s.ok()) << s.error().to_string();
   const double retinex = *per_pixel_error(*s, z.s);
   EXPECT_LT(retinex, 1.5);  // measured 0.93 %
-  auto lum = luminance_illumination(z.image, z.strokes);
+  auto lum = luminance_illumination(z.image, z.strokes, z.coverage);
   ASSERT_TRUE(lum.ok());
   EXPECT_GT(*per_pixel_error(*lum, z.s), 10 * retinex);
   // Colored: each channel integrated alone gives the same white s.
   ro.colored = true;
-  auto s3 = retinex_illumination(z.image, z.strokes, ro);
+  auto s3 = retinex_illumination(z.image, z.strokes, z.coverage, ro);
   ASSERT_TRUE(s3.ok());
   EXPECT_LT(*per_pixel_error(*s3, z.s), 1.5);
 }
