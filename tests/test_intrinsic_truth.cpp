@@ -244,6 +244,29 @@ TEST_F(TruthSceneTest, ScriptedStrokesLieOnTheImageAndMatchTheGroundTruth) {
   }
 }
 
+// What the solver sees: the script written as a stroke file and read back,
+// covered by cover_strokes, gives the same pixels as the stroke geometry.
+TEST_F(TruthSceneTest, ScriptedStrokesSurviveTheStrokeFile) {
+  ScriptOptions so;
+  so.strokes = 12;
+  const StrokeSet set = scripted_strokes(*colored, so);
+  auto back = read_strokes(write_strokes(set));
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  ASSERT_EQ(back->strokes.size(), set.strokes.size());
+  ASSERT_EQ(back->groups.size(), set.groups.size());
+  auto cov = cover_strokes(*back, colored->width, colored->height);
+  ASSERT_TRUE(cov.ok()) << cov.error().to_string();
+  for (std::size_t i = 0; i < set.strokes.size(); ++i) {
+    const Stroke &a = set.strokes[i], &b = back->strokes[i];
+    EXPECT_EQ(a.kind, b.kind);
+    const StrokeGroup &ga = set.groups[std::size_t(a.group)], &gb = back->groups[std::size_t(b.group)];
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(ga.value[std::size_t(c)], gb.value[std::size_t(c)], 1e-5) << i;
+    const auto px = pixels_of(a, colored->width, colored->height);
+    const auto& got = cov->pixels[std::size_t(b.group)];
+    EXPECT_EQ(std::vector<std::size_t>(got.begin(), got.end()), px) << i;
+  }
+}
+
 TEST_F(TruthSceneTest, ScriptIsDeterministicAndCountTakesItsFirstStrokes) {
   ScriptOptions so;
   so.strokes = 20;
