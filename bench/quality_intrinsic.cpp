@@ -10,9 +10,12 @@
 //    off by up to 5 % (several seeds: median and worst);
 //  - the baselines: luminance, and Retinex at the best of a few thresholds
 //    (chosen on this scene, which favours it);
+//  - the solve's designs: the pyramid against exact solves of the finest
+//    windows (--no-designs skips it);
 // printed as markdown tables, written as CSV, and as figures (PNG): the
 // image with its strokes, the ground truth, ours and the baselines.
-//   quality_intrinsic [OUT_DIR] [--size WxH] [--strokes N] [--seeds K] [--curve-step S]
+//   quality_intrinsic [OUT_DIR] [--size WxH] [--strokes N] [--seeds K] [--curve-step S] [--no-designs]
+//                     [--exact-large]   (also the exact 7×7 solve: about 6 minutes)
 #include <dcurves/convert/intrinsic.h>
 #include <dcurves/image/image_io.h>
 
@@ -38,6 +41,7 @@ namespace {
 struct Args {
   std::string out;
   int width = 800, height = 600, strokes = 50, seeds = 5, curve_step = 1;
+  bool designs = true, exact_large = false;
 };
 
 struct Score {
@@ -149,6 +153,65 @@ void print_table(const std::vector<Row>& rows) {
                   r.method.c_str(), r.runs, r.median.err_s, r.worst.err_s, r.median.lmse_s, r.worst.lmse_s,
                   r.median.err_r, r.worst.err_r, r.median.lmse_r, r.worst.lmse_r);
     }
+  }
+}
+
+// The solve's designs on the white-light scene at 400×300 (the exact solves
+// of the finest windows take minutes at 800×600): the coarse-to-fine
+// pyramid (the default) against the exact minimum of the finest windows,
+// factored by Eigen (3×3 windows; 7×7 with --exact-large), one level.
+void compare_designs(const std::filesystem::path& bunny, bool exact_large) {
+  {
+    // The pyramid's settings at 800×600: levels and refinement iterations.
+    TruthSceneOptions so;
+    if (std::filesystem::exists(bunny)) so.bunny = bunny.string();
+    auto t = make_truth_scene(so);
+    if (!t) fail(t.error().to_string());
+    const StrokeSet script = scripted_strokes(t.value());
+    std::printf("\n### pyramid settings (white light, 800x600, %zu strokes, ground-truth values)\n\n",
+                script.strokes.size());
+    std::printf("| levels | refine iterations | per-pixel error s (%%) | LMSE s |\n|---|---|---|---|\n");
+    for (const auto& [levels, refine] : std::vector<std::pair<int, int>>{
+             {4, 20}, {5, 5}, {5, 10}, {5, 20}, {5, 40}, {5, 200}, {6, 20}}) {
+      IntrinsicOptions o;
+      o.levels = levels;
+      o.refine_iterations = refine;
+      auto r = decompose_intrinsic(t.value().image, script, o);
+      if (!r) fail(r.error().to_string());
+      const Field s = illumination_of(r.value());
+      std::printf("| %d | %d | %.2f | %.4f |\n", levels, refine, per_pixel_error(s, t.value().illumination).value(),
+                  lmse(s, t.value().illumination).value());
+      std::fflush(stdout);
+    }
+  }
+  TruthSceneOptions so;
+  so.width = 400;
+  so.height = 300;
+  if (std::filesystem::exists(bunny)) so.bunny = bunny.string();
+  auto t = make_truth_scene(so);
+  if (!t) fail(t.error().to_string());
+  const StrokeSet script = scripted_strokes(t.value());
+  std::printf("\n### designs (white light, 400x300, %zu strokes, ground-truth values)\n\n", script.strokes.size());
+  std::printf("| design | per-pixel error s (%%) | LMSE s | seconds |\n|---|---|---|---|\n");
+  struct D {
+    const char* name;
+    int window, levels;
+  };
+  for (const D& d : {D{"pyramid, 3x3 windows (default)", 3, 0}, D{"exact, 3x3 windows (Eigen LDLT)", 3, 1},
+                     D{"exact, 7x7 windows (Eigen LDLT)", 7, 1}}) {
+    if (d.window == 7 && !exact_large) continue;  // about 6 minutes
+    IntrinsicOptions o;
+    o.window = d.window;
+    o.levels = d.levels;
+    if (d.levels == 1) o.direct_max_pixels = std::size_t(1) << 30;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = decompose_intrinsic(t.value().image, script, o);
+    if (!r) fail(r.error().to_string());
+    const double sec = seconds_since(t0);
+    const Field s = illumination_of(r.value());
+    std::printf("| %s | %.2f | %.4f | %.2f |\n", d.name, per_pixel_error(s, t.value().illumination).value(),
+                lmse(s, t.value().illumination).value(), sec);
+    std::fflush(stdout);
   }
 }
 
@@ -322,6 +385,7 @@ int run(const Args& a) {
     }
   }
   if (files) write_plot(a.out + "/curve.svg", curves);
+  if (a.designs) compare_designs(bunny, a.exact_large);
   return 0;
 }
 
@@ -340,10 +404,14 @@ int main(int argc, char** argv) {
       a.seeds = std::max(1, std::atoi(argv[++i]));
     } else if (s == "--curve-step" && more) {
       a.curve_step = std::max(1, std::atoi(argv[++i]));
+    } else if (s == "--exact-large") {
+      a.exact_large = true;
+    } else if (s == "--no-designs") {
+      a.designs = false;
     } else if (!s.empty() && s[0] != '-' && a.out.empty()) {
       a.out = s;
     } else {
-      fail("usage: quality_intrinsic [OUT_DIR] [--size WxH] [--strokes N] [--seeds K] [--curve-step S]");
+      fail("usage: quality_intrinsic [OUT_DIR] [--size WxH] [--strokes N] [--seeds K] [--curve-step S] [--no-designs] [--exact-large]");
     }
   }
   return run(a);

@@ -95,7 +95,7 @@ void add_solver_options(CLI::App* sub, DecomposeOpts& o, const std::string& prev
       ->check(odd_number());
   sub->add_option("--levels", o.io.levels,
                   "Pyramid levels, solved coarse to fine (§4): 1 = full size only; 0 = automatic\n"
-                  "(halve while the short side keeps >= 64 px, at most 6; the default)")
+                  "(halve while the short side keeps >= 32 px, at most 6; the default)")
       ->check(range(0, kMaxLevels));
   sub->add_option("--epsilon", o.io.epsilon,
                   "epsilon of eq. 7.6, the regularisation of the windows' planes (default " +

@@ -70,8 +70,9 @@ inline constexpr const char* kIntrinsicHelp =
       "path says constant reflectance (its pixels have one colour under varying light), constant\n"
       "illumination (one light over varying colours) or fixed illumination with its value (1 =\n"
       "fully lit); paths of one kind and one stroke colour form one constraint (spec/strokes.md).\n"
-      "Every part of the photo needs a fixed stroke; where one has none, its brightest pixel is\n"
-      "taken as fully lit, with a warning. Solved coarse to fine on a pyramid of the photo.";
+      "Every part of the photo cut off by black needs a fixed stroke; where one has none, its\n"
+      "brightest pixel is taken as fully lit, with a warning. Solved coarse to fine on a pyramid\n"
+      "of the photo.";
 
 inline constexpr const char* kRelightHelp =
     "Relight a photo: decompose it as `dcurves intrinsic` does (the same stroke file, spec/strokes.md,\n"

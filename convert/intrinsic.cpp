@@ -38,7 +38,7 @@ double seconds_since(Clock::time_point t) {
 
 constexpr std::size_t kGrain = 2048;  // pixels per parallel chunk
 constexpr std::size_t kMaxPixels = std::size_t(1) << 26;
-constexpr int kMinAutoSide = 64;  // automatic levels: the coarsest short side
+constexpr int kMinAutoSide = 32;  // automatic levels: the coarsest short side (docs/INTRINSIC.md: the measures)
 constexpr int kMaxLevels = 6;
 
 using Vec3d = std::array<double, 3>;
@@ -606,6 +606,40 @@ void upsample_a(const std::vector<double>& a, int cw, int ch_, int factor, const
   });
 }
 
+// A constant-reflectance group keeps only its pixels of the group's
+// material: under white light one reflectance has one chromaticity c =
+// I/ΣI (eq. 7.2), so pixels whose c is farther than kTrimChroma (L1) from
+// the group's per-channel median c, or too dark to tell, lie on another
+// material (a stroke that strayed over an edge) and would pull s towards
+// the two materials' colour ratio.
+constexpr double kTrimChroma = 0.06;
+void trim_to_material(const Level& lv, std::vector<std::uint32_t>& px) {
+  if (px.size() < 3) return;
+  std::vector<std::array<double, 3>> c(px.size());
+  std::array<std::vector<double>, 3> ch;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    const double* I = &lv.I[3 * px[k]];
+    const double sum = I[0] + I[1] + I[2];
+    for (int q = 0; q < 3; ++q) {
+      c[k][q] = sum > 0 ? I[q] / sum : -1.0;
+      if (sum >= 0.005) ch[q].push_back(c[k][q]);
+    }
+  }
+  if (ch[0].empty()) return;
+  double med[3];
+  for (int q = 0; q < 3; ++q) {
+    auto mid = ch[q].begin() + std::ptrdiff_t(ch[q].size() / 2);
+    std::nth_element(ch[q].begin(), mid, ch[q].end());
+    med[q] = *mid;
+  }
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    const double d = std::fabs(c[k][0] - med[0]) + std::fabs(c[k][1] - med[1]) + std::fabs(c[k][2] - med[2]);
+    if (d <= kTrimChroma) px[out++] = px[k];
+  }
+  px.resize(out);
+}
+
 struct UnionFind {
   std::vector<std::uint32_t> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
@@ -619,9 +653,7 @@ struct UnionFind {
   }
 };
 
-constexpr double kChromaLink = 0.05;    // |c_p − c_q|₁ of neighbours of one material
-constexpr double kStepLink = 0.01;      // or a step below this in every channel (noise in the dark)
-constexpr double kDarkSum = 1e-4;       // ΣI below: black, s = 0 is determined
+constexpr double kDarkSum = 0.005;  // ΣI (linear) below: too dark to carry a colour (≈ 5/255 in sRGB)
 constexpr double kMinPartFraction = 0.005;
 constexpr std::size_t kMinPartPixels = 64;
 
@@ -769,7 +801,9 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
       Group gr;
       gr.kind = sg.kind;
       gr.px = px;
-      (sg.kind == StrokeKind::ConstantReflectance ? st.reflectance_pixels : st.illumination_pixels) += px.size();
+      if (sg.kind == StrokeKind::ConstantReflectance && o.trim_reflectance && !o.colored)
+        trim_to_material(fine, gr.px);
+      (sg.kind == StrokeKind::ConstantReflectance ? st.reflectance_pixels : st.illumination_pixels) += gr.px.size();
       c0.groups.push_back(std::move(gr));
     }
   }
@@ -779,29 +813,22 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
     st.fixed_pixels += c0.fixed[p];
   }
 
-  // Parts with no fixed pixel: 4-neighbours of one material (chromaticity
-  // within kChromaLink, or a step below kStepLink: dark noise) are joined, and so are all pixels of a reflectance
-  // or illumination group; a part of at least kMinPartFraction of the image
-  // with no fixed pixel gets s = 1 at its brightest pixel (what the thesis'
-  // user does first, §5 "User Interactions"), and is reported.
+  // Parts with no fixed pixel. L couples every pixel to its windows' pixels
+  // through their colours (L_pq = δ_pq − I_pᵀG_kI_q summed over windows), so
+  // it propagates illumination across any non-black neighbourhood, a
+  // reflectance edge included (the two colours span the window's plane);
+  // it stops only where I ≈ 0, which fits any a. A part is therefore a
+  // 4-connected region of non-dark pixels (ΣI ≥ kDarkSum), joined also by
+  // every reflectance or illumination group; one of at least
+  // max(kMinPartPixels, kMinPartFraction·n) pixels with no fixed pixel gets
+  // s = 1 at its brightest pixel (what the thesis' user does first, §5
+  // "User Interactions": "each component needs a fixed stroke"), and is
+  // reported.
   {
     const double* I = fine.I.data();
-    std::vector<std::array<float, 3>> chroma(n);
     std::vector<std::uint8_t> dark(n);
-    for (std::size_t p = 0; p < n; ++p) {
-      const double s = I[3 * p] + I[3 * p + 1] + I[3 * p + 2];
-      dark[p] = s < kDarkSum;
-      for (int k = 0; k < 3; ++k) chroma[p][k] = dark[p] ? 0.f : float(I[3 * p + k] / s);
-    }
-    auto near = [&](std::size_t a, std::size_t b) {
-      if (dark[a] || dark[b]) return false;
-      const double* x = I + 3 * a;
-      const double* y = I + 3 * b;
-      const double step = std::max({std::fabs(x[0] - y[0]), std::fabs(x[1] - y[1]), std::fabs(x[2] - y[2])});
-      return step <= kStepLink || std::fabs(chroma[a][0] - chroma[b][0]) + std::fabs(chroma[a][1] - chroma[b][1]) +
-                                          std::fabs(chroma[a][2] - chroma[b][2]) <=
-                                      kChromaLink;
-    };
+    for (std::size_t p = 0; p < n; ++p) dark[p] = I[3 * p] + I[3 * p + 1] + I[3 * p + 2] < kDarkSum;
+    auto near = [&](std::size_t a, std::size_t b) { return !dark[a] && !dark[b]; };
     UnionFind uf(n);
     for (int i = 0; i < fine.h; ++i)
       for (int j = 0; j < fine.w; ++j) {
@@ -823,7 +850,7 @@ Result<Intrinsic> IntrinsicSolver::solve(const StrokeSet& strokes, const StrokeC
     }
     const std::size_t min_size = std::max<std::size_t>(kMinPartPixels, std::size_t(kMinPartFraction * double(n)));
     for (std::size_t p = 0; p < n; ++p) {
-      if (dark[p] || uf.parent[p] != p || has_fixed[p] || size[p] < min_size) continue;
+      if (uf.parent[p] != p || has_fixed[p] || size[p] < min_size) continue;
       const std::uint32_t b = brightest[p];
       c0.fixed[b] = 1;
       for (int k = 0; k < 3; ++k) c0.value[3 * b + k] = 1.0;
@@ -967,7 +994,8 @@ void distribution_downsample(const std::vector<double>& rgb, int w, int h, std::
   up = std::move(f.up);
 }
 
-std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, int h, int r, double eps) {
+namespace {
+Level windows_of(const std::vector<double>& rgb, int w, int h, int r, double eps) {
   Level lv;
   lv.w = w;
   lv.h = h;
@@ -975,6 +1003,12 @@ std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, 
   lv.span = 4 * r + 1;
   lv.I = rgb;
   build_windows(lv, eps);
+  return lv;
+}
+}  // namespace
+
+std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, int h, int r, double eps) {
+  Level lv = windows_of(rgb, w, h, r, eps);
   build_explicit(lv);
   const std::size_t n = lv.n(), s2 = std::size_t(lv.span) * lv.span;
   std::vector<double> A(n * n, 0.0);
@@ -990,26 +1024,14 @@ std::vector<double> dense_matting_matrix(const std::vector<double>& rgb, int w, 
 
 std::vector<double> matting_apply(const std::vector<double>& rgb, int w, int h, int r, double eps,
                                   const std::vector<double>& x) {
-  Level lv;
-  lv.w = w;
-  lv.h = h;
-  lv.r = r;
-  lv.span = 4 * r + 1;
-  lv.I = rgb;
-  build_windows(lv, eps);
+  Level lv = windows_of(rgb, w, h, r, eps);
   std::vector<double> y(lv.n());
   apply_L(lv, x.data(), y.data());
   return y;
 }
 
 std::vector<double> matting_diagonal(const std::vector<double>& rgb, int w, int h, int r, double eps) {
-  Level lv;
-  lv.w = w;
-  lv.h = h;
-  lv.r = r;
-  lv.span = 4 * r + 1;
-  lv.I = rgb;
-  build_windows(lv, eps);
+  Level lv = windows_of(rgb, w, h, r, eps);
   return lv.diagL;
 }
 

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -147,6 +148,16 @@ void add_fixes(const Intrinsic& d, std::vector<Constraint>& cons) {
     cons.push_back({StrokeKind::FixedIllumination, {std::uint32_t(pixel)}, {1, 1, 1}});
 }
 
+// The largest difference between channel ch of the solver's s and a literal
+// solve (clamped at 0 as the solver's output).
+double worst_difference(const Intrinsic& d, const Eigen::VectorXd& ref, int ch = 0) {
+  double worst = 0;
+  for (Eigen::Index p = 0; p < ref.size(); ++p)
+    worst = std::max(worst, std::fabs(double(d.illumination[std::size_t(p) * std::size_t(d.channels) + std::size_t(ch)]) -
+                                      std::max(0.0, ref[p])));
+  return worst;
+}
+
 // StrokeSet + coverage for a list of constraints (one group each).
 std::pair<StrokeSet, StrokeCoverage> strokes_of(const std::vector<Constraint>& cons, int w, int h) {
   StrokeSet set;
@@ -181,6 +192,7 @@ Result<Intrinsic> run(const Image& im, const StrokeSet& set, const StrokeCoverag
 IntrinsicOptions exact_options() {
   IntrinsicOptions o;
   o.linear_input = true;
+  o.trim_reflectance = false;  // the literal solve takes every stroke pixel
   o.levels = 1;
   o.tolerance = 1e-12;
   o.max_iterations = 100000;
@@ -250,10 +262,7 @@ TEST(Intrinsic, MonochromeSolveEqualsADirectSolve) {
   ASSERT_TRUE(d) << d.error().to_string();
   const Eigen::VectorXd ref = literal_solve(as_double(sc.image), w, h, 1, 1e-6, 0.7, cons, -1);
   ASSERT_EQ(d.value().channels, 1);
-  double worst = 0;
-  for (int p = 0; p < w * h; ++p)
-    worst = std::max(worst, std::fabs(double(d.value().illumination[p]) - std::max(0.0, ref[p])));
-  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(worst_difference(d.value(), ref), 1e-5);
   EXPECT_LT(d.value().stats.residual, 1e-10);
   EXPECT_EQ(d.value().stats.fixed_pixels, 10u);
   EXPECT_TRUE(d.value().stats.unconstrained.empty());
@@ -277,10 +286,7 @@ TEST(Intrinsic, ColouredSolveEqualsADirectSolvePerChannel) {
   add_fixes(d.value(), cons);
   for (int c = 0; c < 3; ++c) {
     const Eigen::VectorXd ref = literal_solve(as_double(sc.image), w, h, 1, 1e-6, 1.0, cons, c);
-    double worst = 0;
-    for (int p = 0; p < w * h; ++p)
-      worst = std::max(worst, std::fabs(double(d.value().illumination[3 * p + c]) - std::max(0.0, ref[p])));
-    EXPECT_LT(worst, 1e-5) << "channel " << c;
+    EXPECT_LT(worst_difference(d.value(), ref, c), 1e-5) << "channel " << c;
   }
 }
 
@@ -296,10 +302,7 @@ TEST(Intrinsic, LargerWindowEqualsADirectSolve) {
   ASSERT_TRUE(d) << d.error().to_string();
   add_fixes(d.value(), cons);
   const Eigen::VectorXd ref = literal_solve(as_double(sc.image), w, h, 2, 1e-6, 1.0, cons, -1);
-  double worst = 0;
-  for (int p = 0; p < w * h; ++p)
-    worst = std::max(worst, std::fabs(double(d.value().illumination[p]) - std::max(0.0, ref[p])));
-  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(worst_difference(d.value(), ref), 1e-5);
 }
 
 // One reflectance everywhere: I = s·R0 satisfies the model (a·R0 = 1 in every
@@ -417,8 +420,9 @@ TEST(Intrinsic, ResultDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(a.value().reflectance.rgb, b.value().reflectance.rgb);
 }
 
-// Two materials that share no window of similar colour and no stroke: the
-// one with no fixed stroke is reported, and fixed at its brightest pixel.
+// Two parts separated by black (where L carries nothing): the one with no
+// fixed stroke is reported, and fixed at its brightest pixel. A reflectance
+// edge alone does not separate parts.
 TEST(Intrinsic, UnconstrainedPartIsReported) {
   const int w = 40, h = 20;
   Image im;
@@ -429,12 +433,21 @@ TEST(Intrinsic, UnconstrainedPartIsReported) {
     for (int j = 0; j < w; ++j) {
       const float s = 0.4f + 0.5f * float(j % 20) / 19.0f;
       const float R[3] = {j < 20 ? 0.8f : 0.1f, j < 20 ? 0.2f : 0.7f, 0.3f};
-      for (int c = 0; c < 3; ++c) im.rgb[3 * (i * w + j) + c] = s * R[c];
+      const bool gap = j >= 17 && j < 20;  // black, between the halves
+      for (int c = 0; c < 3; ++c) im.rgb[3 * (i * w + j) + c] = gap ? 0.0f : s * R[c];
     }
-  std::vector<Constraint> cons = {{StrokeKind::FixedIllumination, box(w, 5, 19, 6, 19), {0.9f, 0.9f, 0.9f}}};
+  std::vector<Constraint> cons = {{StrokeKind::FixedIllumination, box(w, 5, 15, 6, 16), {0.9f, 0.9f, 0.9f}}};
   const auto [set, cov] = strokes_of(cons, w, h);
   IntrinsicOptions o = exact_options();
   o.tolerance = 1e-9;
+  // Without the gap: one part, nothing reported.
+  Image joined = im;
+  for (int i = 0; i < h; ++i)
+    for (int j = 17; j < 20; ++j)
+      for (int c = 0; c < 3; ++c) joined.rgb[3 * (i * w + j) + c] = 0.5f * im.rgb[3 * (i * w + 16) + c];
+  auto one = run(joined, set, cov, o);
+  ASSERT_TRUE(one);
+  EXPECT_TRUE(one.value().stats.unconstrained.empty());
   auto d = run(im, set, cov, o);
   ASSERT_TRUE(d) << d.error().to_string();
   ASSERT_EQ(d.value().stats.unconstrained.size(), 1u);
@@ -444,8 +457,8 @@ TEST(Intrinsic, UnconstrainedPartIsReported) {
   EXPECT_NEAR(d.value().illumination[b], 1.0, 1e-6);
   for (float v : d.value().illumination) EXPECT_TRUE(std::isfinite(v));
   // Joined to the left half by a constant-illumination stroke across the
-  // edge, the right half is constrained.
-  cons.push_back({StrokeKind::ConstantIllumination, box(w, 10, 17, 10, 22)});
+  // gap, the right half is constrained.
+  cons.push_back({StrokeKind::ConstantIllumination, box(w, 10, 15, 10, 22)});
   const auto [set2, cov2] = strokes_of(cons, w, h);
   auto e = run(im, set2, cov2, o);
   ASSERT_TRUE(e);
@@ -514,6 +527,40 @@ TEST(Intrinsic, RelightComposesReflectanceAndIllumination) {
       const double s = std::max(0.0, 1.0 - d.value().illumination[p]) * inv.tint[c];
       ASSERT_NEAR(srgb_to_linear(night.rgb[3 * p + c]), R * s, 1e-4);
     }
+}
+
+// A constant-reflectance stroke that strays over a material edge keeps only
+// its pixels of the stroke's own material (the median chromaticity): the
+// result equals the literal solve of the stroke cut at the edge.
+TEST(Intrinsic, ReflectanceStrokeKeepsItsMaterial) {
+  const int w = 30, h = 20;
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.rgb.resize(3 * w * h);
+  for (int i = 0; i < h; ++i)
+    for (int j = 0; j < w; ++j) {
+      const float s = 0.3f + 0.6f * float(i) / float(h - 1);
+      const float R[3] = {j < 20 ? 0.8f : 0.2f, j < 20 ? 0.4f : 0.3f, j < 20 ? 0.2f : 0.9f};
+      for (int c = 0; c < 3; ++c) im.rgb[3 * (i * w + j) + c] = s * R[c];
+    }
+  // Rows 2-17 of column 5 (orange) and 3 stray pixels of column 22 (blue).
+  std::vector<std::uint32_t> stroke = box(w, 2, 5, 17, 5);
+  for (int i : {4, 9, 14}) stroke.push_back(std::uint32_t(i * w + 22));
+  std::sort(stroke.begin(), stroke.end());
+  std::vector<Constraint> cons = {{StrokeKind::FixedIllumination, box(w, 19, 8, 19, 9), {0.9f, 0.9f, 0.9f}},
+                                  {StrokeKind::FixedIllumination, box(w, 19, 26, 19, 27), {0.9f, 0.9f, 0.9f}},
+                                  {StrokeKind::ConstantReflectance, stroke}};
+  const auto [set, cov] = strokes_of(cons, w, h);
+  IntrinsicOptions o = exact_options();
+  o.trim_reflectance = true;
+  auto d = run(im, set, cov, o);
+  ASSERT_TRUE(d) << d.error().to_string();
+  EXPECT_EQ(d.value().stats.reflectance_pixels, 16u);
+  cons[2].px = box(w, 2, 5, 17, 5);
+  std::vector<double> I(im.rgb.begin(), im.rgb.end());
+  const Eigen::VectorXd ref = literal_solve(I, w, h, 1, 1e-6, 1.0, cons, -1);
+  EXPECT_LT(worst_difference(d.value(), ref), 1e-5);
 }
 
 TEST(Intrinsic, BadArgumentsAreErrors) {

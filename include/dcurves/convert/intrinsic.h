@@ -54,8 +54,16 @@ struct IntrinsicOptions {
   double weight = 1.0;   // w of eq. 7.16, ≥ 0
   bool colored = false;  // §3.3: one solve per channel (illumination is RGB)
   bool linear_input = false;  // the image is already linear light
+  // Constant-reflectance strokes keep only their pixels of one material:
+  // those within 0.06 (L1) of the stroke group's median chromaticity I/ΣI
+  // (one reflectance has one chromaticity under white light, eq. 7.2), so a
+  // stroke that strays over a material edge does not tie two reflectances
+  // (the strokes moved by 15 px of Table 7.1). Not with colored, where the
+  // strokes mark reflectance under changing light colour (§5).
+  bool trim_reflectance = true;
   // Pyramid levels (§4): 1 = solve at full size only; 0 = automatic (halve
-  // while the coarse image keeps ≥ 64 pixels on its short side, at most 6).
+  // while the coarse image keeps ≥ 32 pixels on its short side, at most 6:
+  // 5 levels at 800×600; the coarse levels act as larger windows, §4).
   int levels = 0;
   // The coarsest level is solved exactly (Eigen's sparse LDLᵀ) when it has
   // at most direct_max_pixels pixels, else by PCG until the residual's norm is below
@@ -86,13 +94,14 @@ struct IntrinsicStats {
   double residual = 0;               // relative residual at the finest level
   std::size_t nonzeros = 0;          // of L at the finest level
   std::size_t fixed_pixels = 0, reflectance_pixels = 0, illumination_pixels = 0;
-  // Parts of one material with no fixed pixel: their illumination has no
-  // scale (§5: "each component needs a fixed stroke"). A part joins
-  // 4-neighbours whose chromaticities I/ΣI differ by ≤ 0.05 (L1) or whose
-  // colours differ by ≤ 0.01 in every linear channel, and all the pixels of
-  // a reflectance or illumination group. Parts of at least max(64, 0.5 % of
-  // the image) pixels are solved with s = 1 fixed at their brightest pixel
-  // and listed here as that pixel (k = i·width + j) with their size.
+  // Parts with no fixed pixel: their illumination has no scale (§5: "each
+  // component needs a fixed stroke"). L carries illumination across any
+  // coloured neighbourhood, reflectance edges included, and stops only
+  // where I ≈ 0; so a part is a 4-connected region of pixels with ΣI ≥
+  // 0.005 (linear), joined also by each reflectance or illumination group.
+  // Parts of at least max(64, 0.5 % of the image) pixels are solved with
+  // s = 1 fixed at their brightest pixel and listed here as that pixel
+  // (k = i·width + j) with their size.
   std::vector<std::pair<std::size_t, std::size_t>> unconstrained;  // (pixel, pixel count)
   std::size_t strokes_outside = 0;   // strokes that cover no pixel of the image
   double matrix_seconds = 0, solve_seconds = 0;
