@@ -944,29 +944,35 @@ Result<Intrinsic> decompose_intrinsic(const Image& image, const StrokeSet& strok
   return solver.solve(strokes);
 }
 
-Image illumination_image(const Intrinsic& d, bool linear) {
+namespace {
+// s at pixel p for colour channel k (a grey illumination serves every channel).
+float illumination_at(const Intrinsic& d, std::size_t p, int k) {
+  return d.illumination[std::size_t(d.channels) * p + std::size_t(d.channels == 3 ? k : 0)];
+}
+Image image_like(const Intrinsic& d) {
   Image im;
   im.width = d.width;
   im.height = d.height;
-  const std::size_t n = std::size_t(d.width) * d.height;
-  im.rgb.resize(3 * n);
-  for (std::size_t p = 0; p < n; ++p)
+  im.rgb.resize(3 * std::size_t(d.width) * d.height);
+  return im;
+}
+}  // namespace
+
+Image illumination_image(const Intrinsic& d, bool linear) {
+  Image im = image_like(d);
+  for (std::size_t p = 0; p < im.rgb.size() / 3; ++p)
     for (int k = 0; k < 3; ++k) {
-      const float s = d.illumination[std::size_t(d.channels) * p + (d.channels == 3 ? k : 0)];
+      const float s = illumination_at(d, p, k);
       im.rgb[3 * p + k] = linear ? s : linear_to_srgb(s);
     }
   return im;
 }
 
 Image relight(const Intrinsic& d, const RelightOptions& o) {
-  Image im;
-  im.width = d.width;
-  im.height = d.height;
-  const std::size_t n = std::size_t(d.width) * d.height;
-  im.rgb.resize(3 * n);
-  for (std::size_t p = 0; p < n; ++p)
+  Image im = image_like(d);
+  for (std::size_t p = 0; p < im.rgb.size() / 3; ++p)
     for (int k = 0; k < 3; ++k) {
-      float s = d.illumination[std::size_t(d.channels) * p + (d.channels == 3 ? k : 0)];
+      float s = illumination_at(d, p, k);
       if (o.invert) s = 1.0f - s;
       s = std::max(0.0f, float(o.gain) * s * o.tint[k]);
       const float Re = d.reflectance.rgb[3 * p + k];
