@@ -312,6 +312,7 @@ bool cover(const Segment& s, int W, int H, std::vector<std::uint32_t>& out) {
 }
 
 struct Script {
+  Script(const TruthScene& scene, int w, int h) : t(scene), W(w), H(h) {}
   const TruthScene& t;
   int W, H;
   double scale = 1;  // lengths and gaps × min(W, H)/600
@@ -473,7 +474,7 @@ std::array<float, 3> group_colour(StrokeKind kind, int index) {
 }  // namespace
 
 StrokeSet scripted_strokes(const TruthScene& t, const ScriptOptions& opt) {
-  Script sc{t, t.width, t.height};
+  Script sc(t, t.width, t.height);
   sc.scale = std::max(0.25, std::min(t.width, t.height) / 600.0);
   const std::size_t objs = t.scene.objects.size();
   sc.pixels.resize(objs);

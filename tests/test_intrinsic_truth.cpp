@@ -233,9 +233,12 @@ TEST_F(TruthSceneTest, ScriptedStrokesLieOnTheImageAndMatchTheGroundTruth) {
           EXPECT_LE(hi - lo, (t == white.get() ? 0.0101f : 0.05f) * hi) << i;
           EXPECT_GT(mean, 0.6) << i;  // a lit place
         }
-        if (s.kind == StrokeKind::ConstantIllumination) EXPECT_LE(hi - lo, 0.0101f * hi) << i;
-        if (s.kind == StrokeKind::ConstantReflectance)
+        if (s.kind == StrokeKind::ConstantIllumination) {
+          EXPECT_LE(hi - lo, 0.0101f * hi) << i;
+        }
+        if (s.kind == StrokeKind::ConstantReflectance) {
           for (std::size_t k : px) ASSERT_EQ(t->reflectance.v[3 * k + c], t->reflectance.v[3 * px[0] + c]) << i;
+        }
       }
     }
     EXPECT_GE(kinds[int(StrokeKind::ConstantReflectance)], 8);
