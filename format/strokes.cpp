@@ -403,6 +403,13 @@ class StrokeReader {
       d += ',';
       num(y);
     };
+    // A quarter ellipse of radii (rx, ry) to (ex, ey), clockwise on the screen.
+    auto arc = [&](double rx, double ry, double ex, double ey) {
+      d += " A ";
+      pt(rx, ry);
+      d += " 0 0 1 ";
+      pt(ex, ey);
+    };
     if (local == "polyline" || local == "polygon") {
       std::string_view s = n.attribute("points").value();
       std::size_t pos = 0;
@@ -462,18 +469,12 @@ class StrokeReader {
       if (rx < 0 || ry < 0) return err(n, ErrorCode::Invalid, tag(n) + ": a radius is negative");
       if (rx == 0 || ry == 0) return std::string();
       const double x = *cx, y = *cy;
-      auto arc = [&](double ex, double ey) {
-        d += " A ";
-        pt(rx, ry);
-        d += " 0 0 1 ";
-        pt(ex, ey);
-      };
       d += "M ";
       pt(x + rx, y);
-      arc(x, y + ry);
-      arc(x - rx, y);
-      arc(x, y - ry);
-      arc(x + rx, y);
+      arc(rx, ry, x, y + ry);
+      arc(rx, ry, x - rx, y);
+      arc(rx, ry, x, y - ry);
+      arc(rx, ry, x + rx, y);
       d += " Z";
       return d;
     }
@@ -508,26 +509,20 @@ class StrokeReader {
       d += " Z";
       return d;
     }
-    auto arc = [&](double ex, double ey) {
-      d += " A ";
-      pt(rx, ry);
-      d += " 0 0 1 ";
-      pt(ex, ey);
-    };
     d += "M ";
     pt(x + rx, y);
     d += " H ";
     num(x + w - rx);
-    arc(x + w, y + ry);
+    arc(rx, ry, x + w, y + ry);
     d += " V ";
     num(y + h - ry);
-    arc(x + w - rx, y + h);
+    arc(rx, ry, x + w - rx, y + h);
     d += " H ";
     num(x + rx);
-    arc(x, y + h - ry);
+    arc(rx, ry, x, y + h - ry);
     d += " V ";
     num(y + ry);
-    arc(x + rx, y);
+    arc(rx, ry, x + rx, y);
     d += " Z";
     return d;
   }
