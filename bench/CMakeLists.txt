@@ -74,13 +74,9 @@ if(TARGET dcurves_scene)
   target_link_libraries(quality_stylize3d PRIVATE dcurves::scene dcurves::image dcurves::convert)
 endif()
 if(TARGET dcurves_scene AND TARGET dcurves_convert)
-  # Intrinsic images (thesis ch. 7 §5): the ground-truth scene, scripted
-  # strokes, measures and baselines, shared by the quality program
-  # (scripts/quality-intrinsic) and the speed benchmark; the unit test
-  # compiles the source itself (tests come before bench/).
-  add_library(dcurves_intrinsic_truth STATIC intrinsic_truth.cpp)
-  target_include_directories(dcurves_intrinsic_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dcurves_intrinsic_truth PUBLIC dcurves::scene dcurves::convert dcurves::format)
+  # Intrinsic images: the ground truth (scripts/quality-intrinsic) and the
+  # speed benchmark.
+  include(intrinsic_truth.cmake)
   add_executable(quality_intrinsic quality_intrinsic.cpp)
   target_link_libraries(quality_intrinsic PRIVATE dcurves_intrinsic_truth dcurves::image)
   add_executable(bench_intrinsic bench_intrinsic.cpp)

@@ -3,28 +3,41 @@
 # OpenCV (vectorize, sample-colors, abstract, simplify-video, watercolor,
 # stylize-3d) and on the convert module (intrinsic, relight) are in the vision plugin
 # (dcurves-vision.so), loaded only when one of them runs.
-set(DCURVES_CLI_COMMON common.cpp files.cpp color_option.cpp progress.cpp)
-add_executable(dcurves_cli main.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
+# Each source is compiled once: object libraries shared by the executable,
+# the plugin, the manual generator (dcurves_docgen) and test_progress.
+add_library(dcurves_cli_common OBJECT common.cpp files.cpp color_option.cpp progress.cpp)
+target_link_libraries(dcurves_cli_common PUBLIC dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
+add_library(dcurves_cli_commands OBJECT cmd_document.cpp cmd_render.cpp cmd_animate.cpp)
+target_compile_definitions(dcurves_cli_commands PRIVATE DCURVES_HAVE_raster)
+target_link_libraries(dcurves_cli_commands PUBLIC dcurves_cli_common)
+if(TARGET dcurves_mesh)
+  target_link_libraries(dcurves_cli_commands PUBLIC dcurves::mesh)
+  target_compile_definitions(dcurves_cli_commands PRIVATE DCURVES_HAVE_mesh)
+endif()
+add_executable(dcurves_cli main.cpp)
 set_target_properties(dcurves_cli PROPERTIES OUTPUT_NAME dcurves
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(dcurves_cli PRIVATE DCURVES_VERSION="${PROJECT_VERSION}" DCURVES_HAVE_raster)
-target_link_libraries(dcurves_cli PRIVATE dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
+target_link_libraries(dcurves_cli PRIVATE dcurves_cli_commands dcurves_cli_common)
 if(TARGET dcurves_mesh)
-  target_link_libraries(dcurves_cli PRIVATE dcurves::mesh)
   target_compile_definitions(dcurves_cli PRIVATE DCURVES_HAVE_mesh)
 endif()
 install(TARGETS dcurves_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
-  dcurves_add_plugin(vision vision_main.cpp cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
-    cmd_watercolor.cpp cmd_intrinsic.cpp ${DCURVES_CLI_COMMON})
+  add_library(dcurves_cli_vision OBJECT cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
+    cmd_watercolor.cpp cmd_intrinsic.cpp)
+  target_link_libraries(dcurves_cli_vision PUBLIC dcurves_cli_common dcurves::vectorize dcurves::convert
+    dcurves::structure opencv_core)
   if(TARGET dcurves_scene)
-    target_sources(dcurves_plugin_vision PRIVATE cmd_stylize3d.cpp)
-    target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::scene)
+    target_sources(dcurves_cli_vision PRIVATE cmd_stylize3d.cpp)
+    target_link_libraries(dcurves_cli_vision PUBLIC dcurves::scene)
+  endif()
+  dcurves_add_plugin(vision vision_main.cpp)
+  if(TARGET dcurves_scene)
     target_compile_definitions(dcurves_plugin_vision PRIVATE DCURVES_HAVE_scene)
   endif()
-  target_link_libraries(dcurves_plugin_vision PRIVATE dcurves::vectorize dcurves::convert
-    dcurves::structure dcurves::raster dcurves::image dcurves::format CLI11::CLI11 opencv_core)
+  target_link_libraries(dcurves_plugin_vision PRIVATE dcurves_cli_vision dcurves_cli_common)
   # The executable needs the plugin at run time.
   add_dependencies(dcurves_cli dcurves_plugin_vision)
 endif()
@@ -39,24 +52,19 @@ endforeach()
 # executable and the plugin, at build time, into build/share/ (the install
 # layout); `cmake --install` copies them (component "doc").
 set(DCURVES_MANUAL_DATE "2026-12-17")  # the manual's date: set with the version
-add_executable(dcurves_docgen docgen.cpp cmd_document.cpp cmd_render.cpp cmd_animate.cpp ${DCURVES_CLI_COMMON})
+add_executable(dcurves_docgen docgen.cpp)
 target_compile_definitions(dcurves_docgen PRIVATE DCURVES_VERSION="${PROJECT_VERSION}" DCURVES_HAVE_raster)
 set_source_files_properties(docgen.cpp PROPERTIES COMPILE_DEFINITIONS
   "DCURVES_MANUAL_DATE=\"${DCURVES_MANUAL_DATE}\";DCURVES_DESCRIPTION=\"${PROJECT_DESCRIPTION}\"")
-target_link_libraries(dcurves_docgen PRIVATE dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
+target_link_libraries(dcurves_docgen PRIVATE dcurves_cli_commands dcurves_cli_common)
 if(TARGET dcurves_mesh)
-  target_link_libraries(dcurves_docgen PRIVATE dcurves::mesh)
   target_compile_definitions(dcurves_docgen PRIVATE DCURVES_HAVE_mesh)
 endif()
-if(TARGET dcurves_vectorize AND TARGET dcurves_convert)
-  target_sources(dcurves_docgen PRIVATE cmd_vectorize.cpp cmd_abstract.cpp cmd_simplify_video.cpp
-    cmd_watercolor.cpp cmd_intrinsic.cpp)
+if(TARGET dcurves_cli_vision)
+  target_link_libraries(dcurves_docgen PRIVATE dcurves_cli_vision)
   if(TARGET dcurves_scene)
-    target_sources(dcurves_docgen PRIVATE cmd_stylize3d.cpp)
-    target_link_libraries(dcurves_docgen PRIVATE dcurves::scene)
     set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_HAVE_scene)
   endif()
-  target_link_libraries(dcurves_docgen PRIVATE dcurves::vectorize dcurves::convert dcurves::structure)
   set_property(SOURCE docgen.cpp APPEND PROPERTY COMPILE_DEFINITIONS DCURVES_DOCGEN_VISION)
 endif()
 set(DCURVES_DOCS_DIR ${PROJECT_BINARY_DIR}/share)

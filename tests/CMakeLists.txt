@@ -63,18 +63,17 @@ foreach(t test_vectorize test_structure test_abstract test_vectorize_parts test_
     target_link_libraries(${t} PRIVATE opencv_core opencv_imgproc)
   endif()
 endforeach()
-# The progress display's formatter is compiled into its test; the pseudo-
+# The progress display's formatter (the CLI's common objects); the pseudo-
 # terminal test needs forkpty() (libutil).
 if(TARGET test_progress)
-  target_sources(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli/progress.cpp)
   target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-  target_link_libraries(test_progress PRIVATE CLI11::CLI11 util)
+  target_link_libraries(test_progress PRIVATE dcurves_cli_common CLI11::CLI11 util)
 endif()
-# The intrinsic-image ground truth (bench/intrinsic_truth.cpp) is compiled
-# into its test: bench/ comes after tests/ and may be off.
+# The intrinsic-image ground truth (bench/intrinsic_truth.cpp), a library
+# shared with bench/ (which may be off).
 if(TARGET test_intrinsic_truth)
-  target_sources(test_intrinsic_truth PRIVATE ${PROJECT_SOURCE_DIR}/bench/intrinsic_truth.cpp)
-  target_include_directories(test_intrinsic_truth PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  include(${PROJECT_SOURCE_DIR}/bench/intrinsic_truth.cmake)
+  target_link_libraries(test_intrinsic_truth PRIVATE dcurves_intrinsic_truth)
 endif()
 # The animate CLI test reads its videos back with OpenCV; the frames test
 # compares its video reader with OpenCV's.
@@ -100,7 +99,7 @@ if(TARGET dcurves_capi)
   add_test(NAME Install.ConsumerBuilds COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
-    -DPC_STATIC=$<IF:$<BOOL:${BUILD_SHARED_LIBS}>,,--static>
+    -DPC_STATIC=$<IF:$<BOOL:${BUILD_SHARED_LIBS}>,,--static> -DSANITIZE=${DCURVES_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600)
 endif()

@@ -19,9 +19,9 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 using namespace dcurves;
@@ -44,9 +44,14 @@ constexpr double kSlowdown = 1;
 
 const Rgb kRed(0.9, 0.1, 0.1), kBlue(0.1, 0.2, 0.8);
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// CPU seconds of the calling thread (build_mesh runs on it alone): the
+// runaway guards below measure work, not the load of a shared machine.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
+double seconds_since(double t0) { return cpu_now() - t0; }
 
 // Every triangle positive with area > 1e-12, every vertex inside the canvas
 // (± 1e-9), areas summing to the canvas area, values finite.
@@ -391,7 +396,7 @@ TEST(MeshFuzz, RandomCurveSoups) {
       curves.push_back(c);
     }
     Document d = doc_of(W, H, curves);
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_now();
     auto r = build_mesh(d);
     const double sec = seconds_since(t0);
     slowest = std::max(slowest, sec);
@@ -488,7 +493,7 @@ TEST(MeshLimit, ConstraintPoints) {
   }
   c.left = {{0, kRed}};
   c.right = {{0, kBlue}};
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = cpu_now();
   auto r = build_mesh(doc_of(512, 512, {c}));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::Limit) << r.error().to_string();
@@ -648,7 +653,7 @@ TEST(MeshPeer, SolveMatchesMultigrid) {
   for (const char* name : {"zephyr.xml", "lady_bug.xml", "poivron.xml", "face.xml", "fish.xml"}) {
     auto doc = load_document((dir / name).string());
     ASSERT_TRUE(doc.ok()) << doc.error().to_string();
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_now();
     auto r = build_mesh(*doc);
     const double sec = seconds_since(t0);
     ASSERT_TRUE(r.ok()) << r.error().to_string();
@@ -707,7 +712,7 @@ TEST(MeshPeer, CrossingCurvesFile) {
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
   auto doc = load_document(file.string());
   ASSERT_TRUE(doc.ok()) << doc.error().to_string();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = cpu_now();
   auto r = build_mesh(*doc);
   const double sec = seconds_since(t0);
   ASSERT_TRUE(r.ok()) << r.error().to_string();

@@ -23,6 +23,17 @@ function(check_light exe)
   endif()
 endfunction()
 
+# A sanitized build (SANITIZE, from DCURVES_SANITIZE): its libraries need the
+# sanitizer runtimes linked into the consumer too. CMake reads the variables
+# at the consumers' first configure; the pkg-config build adds them itself.
+set(san "")
+if(SANITIZE)
+  set(san -fsanitize=${SANITIZE})
+  foreach(v CFLAGS CXXFLAGS LDFLAGS)
+    set(ENV{${v}} "${san}")
+  endforeach()
+endif()
+
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/src)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
@@ -50,12 +61,12 @@ run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/lib/pkgconfig
     pkg-config --cflags --libs ${PC_STATIC} dcurves)
 string(STRIP "${out}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
-run(${CC} -std=c11 -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
+run(${CC} -std=c11 ${san} -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
 # Shared libraries: the program finds them through its RPATH.
 if(NOT PC_STATIC)
   list(APPEND flags -Wl,-rpath,${WORK_DIR}/prefix/lib)
 endif()
-run(${CC} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
+run(${CC} ${san} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
 run(${WORK_DIR}/example-pc ${sample})
 message(STATUS "pkg-config: ${out}")
 if(NOT out STREQUAL first)
