@@ -142,6 +142,21 @@ if(TARGET dcurves_structure)
 else()
   set(DCURVES_HAVE_VISION 0)
 endif()
+# Relocatable: the prefix is found from the file's own folder (LIBDIR is
+# lib/<multiarch> for prefix /usr on Debian: one level more than lib/).
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(DCURVES_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH DCURVES_PC_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+  string(REGEX REPLACE "/$" "" DCURVES_PC_PREFIX "\${pcfiledir}/${DCURVES_PC_PREFIX}")
+endif()
+foreach(d LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${d}}")
+    set(DCURVES_PC_${d} "${CMAKE_INSTALL_${d}}")
+  else()
+    set(DCURVES_PC_${d} "\${prefix}/${CMAKE_INSTALL_${d}}")
+  endif()
+endforeach()
 configure_file(cmake/dcurves.pc.in ${PROJECT_BINARY_DIR}/dcurves.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/dcurves.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 include(CMakePackageConfigHelpers)
@@ -152,6 +167,13 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake ${PROJECT_BINARY_DIR}/dcurvesConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dcurves)
+
+# The extension in Inkscape's system folder (for prefix /usr:
+# /usr/share/inkscape/extensions/).
+add_subdirectory(inkscape)
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT doc)
+# cpack -G DEB: the Debian package (docs/PACKAGING.md).
+include(cmake/Packaging.cmake)
 
 if(DCURVES_BUILD_TESTS)
   enable_testing()

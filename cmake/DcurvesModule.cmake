@@ -18,7 +18,10 @@ function(dcurves_add_module name)
   # Installed as dcurves::NAME (cmake/dcurvesConfig.cmake.in).
   set_target_properties(dcurves_${name} PROPERTIES EXPORT_NAME ${name})
   if(BUILD_SHARED_LIBS)
-    set_target_properties(dcurves_${name} PROPERTIES INSTALL_RPATH "$ORIGIN")
+    # libdcurves_NAME.so.0.1 (SONAME): the ABI is the minor version's, as in
+    # dcurvesConfigVersion.cmake (SameMinorVersion).
+    set_target_properties(dcurves_${name} PROPERTIES INSTALL_RPATH "$ORIGIN"
+      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   endif()
   install(TARGETS dcurves_${name} EXPORT dcurvesTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -100,9 +100,34 @@ if(TARGET dcurves_capi)
   add_test(NAME Install.ConsumerBuilds COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
     -DPC_STATIC=$<IF:$<BOOL:${BUILD_SHARED_LIBS}>,,--static>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-  set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600)
+  # dcurves_install: it and Package.InstallsAndRuns install this build tree
+  # (cmake --install, cpack), one at a time.
+  set_tests_properties(Install.ConsumerBuilds PROPERTIES LABELS slow TIMEOUT 600
+    RESOURCE_LOCK dcurves_install)
+endif()
+
+# The Debian package of a shared build (cmake/Packaging.cmake): cpack, then
+# the package extracted into a scratch root and run (tests/package/check_deb.sh).
+if(BUILD_SHARED_LIBS AND TARGET dcurves_capi)
+  # What the package must hold: each library's SONAME file and each plugin.
+  set(_libs "")
+  get_property(_modules GLOBAL PROPERTY DCURVES_MODULES)
+  foreach(m ${_modules})
+    string(APPEND _libs " $<TARGET_SONAME_FILE_NAME:dcurves_${m}>")
+  endforeach()
+  set(_plugins "")
+  get_property(_plugin_targets GLOBAL PROPERTY DCURVES_PLUGINS)
+  foreach(p ${_plugin_targets})
+    string(APPEND _plugins " $<TARGET_FILE_NAME:${p}>")
+  endforeach()
+  add_test(NAME Package.InstallsAndRuns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh
+    ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package "${DCURVES_PYTHON}")
+  set_tests_properties(Package.InstallsAndRuns PROPERTIES LABELS slow TIMEOUT 600
+    RESOURCE_LOCK dcurves_install
+    ENVIRONMENT "CC=${CMAKE_C_COMPILER};CMAKE=${CMAKE_COMMAND};CPACK=${CMAKE_CPACK_COMMAND};DCURVES_LIBS=${_libs};DCURVES_PLUGINS=${_plugins}")
 endif()
 
 # The generated manual and completions (cli/docgen.cpp): built before the

@@ -2,7 +2,7 @@
 # Installs the build tree into a fresh prefix, then builds the README's C
 # example against it from a clean folder twice: through find_package(dcurves)
 # and through pkg-config; runs both on a sample. Run by CTest:
-#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCC=... -P run.cmake
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCC=... [-DLIBDIR=lib] -P run.cmake
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -23,6 +23,9 @@ function(check_light exe)
   endif()
 endfunction()
 
+if(NOT LIBDIR)
+  set(LIBDIR lib)  # CMAKE_INSTALL_LIBDIR: lib/<multiarch> for prefix /usr on Debian
+endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/src)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
@@ -46,14 +49,14 @@ check_light(${WORK_DIR}/build/example)
 # 2. pkg-config, compiled and linked by the C compiler.
 # The default build installs static libraries: --static adds their private
 # dependencies (PC_STATIC; empty in a shared build).
-run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/lib/pkgconfig
+run(${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${WORK_DIR}/prefix/${LIBDIR}/pkgconfig
     pkg-config --cflags --libs ${PC_STATIC} dcurves)
 string(STRIP "${out}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CC} -std=c11 -c ${WORK_DIR}/src/example.c -o ${WORK_DIR}/example.o ${flags})
 # Shared libraries: the program finds them through its RPATH.
 if(NOT PC_STATIC)
-  list(APPEND flags -Wl,-rpath,${WORK_DIR}/prefix/lib)
+  list(APPEND flags -Wl,-rpath,${WORK_DIR}/prefix/${LIBDIR})
 endif()
 run(${CC} ${WORK_DIR}/example.o -o ${WORK_DIR}/example-pc ${flags})
 run(${WORK_DIR}/example-pc ${sample})
