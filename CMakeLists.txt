@@ -57,6 +57,27 @@ endif()
 if(DCURVES_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+# The Python module (python/): pybind11 on Debian's /usr/bin/python3 (not the
+# python3 first on PATH, which may be another one); Python_EXECUTABLE
+# chooses another. On by default where pybind11 is found, except in
+# sanitizer and fuzzing builds (an instrumented module cannot load into an
+# uninstrumented interpreter).
+if(NOT DEFINED DCURVES_PYTHON OR DCURVES_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the dcurves module")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(pybind11_FOUND AND NOT DCURVES_SANITIZE AND NOT DCURVES_FUZZ)
+  set(DCURVES_PYTHON_DEFAULT ON)
+else()
+  set(DCURVES_PYTHON_DEFAULT OFF)
+endif()
+option(DCURVES_PYTHON "Build the Python module dcurves (pybind11)" ${DCURVES_PYTHON_DEFAULT})
+if(DCURVES_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "DCURVES_PYTHON needs pybind11 (Debian: apt-get install python3-dev python3-pybind11)")
+endif()
 
 # glm's Debian config exports glm::glm; keep one spelling.
 if(NOT TARGET glm::glm AND TARGET glm)
@@ -156,6 +177,10 @@ install(FILES ${PROJECT_BINARY_DIR}/dcurvesConfig.cmake ${PROJECT_BINARY_DIR}/dc
 if(DCURVES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The Python module dcurves (after tests/: its pytest files are ctests too).
+if(DCURVES_PYTHON AND TARGET dcurves_vectorize)
+  add_subdirectory(python)
 endif()
 if(DCURVES_FUZZ)
   add_subdirectory(tests/fuzz)

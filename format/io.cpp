@@ -138,14 +138,14 @@ Status write_document_text(const std::string& path, std::string_view text, const
   return write_file_atomic(path, text, o);
 }
 
-Result<Document> load_document(const std::string& path, const Limits& limits,
-                               std::vector<ReadWarning>* warnings) {
-  auto text = read_document_text(path, limits.max_file_bytes);
-  if (!text) return text.error();
-  FileFormat fmt = format_from_extension(path);
+namespace {
+
+// A document's (inflated) text in `fmt`, Unknown sniffed.
+Result<Document> parse_text(std::string text, FileFormat fmt, const std::string& name, const Limits& limits,
+                            std::vector<ReadWarning>* warnings) {
   if (fmt == FileFormat::Unknown) {
     // Sniff: the 2008 format's root element is <curve_set>.
-    const std::string& t = *text;
+    const std::string& t = text;
     fmt = t.find("<curve_set") != std::string::npos && t.find("<svg") == std::string::npos
               ? FileFormat::Orzan2008
               : FileFormat::Svg;
@@ -153,14 +153,37 @@ Result<Document> load_document(const std::string& path, const Limits& limits,
   if (fmt == FileFormat::Orzan2008) {
     Orzan2008ReadOptions o;
     o.limits = limits;
-    o.source_name = path;
-    return detail::read_orzan2008_owned(std::move(*text), o);
+    o.source_name = name;
+    return detail::read_orzan2008_owned(std::move(text), o);
   }
   SvgReadOptions o;
   o.limits = limits;
-  o.source_name = path;
+  o.source_name = name;
   o.warnings = warnings;
-  return read_svg(*text, o);
+  return read_svg(text, o);
+}
+
+}  // namespace
+
+Result<Document> load_document(const std::string& path, const Limits& limits,
+                               std::vector<ReadWarning>* warnings) {
+  auto text = read_document_text(path, limits.max_file_bytes);
+  if (!text) return text.error();
+  return parse_text(std::move(*text), format_from_extension(path), path, limits, warnings);
+}
+
+Result<Document> parse_document(std::string text, FileFormat format, const std::string& source_name,
+                                const Limits& limits, std::vector<ReadWarning>* warnings) {
+  if (text.size() > limits.max_file_bytes)
+    return make_error(ErrorCode::Limit,
+                      "document is larger than the limit of " + std::to_string(limits.max_file_bytes) + " bytes",
+                      source_name);
+  if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f && static_cast<unsigned char>(text[1]) == 0x8b) {
+    auto inflated = gunzip(text, limits.max_file_bytes, source_name);
+    if (!inflated) return inflated.error();
+    text = std::move(*inflated);
+  }
+  return parse_text(std::move(text), format, source_name, limits, warnings);
 }
 
 Status save_document(const Document& doc, const std::string& path, const FileWriteOptions& o) {

@@ -8,7 +8,8 @@
 # Software Foundation, either version 3 of the License, or (at your option)
 # any later version. It is distributed WITHOUT ANY WARRANTY; see the GNU
 # General Public License (LICENSE in the dcurves sources) for details.
-"""Inkscape effects for diffusion curves (spec/format.md), using the dcurves CLI.
+"""Inkscape effects for diffusion curves (spec/format.md), using the dcurves
+Python module when it imports, else the dcurves CLI (dcurves_backend.py).
 
   --effect=render     "Render diffusion curves": render the document's curves
                       and put the picture into the document's preview image
@@ -23,21 +24,23 @@ any error it prints a message and exits with a non-zero status (inkex's
 abort status, 251) writing nothing, so Inkscape leaves the document
 unchanged.
 
-The CLI is the --dcurves option (the dialog's "dcurves program" field) if
-given, else the environment variable DCURVES, else `dcurves` on PATH.
+The work is done by the dcurves Python module when `import dcurves` works,
+else by the CLI: the --dcurves option (the dialog's "dcurves program" field)
+if given, else the environment variable DCURVES, else `dcurves` on PATH.
+$DCURVES_EXT_BACKEND=module|cli forces one (dcurves_backend.py).
 """
 
 import base64
 import copy
 import os
 import re
-import shutil
-import subprocess
 import tempfile
 import urllib.parse
 
 import inkex
 from lxml import etree
+
+from dcurves_backend import BackendError, choose
 
 __version__ = "0.1.0"
 
@@ -163,34 +166,6 @@ def transform_text(transform):
 
 # ---------------------------------------------------------------- helpers
 
-def find_cli(option):
-    """Path of the dcurves CLI: the dialog's field, else $DCURVES, else PATH."""
-    name = (option or "").strip() or os.environ.get("DCURVES", "").strip() or "dcurves"
-    name = os.path.expanduser(name)
-    found = shutil.which(name)
-    if found is None:
-        raise inkex.AbortExtension(
-            f"dcurves: cannot find the dcurves command-line program '{name}'.\n"
-            "Set its full path in the extension's 'dcurves program' field, or in "
-            "the DCURVES environment variable, or put it on PATH.")
-    return found
-
-
-def run_cli(cli, args):
-    """Runs the CLI; on failure aborts with its own message (stderr)."""
-    command = [cli] + [str(a) for a in args]
-    try:
-        result = subprocess.run(command, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, check=False)
-    except OSError as error:
-        raise inkex.AbortExtension(f"dcurves: cannot run '{cli}': {error}")
-    if result.returncode != 0:
-        message = (result.stderr or result.stdout).decode("utf-8", "replace").strip()
-        raise inkex.AbortExtension(
-            f"dcurves {args[0]} failed (exit status {result.returncode}); "
-            f"the document was not changed:\n{message}")
-
-
 def is_preview(elem):
     return (elem.get(ROLE) or "").strip() == "preview"
 
@@ -244,16 +219,19 @@ class DiffusionCurves(inkex.EffectExtension):
                           help="what to do with the vectorized image")
 
     def effect(self):
-        if self.options.effect == "render":
-            self.render()
-        else:
-            self.vectorize()
+        try:
+            if self.options.effect == "render":
+                self.render()
+            else:
+                self.vectorize()
+        except BackendError as error:
+            raise inkex.AbortExtension(str(error)) from error
 
     # -- Render diffusion curves
 
     def render(self):
         root = self.svg
-        cli = find_cli(self.options.dcurves)
+        backend = choose(self.options.dcurves)
         width, height, (sx, sy, tx, ty) = canvas_of(root)
         previews = [e for e in root.iter("{%s}image" % SVG_NS) if is_preview(e)]
         with tempfile.TemporaryDirectory(prefix="dcurves-inkscape-") as tmp:
@@ -266,10 +244,7 @@ class DiffusionCurves(inkex.EffectExtension):
             source = os.path.join(tmp, "document.svg")
             document.write(source, encoding="utf-8", xml_declaration=True)
             picture = os.path.join(tmp, "preview.png")
-            args = ["render", source, "-o", picture]  # canvas size in pixels
-            if self.options.fast:
-                args.append("--fast")
-            run_cli(cli, args)
+            backend.render_png(source, picture, self.options.fast)  # canvas size in pixels
             with open(picture, "rb") as stream:
                 url = "data:image/png;base64," + base64.b64encode(stream.read()).decode("ascii")
 
@@ -318,28 +293,23 @@ class DiffusionCurves(inkex.EffectExtension):
             raise inkex.AbortExtension(
                 "dcurves: this document is an animation (keyframe groups); vectorize "
                 "into a still document instead.")
-        cli = find_cli(self.options.dcurves)
+        backend = choose(self.options.dcurves)
         taken = self.curve_ids()
         with tempfile.TemporaryDirectory(prefix="dcurves-inkscape-") as tmp:
             # Vectorize everything first; change the document only at the end
             # so an error leaves it untouched.
-            results = [(image, self.vectorize_one(cli, image, tmp, n))
+            results = [(image, self.vectorize_one(backend, image, tmp, n))
                        for n, image in enumerate(images)]
         for image, curves in results:
             self.insert_curves(image, curves, taken)
         declare_dcv(self.svg)
 
-    def vectorize_one(self, cli, image, tmp, n):
-        """Runs `dcurves vectorize` on the image's bitmap; returns the
+    def vectorize_one(self, backend, image, tmp, n):
+        """Vectorizes the image's bitmap (`dcurves vectorize`); returns the
         resulting document's root."""
         bitmap = self.extract_bitmap(image, tmp, n)
         output = os.path.join(tmp, f"curves{n}.svg")
-        args = ["vectorize", bitmap, "-o", output, "--quiet"]
-        if self.options.min_lifetime > 0:
-            args += ["--min-lifetime", self.options.min_lifetime]
-        if self.options.embed_preview:
-            args.append("--preview")
-        run_cli(cli, args)
+        backend.vectorize(bitmap, output, self.options.min_lifetime, self.options.embed_preview)
         return inkex.load_svg(output).getroot()
 
     def extract_bitmap(self, image, tmp, n):

@@ -90,12 +90,14 @@ const std::string& python(std::string* why = nullptr) {
 std::string cli() { return dt::cli_path().string(); }
 
 // Runs the extension script as Inkscape does. `env` adds variables
-// (default: DCURVES = the CLI under test). Returns the exit status.
+// (default: DCURVES = the CLI under test, and the CLI backend even where the
+// dcurves Python module imports; python/tests/test_inkscape_backend.py
+// compares the two backends). Returns the exit status.
 int run_ext(const std::string& args, const fs::path& in, const fs::path& out, std::string* log,
             const std::string& env = "") {
   std::string command = "cd " + dt::quote(ext_dir().string()) + " && env PYTHONPATH=" +
-                        dt::quote(inkex_dir().string()) + " DCURVES=" + dt::quote(cli()) + " " +
-                        env + " " + dt::quote(python()) + " dcurves_ext.py " + args +
+                        dt::quote(inkex_dir().string()) + " DCURVES=" + dt::quote(cli()) +
+                        " DCURVES_EXT_BACKEND=cli " + env + " " + dt::quote(python()) + " dcurves_ext.py " + args +
                         " --output=" + dt::quote(out.string()) + " " + dt::quote(in.string());
   return dt::run_command(command, log);
 }
@@ -500,7 +502,7 @@ TEST(RealInkscape, VectorizeThenRenderThroughActions) {
   fs::path profile = dir / "profile", home = dir / "home";
   fs::create_directories(profile / "extensions");
   fs::create_directories(home);
-  for (const char* f : {"dcurves_ext.py", "dcurves_render.inx", "dcurves_vectorize.inx"})
+  for (const char* f : {"dcurves_ext.py", "dcurves_backend.py", "dcurves_render.inx", "dcurves_vectorize.inx"})
     fs::create_symlink(ext_dir() / f, profile / "extensions" / f);
   dt::write_text(profile / "preferences.xml",
                  "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n"
@@ -516,7 +518,7 @@ TEST(RealInkscape, VectorizeThenRenderThroughActions) {
       " XDG_CACHE_HOME=" + dt::quote((home / ".cache").string()) +
       " XDG_DATA_HOME=" + dt::quote((home / ".local/share").string()) +
       " INKSCAPE_PROFILE_DIR=" + dt::quote(profile.string()) + " PYTHONPATH=" +
-      dt::quote(inkex_dir().string()) + " DCURVES=" + dt::quote(cli()) +
+      dt::quote(inkex_dir().string()) + " DCURVES=" + dt::quote(cli()) + " DCURVES_EXT_BACKEND=cli" +
       " inkscape --batch-process --actions=" +
       dt::quote("select-by-id:embedded;org.dcurves.vectorize.noprefs;org.dcurves.render.noprefs;"
                 "export-filename:" + out.string() + ";export-do") +

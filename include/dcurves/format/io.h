@@ -53,6 +53,15 @@ struct ReadWarning;  // <dcurves/format/svg.h>
 // to `warnings` when it is set.
 DCURVES_API Result<Document> load_document(const std::string& path, const Limits& limits = {},
                                            std::vector<ReadWarning>* warnings = nullptr);
+// The same from a document's bytes in memory (gzip-compressed too, as
+// read_document_text() inflates a file): `format` Unknown sniffs the content
+// as load_document() does for an unknown extension; `source_name` names it
+// in errors. Limit when the bytes or the inflated text exceed
+// limits.max_file_bytes.
+DCURVES_API Result<Document> parse_document(std::string text, FileFormat format = FileFormat::Unknown,
+                                            const std::string& source_name = "<memory>",
+                                            const Limits& limits = {},
+                                            std::vector<ReadWarning>* warnings = nullptr);
 DCURVES_API Status save_document(const Document& doc, const std::string& path,
                                  const FileWriteOptions& options = {});
 
