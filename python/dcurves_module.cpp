@@ -116,9 +116,10 @@ const Image* shared_image(const py::array& a) {
   return img;
 }
 
-// Reads pixel (i, j) channel c of an array of T through its strides.
+// The pixels of an array of T, read through its strides, divided by
+// `unit` (255 for uint8: the value read_image() gives for the same level).
 template <class T>
-void convert_pixels(const char* data, const py::ssize_t* strides, int h, int w, int n, float scale,
+void convert_pixels(const char* data, const py::ssize_t* strides, int h, int w, int n, float unit,
                     const float* background, Image& out) {
   for (int i = 0; i < h; ++i) {
     const char* row = data + i * strides[0];
@@ -128,7 +129,7 @@ void convert_pixels(const char* data, const py::ssize_t* strides, int h, int w, 
       for (int c = 0; c < n; ++c) {
         T v;
         std::memcpy(&v, px + c * strides[2], sizeof v);  // strides need not be aligned
-        s[c] = static_cast<float>(v) * scale;
+        s[c] = static_cast<float>(v) / unit;
       }
       // read_image()'s rule: grey replicated, alpha over the background,
       // clamped to [0,1], non-finite values 0.
@@ -157,9 +158,9 @@ Image array_to_image(const py::array& a, const float background[3], const char* 
   const py::ssize_t size = a.itemsize();
   using Convert = void (*)(const char*, const py::ssize_t*, int, int, int, float, const float*, Image&);
   Convert convert = nullptr;
-  float scale = 1;
-  if (kind == 'u' && size == 1) convert = convert_pixels<std::uint8_t>, scale = 1 / 255.0f;
-  else if (kind == 'u' && size == 2) convert = convert_pixels<std::uint16_t>, scale = 1 / 65535.0f;
+  float unit = 1;
+  if (kind == 'u' && size == 1) convert = convert_pixels<std::uint8_t>, unit = 255.0f;
+  else if (kind == 'u' && size == 2) convert = convert_pixels<std::uint16_t>, unit = 65535.0f;
   else if (kind == 'f' && size == 4) convert = convert_pixels<float>;
   else if (kind == 'f' && size == 8) convert = convert_pixels<double>;
   else
@@ -174,7 +175,7 @@ Image array_to_image(const py::array& a, const float background[3], const char* 
     py::gil_scoped_release unlocked;
     guarded([&] {
       img.rgb.resize(std::size_t(w) * h * 3);
-      convert(data, strides, int(h), int(w), int(n), scale, background, img);
+      convert(data, strides, int(h), int(w), int(n), unit, background, img);
     });
   }
   return img;
