@@ -400,6 +400,16 @@ py::array render_snapshot(const std::shared_ptr<const Document>& doc, const Rend
 struct PyRenderer {
   Renderer r;
   std::mutex busy;
+  // The lock, waited for without the GIL (the thread that holds it needs
+  // the GIL to finish).
+  std::unique_lock<std::mutex> lock() {
+    std::unique_lock<std::mutex> l(busy, std::try_to_lock);
+    if (!l.owns_lock()) {
+      py::gil_scoped_release unlocked;
+      l.lock();
+    }
+    return l;
+  }
 };
 
 // The embedded preview of spec §10 as the CLI makes it (cli/common.cpp
@@ -961,11 +971,7 @@ the same output size (animation). One render at a time per Renderer.)")
             RenderArgs a{width, height, scale, blur, viewport, std::move(renderer), tolerance, offset, threads, fast,
                          background};
             auto snap = h.snapshot();
-            std::unique_lock<std::mutex> lock(r.busy, std::try_to_lock);
-            if (!lock.owns_lock()) {
-              py::gil_scoped_release unlocked;
-              lock.lock();
-            }
+            auto lock = r.lock();
             return render_snapshot(snap, a, &r.r);
           },
           py::arg("document"), py::kw_only(), py::arg("width") = py::none(), py::arg("height") = py::none(),
@@ -976,14 +982,14 @@ the same output size (animation). One render at a time per Renderer.)")
       .def(
           "reset",
           [](PyRenderer& r) {
-            std::lock_guard<std::mutex> lock(r.busy);
+            auto lock = r.lock();
             r.r.reset();
           },
           "Forget the previous solution (the next render starts cold).")
       .def_property_readonly(
           "stats",
           [](PyRenderer& r) {
-            std::lock_guard<std::mutex> lock(r.busy);
+            auto lock = r.lock();
             const RenderStats& s = r.r.stats();
             py::dict d;
             d["cycles"] = s.cycles;

@@ -203,3 +203,23 @@ def test_write_image_without_copy_and_with_conversion(tmp_path):
         dcurves.write_image(np.zeros((4, 4, 3), dtype=np.int64), tmp_path / "x.png")
     with pytest.raises(dcurves.IoError):
         dcurves.read_image(tmp_path / "missing.png")
+
+
+def test_one_renderer_shared_by_threads():
+    # One render at a time per Renderer; stats and reset wait without the GIL.
+    doc = dcurves.load(peer("poivron.xml"))
+    expected = doc.render(width=300)
+    renderer = dcurves.Renderer(warm_start=False)
+    results = []
+    threads = [threading.Thread(target=lambda: results.append(renderer.render(doc, width=300)))
+               for _ in range(3)]
+    for t in threads:
+        t.start()
+    for _ in range(50):
+        renderer.stats
+    for t in threads:
+        t.join(timeout=120)
+        assert not t.is_alive()
+    assert len(results) == 3
+    for img in results:
+        np.testing.assert_array_equal(img, expected)

@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The Python module's overhead on a render (docs/PERFORMANCE.md, "Python
+module"): dcurves.Renderer.render() and Document.render() of fish.xml at
+1024 px wide against the C++ call timed by bench_raster (render_fish: one
+reused Renderer, cold solves, the first render untimed), in the same session,
+rounds alternating between the two. Target: Python <= C++ x 1.02 + 1 ms.
+
+  PYTHONPATH=build/python /usr/bin/python3 bench/python_overhead.py \
+      [--bench build/bench/bench_raster] [--rounds 3] [--iterations 10]
+
+Prints the median and minimum of each (ms) and the check; exit status 1
+when the reused-renderer median misses the target.
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import statistics
+import subprocess
+import sys
+import time
+
+import dcurves
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def cpp_times(bench, case, iterations):
+    """Per-iteration wall times (ms) of bench_raster's `case`."""
+    out = subprocess.run(
+        [bench, f"--benchmark_filter=^{case}$", f"--benchmark_repetitions={iterations}",
+         "--benchmark_min_time=0", "--benchmark_format=json"],
+        capture_output=True, text=True, check=True).stdout
+    runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
+    return [b["real_time"] for b in runs]  # ms (the benchmark's unit)
+
+
+def python_times(call, iterations):
+    call()  # untimed, as bench_raster's first render
+    times = []
+    for _ in range(iterations):
+        t0 = time.perf_counter()
+        img = call()
+        times.append((time.perf_counter() - t0) * 1e3)
+        del img
+    return times
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--bench", default=str(ROOT / "build" / "bench" / "bench_raster"))
+    ap.add_argument("--file", default=os.environ.get(
+        "DCURVES_PEER_SAMPLES", str(ROOT.parent / "shared" / "peer-samples" / "orzan2008")) + "/fish.xml")
+    ap.add_argument("--width", type=int, default=1024)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--iterations", type=int, default=10)
+    args = ap.parse_args()
+
+    doc = dcurves.load(args.file)
+    print(f"load average: {os.getloadavg()[0]:.2f}; {args.file}: {len(doc.curves)} curves, "
+          f"width {args.width}; {args.rounds} rounds x {args.iterations} renders each")
+    failed = False
+    for blur in (True, False):
+        case = f"render_fish/{'blur' if blur else 'noblur'}/{args.width}/real_time"
+        renderer = dcurves.Renderer(warm_start=False)
+        times = {"C++ Renderer (bench_raster)": [], "Python Renderer.render": [], "Python doc.render": []}
+        for _ in range(args.rounds):
+            times["C++ Renderer (bench_raster)"] += cpp_times(args.bench, case, args.iterations)
+            times["Python Renderer.render"] += python_times(
+                lambda: renderer.render(doc, width=args.width, blur=blur), args.iterations)
+            times["Python doc.render"] += python_times(
+                lambda: doc.render(width=args.width, blur=blur), args.iterations)
+        print(f"\n{case}")
+        for name, t in times.items():
+            print(f"  {name:30s} median {statistics.median(t):8.2f} ms   min {min(t):8.2f} ms   (n={len(t)})")
+        cpp = statistics.median(times["C++ Renderer (bench_raster)"])
+        py = statistics.median(times["Python Renderer.render"])
+        limit = cpp * 1.02 + 1.0
+        ok = py <= limit
+        failed |= not ok
+        print(f"  reused renderer: Python {py:.2f} ms vs C++ {cpp:.2f} ms: "
+              f"{(py / cpp - 1) * 100:+.2f}% ({py - cpp:+.2f} ms); target <= {limit:.2f} ms: "
+              f"{'ok' if ok else 'MISSED'}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
