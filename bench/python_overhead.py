@@ -7,7 +7,10 @@ reused Renderer, cold solves, the first render untimed), in the same session,
 rounds alternating between the two. Target: Python <= C++ x 1.02 + 1 ms.
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python_overhead.py \
-      [--bench build/bench/bench_raster] [--rounds 3] [--iterations 10]
+      [--bench build/bench/bench_raster] [--rounds 3] [--iterations 10] [--threads N]
+
+--threads N sets $DCURVES_THREADS for both (default: all cores). The order
+of the two alternates from round to round.
 
 Prints the median and minimum of each (ms) and the check; exit status 1
 when the reused-renderer median misses the target.
@@ -56,22 +59,28 @@ def main():
     ap.add_argument("--width", type=int, default=1024)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--iterations", type=int, default=10)
+    ap.add_argument("--threads", type=int, default=0)
     args = ap.parse_args()
+    if args.threads:
+        os.environ["DCURVES_THREADS"] = str(args.threads)  # read by both at their first render
 
     doc = dcurves.load(args.file)
     print(f"load average: {os.getloadavg()[0]:.2f}; {args.file}: {len(doc.curves)} curves, "
-          f"width {args.width}; {args.rounds} rounds x {args.iterations} renders each")
+          f"width {args.width}; threads {args.threads or 'all'}; "
+          f"{args.rounds} rounds x {args.iterations} renders each")
     failed = False
     for blur in (True, False):
         case = f"render_fish/{'blur' if blur else 'noblur'}/{args.width}/real_time"
         renderer = dcurves.Renderer(warm_start=False)
         times = {"C++ Renderer (bench_raster)": [], "Python Renderer.render": [], "Python doc.render": []}
-        for _ in range(args.rounds):
-            times["C++ Renderer (bench_raster)"] += cpp_times(args.bench, case, args.iterations)
-            times["Python Renderer.render"] += python_times(
-                lambda: renderer.render(doc, width=args.width, blur=blur), args.iterations)
-            times["Python doc.render"] += python_times(
-                lambda: doc.render(width=args.width, blur=blur), args.iterations)
+        runs = [("C++ Renderer (bench_raster)", lambda: cpp_times(args.bench, case, args.iterations)),
+                ("Python Renderer.render", lambda: python_times(
+                    lambda: renderer.render(doc, width=args.width, blur=blur), args.iterations)),
+                ("Python doc.render", lambda: python_times(
+                    lambda: doc.render(width=args.width, blur=blur), args.iterations))]
+        for k in range(args.rounds):
+            for name, run in runs if k % 2 == 0 else runs[::-1]:
+                times[name] += run()
         print(f"\n{case}")
         for name, t in times.items():
             print(f"  {name:30s} median {statistics.median(t):8.2f} ms   min {min(t):8.2f} ms   (n={len(t)})")

@@ -2,6 +2,7 @@
 // Bounded reads, atomic writes, format dispatch, gzip (.svgz) against the
 // gzip program.
 #include <dcurves/format/io.h>
+#include <dcurves/format/orzan2008.h>
 #include <dcurves/format/svg.h>
 
 #include "testing.h"
@@ -173,4 +174,40 @@ TEST(Svgz, InflationLimitAndBrokenStreams) {
   ASSERT_FALSE(doc);
   EXPECT_EQ(doc.error().code, ErrorCode::Limit);
   EXPECT_EQ(doc.error().file, p.string());
+}
+
+// parse_document(): a document's bytes in memory read as load_document()
+// reads the file: gzip inflated, the format sniffed or forced, errors
+// naming the source, the size limit kept.
+TEST(ParseDocument, AsLoadDocumentFromMemory) {
+  const fs::path svg = source_dir() / "samples" / "two-sides.svg";
+  const std::string text = read_text(svg);
+  auto file = load_document(svg.string());
+  ASSERT_TRUE(file) << file.error().to_string();
+  auto mem = parse_document(text);
+  ASSERT_TRUE(mem) << mem.error().to_string();
+  EXPECT_EQ(*mem, *file);
+  auto gz = parse_document(gzip(text));
+  ASSERT_TRUE(gz) << gz.error().to_string();
+  EXPECT_EQ(*gz, *file);
+  // The 2008 format: sniffed by its <curve_set> root, or forced.
+  const std::string xml = write_orzan2008(*file);
+  auto sniffed = parse_document(xml), forced = parse_document(xml, FileFormat::Orzan2008);
+  ASSERT_TRUE(sniffed) << sniffed.error().to_string();
+  ASSERT_TRUE(forced) << forced.error().to_string();
+  EXPECT_EQ(*sniffed, *forced);
+  EXPECT_EQ(sniffed->curves.size(), file->curves.size());
+  auto wrong = parse_document(xml, FileFormat::Svg, "drawing");
+  ASSERT_FALSE(wrong);
+  EXPECT_EQ(wrong.error().file, "drawing");
+  // Errors name the source; the limit applies before parsing.
+  auto bad = parse_document("<svg", FileFormat::Unknown, "bytes");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().code, ErrorCode::Parse);
+  EXPECT_EQ(bad.error().file, "bytes");
+  Limits small;
+  small.max_file_bytes = 100;
+  auto big = parse_document(text, FileFormat::Unknown, "<memory>", small);
+  ASSERT_FALSE(big);
+  EXPECT_EQ(big.error().code, ErrorCode::Limit);
 }

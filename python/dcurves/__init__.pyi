@@ -4,7 +4,7 @@
 # module and the other way round).
 import enum
 import os
-from typing import Iterator, Optional, Sequence, Tuple, Union, overload
+from typing import Iterator, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -75,7 +75,7 @@ class Curve:
     def blur_sigma(self, t: float) -> float: ...
     def copy(self) -> Curve: ...
 
-class CurveList(Sequence[Curve]):
+class CurveList:
     def __len__(self) -> int: ...
     @overload
     def __getitem__(self, index: int) -> Curve: ...
