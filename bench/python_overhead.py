@@ -12,8 +12,10 @@ rounds alternating between the two. Target: Python <= C++ x 1.02 + 1 ms.
 --threads N sets $DCURVES_THREADS for both (default: all cores). The order
 of the two alternates from round to round.
 
-Prints the median and minimum of each (ms) and the check; exit status 1
-when the reused-renderer median misses the target.
+Prints the median and minimum of each (ms) and the check on the like-for-like
+pair (bench_raster's pattern: a fresh Renderer, one untimed render, the timed
+one); exit status 1 when its median misses the target. Also shown: one
+Renderer reused for every render, and the one-shot Document.render().
 """
 
 import argparse
@@ -51,6 +53,20 @@ def python_times(call, iterations):
     return times
 
 
+def python_as_bench(render, iterations):
+    """bench_raster's exact pattern: per sample a fresh Renderer, one
+    untimed render, then the timed one (its repetitions are 1 iteration)."""
+    times = []
+    for _ in range(iterations):
+        r = dcurves.Renderer(warm_start=False)
+        render(r)
+        t0 = time.perf_counter()
+        img = render(r)
+        times.append((time.perf_counter() - t0) * 1e3)
+        del img, r
+    return times
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--bench", default=str(ROOT / "build" / "bench" / "bench_raster"))
@@ -72,8 +88,11 @@ def main():
     for blur in (True, False):
         case = f"render_fish/{'blur' if blur else 'noblur'}/{args.width}/real_time"
         renderer = dcurves.Renderer(warm_start=False)
-        times = {"C++ Renderer (bench_raster)": [], "Python Renderer.render": [], "Python doc.render": []}
+        times = {"C++ Renderer (bench_raster)": [], "Python Renderer, as bench_raster": [],
+                 "Python Renderer.render": [], "Python doc.render": []}
         runs = [("C++ Renderer (bench_raster)", lambda: cpp_times(args.bench, case, args.iterations)),
+                ("Python Renderer, as bench_raster", lambda: python_as_bench(
+                    lambda r: r.render(doc, width=args.width, blur=blur), args.iterations)),
                 ("Python Renderer.render", lambda: python_times(
                     lambda: renderer.render(doc, width=args.width, blur=blur), args.iterations)),
                 ("Python doc.render", lambda: python_times(
@@ -83,15 +102,27 @@ def main():
                 times[name] += run()
         print(f"\n{case}")
         for name, t in times.items():
-            print(f"  {name:30s} median {statistics.median(t):8.2f} ms   min {min(t):8.2f} ms   (n={len(t)})")
+            print(f"  {name:34s} median {statistics.median(t):8.2f} ms   min {min(t):8.2f} ms   (n={len(t)})")
         cpp = statistics.median(times["C++ Renderer (bench_raster)"])
-        py = statistics.median(times["Python Renderer.render"])
+        py = statistics.median(times["Python Renderer, as bench_raster"])
         limit = cpp * 1.02 + 1.0
         ok = py <= limit
         failed |= not ok
-        print(f"  reused renderer: Python {py:.2f} ms vs C++ {cpp:.2f} ms: "
+        print(f"  like with like: Python {py:.2f} ms vs C++ {cpp:.2f} ms: "
               f"{(py / cpp - 1) * 100:+.2f}% ({py - cpp:+.2f} ms); target <= {limit:.2f} ms: "
               f"{'ok' if ok else 'MISSED'}")
+    # The wrapper's fixed cost, load-independent: a whole 16 px render through
+    # Python (call, options, snapshot, GIL release, array) against the
+    # renderer's own phase times for it.
+    tiny = dcurves.load(str(ROOT / "samples" / "two-sides.svg"))
+    renderer = dcurves.Renderer(warm_start=False)
+    per_call = statistics.median(
+        python_times(lambda: [renderer.render(tiny, width=16, blur=False, fast=True, threads=1)
+                              for _ in range(200)], 9)) / 200
+    s = renderer.stats
+    phases = (s["seconds_raster"] + s["seconds_solve"] + s["seconds_blur"]) * 1e3
+    print(f"\nfixed cost: a 16 px render of samples/two-sides.svg takes {per_call * 1e3:.1f} us per "
+          f"Renderer.render call, {phases * 1e3:.1f} us of it in the renderer's phases")
     return 1 if failed else 0
 
 
