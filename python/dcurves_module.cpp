@@ -545,6 +545,19 @@ Holder vectorize_array(const py::array& image, const py::kwargs& kw) {
 
 // ---------------------------------------------------------------- loading
 
+// The bytes of a bytes-like object (bytes, bytearray, a contiguous
+// memoryview), copied; BufferError for a non-contiguous one.
+bool is_bytes_like(const py::handle& o) {
+  return PyBytes_Check(o.ptr()) || PyByteArray_Check(o.ptr()) || PyMemoryView_Check(o.ptr());
+}
+std::string bytes_of(const py::handle& o) {
+  Py_buffer view;
+  if (PyObject_GetBuffer(o.ptr(), &view, PyBUF_SIMPLE) != 0) throw py::error_already_set();
+  std::string out(static_cast<const char*>(view.buf), std::size_t(view.len));
+  PyBuffer_Release(&view);
+  return out;
+}
+
 FileFormat format_named(const std::optional<std::string>& f) {
   if (!f) return FileFormat::Unknown;
   if (*f == "svg") return FileFormat::Svg;
@@ -564,9 +577,8 @@ Holder load(py::object source, const std::optional<std::string>& format) {
   const FileFormat f = format_named(format);
   std::vector<ReadWarning> warnings;
   Result<Document> doc = Document{};
-  if (PyBytes_Check(source.ptr()) || PyByteArray_Check(source.ptr()) || PyMemoryView_Check(source.ptr())) {
-    py::buffer_info b = py::buffer(source).request();
-    std::string text(static_cast<const char*>(b.ptr), std::size_t(b.size * b.itemsize));
+  if (is_bytes_like(source)) {
+    std::string text = bytes_of(source);
     py::gil_scoped_release unlocked;
     doc = guarded([&] { return parse_document(std::move(text), f, "<memory>", {}, &warnings); });
   } else if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
@@ -1024,12 +1036,12 @@ Errors: IoError, ParseError (with line and column), InvalidError, LimitError, Un
         ImageReadOptions o;
         for (int c = 0; c < 3; ++c) o.background[c] = float(background[c]);
         Result<Image> img = Image{};
-        if (PyBytes_Check(source.ptr()) || PyByteArray_Check(source.ptr()) || PyMemoryView_Check(source.ptr())) {
-          py::buffer_info b = py::buffer(source).request();
-          std::vector<std::uint8_t> bytes(static_cast<const std::uint8_t*>(b.ptr),
-                                          static_cast<const std::uint8_t*>(b.ptr) + b.size * b.itemsize);
+        if (is_bytes_like(source)) {
+          const std::string bytes = bytes_of(source);
           py::gil_scoped_release unlocked;
-          img = guarded([&] { return decode_image(bytes.data(), bytes.size(), o); });
+          img = guarded([&] {
+            return decode_image(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), o);
+          });
         } else {
           const std::string p = path_of(source);
           py::gil_scoped_release unlocked;

@@ -262,3 +262,10 @@ def test_load_warnings_are_python_warnings():
     with pytest.warns(dcurves.ReadWarning, match=r"<memory>:.*warning: curve 'arc'.*mirrored"):
         back = dcurves.load(mirrored.encode())
     np.testing.assert_array_equal(back.curves[0].left, doc.curves[0].right)
+
+
+def test_non_contiguous_memoryview_is_refused():
+    data = (SAMPLES / "two-sides.svg").read_bytes()
+    with pytest.raises(BufferError):
+        dcurves.load(memoryview(data)[::2])
+    assert dcurves.load(memoryview(data)[:]) == dcurves.load(data)
