@@ -1,10 +1,21 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The dcurves C API, for embedding in programs and editors written in any
  * language with a C FFI. Opaque handles with create/destroy pairs, integer
- * status codes with a per-thread message getter, caller-owned pixel buffers
- * with an explicit stride. No C++ exception crosses this interface: a
- * failure inside becomes DCV_ERROR_INTERNAL, a failed allocation
- * DCV_ERROR_MEMORY.
+ * status codes with a per-thread message and location getter, caller-owned
+ * pixel buffers with an explicit stride. No C++ exception crosses this
+ * interface: a failure inside becomes DCV_ERROR_INTERNAL, a failed
+ * allocation DCV_ERROR_MEMORY.
+ *
+ * A C ABI that can grow (spec/capi.md): every struct the library reads or
+ * fills begins with its size, struct_size (the option structs: set by their
+ * DCV_*_INIT initializer or dcv_*_init() function). Fields are only ever
+ * appended; the library reads or writes only the bytes a caller's struct
+ * has, defaults the fields an older caller's struct lacks, and refuses a
+ * field unknown to it that a newer caller set (DCV_ERROR_UNSUPPORTED). The
+ * functions that take these structs are the *_v1 symbols, called by their
+ * plain names through the macros below; the 0.1.0 symbols (structs without
+ * a size) stay exported with their old layout, so that programs built
+ * against 0.1.0 keep working, relinked or not.
  *
  * Conventions (spec/format.md): canvas pixels, y down; colours are
  * sRGB-encoded; rendered pixel (i, j) has its centre at canvas point
@@ -27,6 +38,11 @@ extern "C" {
 #define DCV_VERSION_MINOR 1
 #define DCV_VERSION_PATCH 0
 #define DCV_VERSION_NUMBER (DCV_VERSION_MAJOR * 10000 + DCV_VERSION_MINOR * 100 + DCV_VERSION_PATCH)
+
+/* The generation of the C ABI: 1, structs that begin with their size (0.1.0
+ * had none: generation 0, its entry points still exported). It changes only
+ * for a change that appending a field cannot make. */
+#define DCV_ABI_VERSION 1
 
 /* The enums are ints on both sides: C++ gets a fixed underlying type, so
  * that any int a C caller passes is a valid value (and rejected as
@@ -57,8 +73,17 @@ DCURVES_API int dcv_version_number(void);
 
 /* The message of the last failed call on this thread ("" after a success):
  * "file:line:column: error: message" with the parts that are known. Valid
- * until the next dcv_ call on the same thread. */
+ * until the next dcv_ call on the same thread (the getters dcv_last_error,
+ * dcv_last_error_location, dcv_status_name and dcv_version* excepted: they
+ * change nothing). */
 DCURVES_API const char* dcv_last_error(void);
+/* The location of the last failed call's error on this thread, as its
+ * message shows it: *file the document's path ("<memory>" for one loaded
+ * from memory), NULL when unknown (a bad argument, say); *line and *column
+ * 1-based, 0 when unknown. After a success: NULL, 0, 0. Any of the pointers
+ * may be NULL (that part is not wanted). *file is valid as long as
+ * dcv_last_error() is. */
+DCURVES_API void dcv_last_error_location(const char** file, int* line, int* column);
 /* A short name of a status ("ok", "io", "parse", ...). */
 DCURVES_API const char* dcv_status_name(dcv_status status);
 
@@ -93,14 +118,37 @@ DCURVES_API dcv_status dcv_document_canvas(const dcv_document* doc, double* widt
 /* Number of curves (0 for a NULL document). */
 DCURVES_API size_t dcv_document_curve_count(const dcv_document* doc);
 
+/* ---- Growable structs ---------------------------------------------------
+ * The option structs begin with struct_size, the caller's sizeof the struct
+ * (its header's version), set by DCV_*_INIT and dcv_*_init(); the filled
+ * dcv_curve_info gets the caller's sizeof as an argument (the macro passes
+ * it). A size below the first version's or above DCV_STRUCT_SIZE_MAX is
+ * refused with DCV_ERROR_ARGUMENT. The library reads the fields that lie
+ * within the size and defaults the rest; bytes beyond its own sizeof are
+ * fields it does not know and must be 0 (DCV_ERROR_UNSUPPORTED otherwise).
+ * Fields are appended beyond the older sizeof and have 0 as their default,
+ * so that zeros mean "as before". */
+#define DCV_STRUCT_SIZE_MAX 4096
+
+/* One curve, filled by dcv_document_curve. */
 typedef struct dcv_curve_info {
+  size_t struct_size;   /* set by the library: the bytes it filled, the lesser
+                           of the caller's and its own sizeof(dcv_curve_info) */
   const char* id;       /* valid while the document lives */
   size_t segments;      /* cubic Bézier segments; points = 3·segments + 1 */
   int closed;           /* 1 when the curve is a loop */
   size_t left_stops, right_stops, blur_stops;
   double lifetime;      /* -1 when absent */
 } dcv_curve_info;
-DCURVES_API dcv_status dcv_document_curve(const dcv_document* doc, size_t index, dcv_curve_info* info);
+
+/* Fills *info, a struct of struct_size bytes, with curve index of doc:
+ * writes struct_size bytes, zeros in fields this library does not know.
+ * Called as dcv_document_curve(doc, index, info), which passes the caller's
+ * sizeof(dcv_curve_info). */
+DCURVES_API dcv_status dcv_document_curve_v1(const dcv_document* doc, size_t index, dcv_curve_info* info,
+                                             size_t struct_size);
+#define dcv_document_curve(doc, index, info) \
+  dcv_document_curve_v1((doc), (index), (info), sizeof(dcv_curve_info))
 /* Copies the curve's control points, x y interleaved, into xy (capacity
  * doubles); *count receives the number of points (3·segments + 1). With a
  * too small capacity nothing is copied and DCV_ERROR_ARGUMENT is returned
@@ -116,35 +164,50 @@ typedef DCV_ENUM(dcv_renderer) {
   DCV_RENDERER_FEM = 2        /* finite elements on a triangle mesh (when built in) */
 } dcv_renderer;
 
+/* Render options: DCV_RENDER_OPTIONS_INIT or dcv_render_options_init() sets
+ * the defaults. A NULL options pointer means the defaults. */
 typedef struct dcv_render_options {
+  size_t struct_size;       /* sizeof(dcv_render_options) */
   int width, height;        /* output size; 0 and 0: the canvas (or viewport) size,
                                one of them 0: keep the aspect ratio */
-  int use_viewport;         /* 1: render only the rectangle below */
-  double viewport_x, viewport_y, viewport_width, viewport_height; /* canvas px */
+  int use_viewport;         /* 1: render only the viewport rectangle */
   int blur;                 /* 1 (default): apply the curves' blur */
   dcv_renderer renderer;
-  double tolerance;         /* multigrid: max error, in [0,1] units (default 0.5/255) */
   int threads;              /* 0 (default): all cores */
+  double viewport_x, viewport_y, viewport_width, viewport_height; /* canvas px */
+  double tolerance;         /* multigrid: max error, in [0,1] units (default 0.5/255) */
 } dcv_render_options;
+#define DCV_RENDER_OPTIONS_INIT \
+  {sizeof(dcv_render_options), 0, 0, 0, 1, DCV_RENDERER_MULTIGRID, 0, 0.0, 0.0, 0.0, 0.0, 0.5 / 255}
 
-/* Fills *options with the defaults. */
-DCURVES_API void dcv_render_options_init(dcv_render_options* options);
+/* Fills the struct_size bytes at options with the defaults, struct_size
+ * included; called as dcv_render_options_init(options), which passes the
+ * caller's sizeof. DCV_ERROR_ARGUMENT (nothing written) for a NULL options
+ * or a struct_size out of range. */
+DCURVES_API dcv_status dcv_render_options_init_v1(dcv_render_options* options, size_t struct_size);
+#define dcv_render_options_init(options) dcv_render_options_init_v1((options), sizeof(dcv_render_options))
 /* The output size a render with these options has. */
-DCURVES_API dcv_status dcv_render_size(const dcv_document* doc, const dcv_render_options* options,
-                                       int* width, int* height);
+DCURVES_API dcv_status dcv_render_size_v1(const dcv_document* doc, const dcv_render_options* options,
+                                          int* width, int* height);
+#define dcv_render_size dcv_render_size_v1
 /* Renders into a caller-owned buffer of the size dcv_render_size() gives:
  * rows of width·4 bytes R, G, B, A (A = 255), sRGB-encoded, stride bytes
  * apart (stride ≥ 4·width). */
-DCURVES_API dcv_status dcv_render_rgba8(const dcv_document* doc, const dcv_render_options* options,
-                                        uint8_t* pixels, size_t stride);
+DCURVES_API dcv_status dcv_render_rgba8_v1(const dcv_document* doc, const dcv_render_options* options,
+                                           uint8_t* pixels, size_t stride);
+#define dcv_render_rgba8 dcv_render_rgba8_v1
 /* The same as floats: R, G, B sRGB-encoded (not linear), unclamped,
  * rows stride bytes apart (stride ≥ 12·width, a multiple of 4). */
-DCURVES_API dcv_status dcv_render_rgb_float(const dcv_document* doc, const dcv_render_options* options,
-                                            float* pixels, size_t stride);
+DCURVES_API dcv_status dcv_render_rgb_float_v1(const dcv_document* doc, const dcv_render_options* options,
+                                               float* pixels, size_t stride);
+#define dcv_render_rgb_float dcv_render_rgb_float_v1
 
 /* ---- Vectorizing -------------------------------------------------------- */
 
+/* Vectorizing options: DCV_VECTORIZE_OPTIONS_INIT or
+ * dcv_vectorize_options_init() sets the defaults. NULL means the defaults. */
 typedef struct dcv_vectorize_options {
+  size_t struct_size;    /* sizeof(dcv_vectorize_options) */
   int scales;            /* scale-space scales (default 30) */
   double min_lifetime;   /* drop curves living fewer scales (default 0: keep all) */
   int despeckle;         /* drop pixel chains shorter than this (default 5) */
@@ -153,13 +216,19 @@ typedef struct dcv_vectorize_options {
   int color_fit;         /* steps of the least-squares colour fit (default 16;
                             0: the sampled colours), 0..1000 */
 } dcv_vectorize_options;
+#define DCV_VECTORIZE_OPTIONS_INIT {sizeof(dcv_vectorize_options), 30, 0.0, 5, 1, 0, 16}
 
-DCURVES_API void dcv_vectorize_options_init(dcv_vectorize_options* options);
+/* Fills the struct_size bytes at options with the defaults, as
+ * dcv_render_options_init_v1 does; called as dcv_vectorize_options_init(options). */
+DCURVES_API dcv_status dcv_vectorize_options_init_v1(dcv_vectorize_options* options, size_t struct_size);
+#define dcv_vectorize_options_init(options) \
+  dcv_vectorize_options_init_v1((options), sizeof(dcv_vectorize_options))
 /* Turns an image in a caller-owned buffer (rows of width·4 bytes RGBA,
  * sRGB-encoded, alpha composited over white, stride bytes apart) into a new
  * document on a canvas of the image's size. */
-DCURVES_API dcv_status dcv_vectorize_rgba8(const uint8_t* pixels, int width, int height, size_t stride,
-                                           const dcv_vectorize_options* options, dcv_document** out);
+DCURVES_API dcv_status dcv_vectorize_rgba8_v1(const uint8_t* pixels, int width, int height, size_t stride,
+                                              const dcv_vectorize_options* options, dcv_document** out);
+#define dcv_vectorize_rgba8 dcv_vectorize_rgba8_v1
 
 #ifdef __cplusplus
 }
