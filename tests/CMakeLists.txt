@@ -92,6 +92,75 @@ if(TARGET dcurves_capi)
   target_link_libraries(test_capi_c PRIVATE dcurves::capi m)
   add_test(NAME CApi.AllFunctions COMMAND test_capi_c ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(CApi.AllFunctions PROPERTIES LABELS unit)
+
+  # The growable structs and the error location: one case per behaviour.
+  add_executable(test_capi_abi c/test_capi_abi.c)
+  set_target_properties(test_capi_abi PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON LINKER_LANGUAGE CXX)
+  target_link_libraries(test_capi_abi PRIVATE dcurves::capi)
+  foreach(case StructTooSmall:struct-too-small StructTooLarge:struct-too-large
+      FutureStructAccepted:future-struct-accepted UnknownFieldRefused:unknown-field-refused
+      InitMacrosMatch:init-macros-match ErrorLocationParse:error-location-parse
+      ErrorLocationCleared:error-location-cleared)
+    string(REPLACE ":" ";" case "${case}")
+    list(GET case 0 test)
+    list(GET case 1 arg)
+    add_test(NAME CApi.${test} COMMAND test_capi_abi ${arg} ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(CApi.${test} PROPERTIES LABELS unit)
+  endforeach()
+endif()
+
+# Programs built against the 0.1.0 header (tests/abi/dcurves_0_1_0.h, structs
+# without a size) keep working with this library. tests/abi/consumer.c is
+# compiled against that header alone (an object library: no dcurves include
+# folder on its command line) and against today's; both link today's library
+# and must print the same transcript.
+if(TARGET dcurves_capi)
+  set(abi ${CMAKE_CURRENT_SOURCE_DIR}/abi)
+  add_library(abi_consumer_0_1_0_obj OBJECT abi/consumer.c)
+  target_compile_definitions(abi_consumer_0_1_0_obj PRIVATE DCV_ABI_OLD_HEADER)
+  add_executable(abi_consumer_0_1_0 $<TARGET_OBJECTS:abi_consumer_0_1_0_obj>)
+  add_executable(abi_consumer_new abi/consumer.c)
+  foreach(t abi_consumer_0_1_0_obj abi_consumer_0_1_0 abi_consumer_new)
+    set_target_properties(${t} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON LINKER_LANGUAGE CXX)
+  endforeach()
+  target_link_libraries(abi_consumer_0_1_0 PRIVATE dcurves::capi m)
+  target_link_libraries(abi_consumer_new PRIVATE dcurves::capi m)
+  set(sample ${PROJECT_SOURCE_DIR}/samples/two-sides.svg)
+  add_test(NAME Abi.OldConsumer COMMAND abi_consumer_0_1_0 ${sample} ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME Abi.OldMatchesNew COMMAND ${CMAKE_COMMAND}
+    -DOLD=$<TARGET_FILE:abi_consumer_0_1_0> -DNEW=$<TARGET_FILE:abi_consumer_new>
+    -DSAMPLE=${sample} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/abi -P ${abi}/compare.cmake)
+  # Every 0.1.0 function is still defined, under its name.
+  add_test(NAME Abi.OldSymbolsDefined COMMAND ${CMAKE_COMMAND} -DHEADER=${abi}/dcurves_0_1_0.h
+    -DLIB=$<TARGET_FILE:dcurves_capi> -DNM=${CMAKE_NM} -P ${abi}/symbols.cmake)
+  set_tests_properties(Abi.OldConsumer Abi.OldMatchesNew Abi.OldSymbolsDefined PROPERTIES LABELS unit)
+
+  # The shared library swapped under a program: the old consumer is linked
+  # against a stand-in of 0.1.0's libdcurves_capi.so (same soname, exactly
+  # the 0.1.0 functions: tests/abi/stub_0_1_0.c) and run with today's found
+  # first on LD_LIBRARY_PATH. The dynamic linker binds by soname and symbol
+  # name only (neither library has symbol versions), so this is what a
+  # binary linked against the real 0.1.0 library meets when only the .so is
+  # replaced. The stand-in's functions all fail: the transcript shows which
+  # library ran.
+  if(BUILD_SHARED_LIBS)
+    add_library(abi_stub_0_1_0 SHARED abi/stub_0_1_0.c)
+    set_target_properties(abi_stub_0_1_0 PROPERTIES OUTPUT_NAME dcurves_capi C_STANDARD 11
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/abi-stub)
+    target_compile_options(abi_stub_0_1_0 PRIVATE -Wno-unused-parameter)
+    get_target_property(soversion dcurves_capi SOVERSION)
+    if(soversion)
+      set_target_properties(abi_stub_0_1_0 PROPERTIES SOVERSION ${soversion})
+    endif()
+    add_executable(abi_consumer_0_1_0_swap $<TARGET_OBJECTS:abi_consumer_0_1_0_obj>)
+    set_target_properties(abi_consumer_0_1_0_swap PROPERTIES LINKER_LANGUAGE C SKIP_BUILD_RPATH ON)
+    target_link_libraries(abi_consumer_0_1_0_swap PRIVATE abi_stub_0_1_0 m)
+    add_test(NAME Abi.SharedLibrarySwap COMMAND ${CMAKE_COMMAND}
+      -DOLD=$<TARGET_FILE:abi_consumer_0_1_0_swap> -DNEW=$<TARGET_FILE:abi_consumer_new>
+      -DSAMPLE=${sample} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/abi-swap -P ${abi}/compare.cmake)
+    set_tests_properties(Abi.SharedLibrarySwap PROPERTIES LABELS unit
+      ENVIRONMENT "LD_LIBRARY_PATH=$<TARGET_FILE_DIR:dcurves_capi>")
+  endif()
 endif()
 
 # A consumer project built against the installed tree, from a clean folder
