@@ -55,6 +55,24 @@ if(IS_DIRECTORY "${zsh}/site-functions")
   file(RENAME "${zsh}/site-functions" "${zsh}/vendor-completions")
 endif()
 
+# Packaged Python modules live in /usr/lib/python3/dist-packages (Debian's
+# Python policy), which every python3 reads; a build configured for another
+# prefix installs into lib/python3.X/dist-packages. Same depth below lib/, so
+# the module's $ORIGIN-relative RUNPATH still finds the libraries.
+file(GLOB pydirs LIST_DIRECTORIES true "${root}/lib/python3.*/dist-packages/dcurves")
+foreach(d IN LISTS pydirs)
+  file(MAKE_DIRECTORY "${root}/lib/python3/dist-packages")
+  file(RENAME "${d}" "${root}/lib/python3/dist-packages/dcurves")
+  get_filename_component(site "${d}" DIRECTORY)  # lib/python3.X/dist-packages
+  get_filename_component(ver "${site}" DIRECTORY)  # lib/python3.X
+  foreach(empty "${site}" "${ver}")
+    file(GLOB left "${empty}/*")
+    if(NOT left)
+      file(REMOVE_RECURSE "${empty}")
+    endif()
+  endforeach()
+endforeach()
+
 file(GLOB_RECURSE pages LIST_DIRECTORIES false "${root}/${CPACK_DCURVES_MANDIR}/*")
 foreach(f IN LISTS pages)
   if(NOT f MATCHES "\\.gz$")
