@@ -23,15 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int failures = 0;
-#define CHECK(cond)                                                                        \
-  do {                                                                                     \
-    if (!(cond)) {                                                                         \
-      fprintf(stderr, "consumer.c:%d: check failed: %s (last error: %s)\n", __LINE__, #cond, \
-              dcv_last_error());                                                           \
-      ++failures;                                                                          \
-    }                                                                                      \
-  } while (0)
+#include "../c/check.h"
 
 /* FNV-1a over bytes. */
 static uint64_t hash(const void* data, size_t n) {
@@ -52,14 +44,6 @@ static void step(const char* what, dcv_status s) {
     step(what, s_);              \
     CHECK(s_ == (want));         \
   } while (0)
-
-/* A vertical curve at x = 16 on a 32×16 canvas: red on its right (−x, the
- * left half of the image), blue on its left. */
-static const char kSvg[] =
-    "<svg xmlns='http://www.w3.org/2000/svg' xmlns:dcv='urn:dcurves:diffusion-curves'"
-    " dcv:version='1.0' width='32' height='16' viewBox='0 0 32 16'>"
-    "<path dcv:id='edge' d='M 16,-2 L 16,18' dcv:left='0 #0000ff' dcv:right='0 #ff0000'"
-    " dcv:blur='0 0.8' dcv:lifetime='7'/></svg>";
 
 static void query(const char* sample) {
   dcv_document* doc = NULL;

@@ -11,23 +11,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-static int failures = 0;
-#define CHECK(cond)                                                        \
-  do {                                                                     \
-    if (!(cond)) {                                                         \
-      fprintf(stderr, "test_capi.c:%d: check failed: %s (last error: %s)\n", \
-              __LINE__, #cond, dcv_last_error());                          \
-      ++failures;                                                          \
-    }                                                                      \
-  } while (0)
-
-/* A vertical curve at x = 16 on a 32×16 canvas, walking down: its left
- * (+x, spec §6) is blue, its right (−x) red. */
-static const char kSvg[] =
-    "<svg xmlns='http://www.w3.org/2000/svg' xmlns:dcv='urn:dcurves:diffusion-curves'"
-    " dcv:version='1.0' width='32' height='16' viewBox='0 0 32 16'>"
-    "<path dcv:id='edge' d='M 16,-2 L 16,18' dcv:left='0 #0000ff' dcv:right='0 #ff0000'"
-    " dcv:blur='0 0.8' dcv:lifetime='7'/></svg>";
+#include "check.h"
 
 static void test_version(void) {
   CHECK(dcv_version_number() == DCV_VERSION_NUMBER);
