@@ -110,6 +110,27 @@ void render_fish(benchmark::State& st, bool blur) {
   run(st, *doc, blur);
 }
 
+// The one-shot render() (no reused Renderer): every call allocates and
+// first-touches its buffers, as the Python module's Document.render() does.
+void render_fish_oneshot(benchmark::State& st, bool blur) {
+  static const auto doc = load_document(peer("fish.xml").string());
+  if (!doc) {
+    st.SkipWithError("peer file fish.xml absent");
+    return;
+  }
+  RenderOptions o;
+  o.width = int(st.range(0));
+  o.blur = blur;
+  for (auto _ : st) {
+    auto img = dcurves::render(*doc, o);
+    if (!img) {
+      st.SkipWithError(img.error().to_string().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(img->rgb.data());
+  }
+}
+
 void render_synthetic(benchmark::State& st, bool blur) {
   static const Document doc = synthetic();
   run(st, doc, blur);
@@ -143,6 +164,8 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK_CAPTURE(render_fish, noblur, false)->Apply(sizes);
 BENCHMARK_CAPTURE(render_fish, blur, true)->Apply(sizes);
+BENCHMARK_CAPTURE(render_fish_oneshot, noblur, false)->Apply(sizes);
+BENCHMARK_CAPTURE(render_fish_oneshot, blur, true)->Apply(sizes);
 BENCHMARK_CAPTURE(render_synthetic, noblur, false)->Apply(sizes);
 BENCHMARK_CAPTURE(render_synthetic, blur, true)->Apply(sizes);
 BENCHMARK(stream_pass)->Apply(sizes);

@@ -12,10 +12,12 @@ rounds alternating between the two. Target: Python <= C++ x 1.02 + 1 ms.
 --threads N sets $DCURVES_THREADS for both (default: all cores). The order
 of the two alternates from round to round.
 
-Prints the median and minimum of each (ms) and the check on the like-for-like
-pair (bench_raster's pattern: a fresh Renderer, one untimed render, the timed
-one); exit status 1 when its median misses the target. Also shown: one
-Renderer reused for every render, and the one-shot Document.render().
+Prints the median and minimum of each (ms) and the check on the two
+like-for-like pairs: bench_raster's Renderer pattern (a fresh Renderer, one
+untimed render, the timed one) through dcurves.Renderer, and the one-shot
+C++ render() (render_fish_oneshot) against Document.render(); exit status 1
+when a median misses the target. Also shown: one Renderer reused for every
+render.
 """
 
 import argparse
@@ -88,9 +90,11 @@ def main():
     for blur in (True, False):
         case = f"render_fish/{'blur' if blur else 'noblur'}/{args.width}/real_time"
         renderer = dcurves.Renderer(warm_start=False)
+        oneshot = case.replace("render_fish/", "render_fish_oneshot/")
         times = {"C++ Renderer (bench_raster)": [], "Python Renderer, as bench_raster": [],
-                 "Python Renderer.render": [], "Python doc.render": []}
+                 "Python Renderer.render": [], "C++ render() (one-shot)": [], "Python doc.render": []}
         runs = [("C++ Renderer (bench_raster)", lambda: cpp_times(args.bench, case, args.iterations)),
+                ("C++ render() (one-shot)", lambda: cpp_times(args.bench, oneshot, args.iterations)),
                 ("Python Renderer, as bench_raster", lambda: python_as_bench(
                     lambda r: r.render(doc, width=args.width, blur=blur), args.iterations)),
                 ("Python Renderer.render", lambda: python_times(
@@ -103,14 +107,16 @@ def main():
         print(f"\n{case}")
         for name, t in times.items():
             print(f"  {name:34s} median {statistics.median(t):8.2f} ms   min {min(t):8.2f} ms   (n={len(t)})")
-        cpp = statistics.median(times["C++ Renderer (bench_raster)"])
-        py = statistics.median(times["Python Renderer, as bench_raster"])
-        limit = cpp * 1.02 + 1.0
-        ok = py <= limit
-        failed |= not ok
-        print(f"  like with like: Python {py:.2f} ms vs C++ {cpp:.2f} ms: "
-              f"{(py / cpp - 1) * 100:+.2f}% ({py - cpp:+.2f} ms); target <= {limit:.2f} ms: "
-              f"{'ok' if ok else 'MISSED'}")
+        for what, c_name, p_name in (("Renderer", "C++ Renderer (bench_raster)", "Python Renderer, as bench_raster"),
+                                     ("one-shot", "C++ render() (one-shot)", "Python doc.render")):
+            cpp = statistics.median(times[c_name])
+            py = statistics.median(times[p_name])
+            limit = cpp * 1.02 + 1.0
+            ok = py <= limit
+            failed |= not ok
+            print(f"  like with like ({what}): Python {py:.2f} ms vs C++ {cpp:.2f} ms: "
+                  f"{(py / cpp - 1) * 100:+.2f}% ({py - cpp:+.2f} ms); target <= {limit:.2f} ms: "
+                  f"{'ok' if ok else 'MISSED'}")
     # The wrapper's fixed cost, load-independent: a whole 16 px render through
     # Python (call, options, snapshot, GIL release, array) against the
     # renderer's own phase times for it.
