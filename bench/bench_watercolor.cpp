@@ -18,6 +18,12 @@ using namespace dcurves;
 
 namespace {
 
+// A failed push or finish ends the benchmark with its message.
+bool ok(benchmark::State& state, const Status& s) {
+  if (!s) state.SkipWithError(s.error().to_string().c_str());
+  return bool(s);
+}
+
 struct Clip {
   std::vector<Image> frames;
   MotionField b, f;
@@ -38,9 +44,10 @@ void BM_WatercolorFrame(benchmark::State& state) {
   auto w = WatercolorVideo::create(W, H, o);
   std::vector<WatercolorFrame> out;
   long t = 0;
-  for (; t < 90; ++t, out.clear()) w->push(c.frames[t % 4], c.b, c.f, &out);
+  for (; t < 90; ++t, out.clear())
+    if (!ok(state, w->push(c.frames[t % 4], c.b, c.f, &out))) return;
   for (auto _ : state) {
-    w->push(c.frames[t++ % 4], c.b, c.f, &out);
+    if (!ok(state, w->push(c.frames[t++ % 4], c.b, c.f, &out))) return;
     benchmark::DoNotOptimize(out.data());
     out.clear();
   }
@@ -62,10 +69,10 @@ void BM_WatercolorClip60(benchmark::State& state) {
     auto w = WatercolorVideo::create(W, H, o);
     std::vector<WatercolorFrame> out;
     for (int t = 0; t < N; ++t) {
-      w->push(clip[t % 4], b, f, &out);
+      if (!ok(state, w->push(clip[t % 4], b, f, &out))) return;
       out.clear();
     }
-    w->finish(&out);
+    if (!ok(state, w->finish(&out))) return;
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["ms_per_frame"] =

@@ -20,7 +20,7 @@ set_source_files_properties(multigrid.cpp multigrid_avx2.cpp PROPERTIES
 # inline functions only: the ABI note GCC gives for them without AVX does
 # not apply.
 set_source_files_properties(blur.cpp blur_avx2.cpp PROPERTIES COMPILE_OPTIONS
-  "-O3;-fno-math-errno;-fno-trapping-math;-fno-signed-zeros;$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
+  "-O3;-fno-math-errno;-fno-trapping-math;-fno-signed-zeros;$<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>")
 target_link_libraries(dcurves_raster
   PUBLIC dcurves::format
   PRIVATE dcurves::core $<BUILD_INTERFACE:Eigen3::Eigen>)

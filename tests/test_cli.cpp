@@ -246,10 +246,13 @@ TEST(Cli, SvgzInEveryCommand) {
   const std::string in = quote(simple_file().string());
   std::string out;
   ASSERT_EQ(run_command(cli() + " convert " + in + " " + quote(gz.string()), &out), 0) << out;
-  if (have_program("gzip")) EXPECT_EQ(run_command("gzip -t " + quote(gz.string())), 0);
-  if (have_program("rsvg-convert"))
+  if (have_program("gzip")) {
+    EXPECT_EQ(run_command("gzip -t " + quote(gz.string())), 0);
+  }
+  if (have_program("rsvg-convert")) {
     EXPECT_EQ(run_command("rsvg-convert " + quote(gz.string()) + " -o " + quote((dir / "rsvg.png").string()), &out),
               0) << out;
+  }
   ASSERT_EQ(run_command(cli() + " info " + quote(gz.string()), &out), 0) << out;
   EXPECT_NE(out.find("curves:    2"), std::string::npos) << out;
   EXPECT_EQ(run_command(cli() + " validate " + quote(gz.string()), &out), 0) << out;
