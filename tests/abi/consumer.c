@@ -193,15 +193,9 @@ static void vectorize(void) {
   /* 48×32: orange left of x = 24, blue right; 8 bytes of row padding. */
   const int w = 48, h = 32;
   const size_t stride = 4 * 48 + 8;
-  unsigned char* px = (unsigned char*)calloc(stride * h, 1);
-  for (int i = 0; i < h; ++i)
-    for (int j = 0; j < w; ++j) {
-      unsigned char* p = px + i * stride + 4 * j;
-      p[0] = j < 24 ? 217 : 26;
-      p[1] = j < 24 ? 64 : 77;
-      p[2] = j < 24 ? 38 : 178;
-      p[3] = 255;
-    }
+  unsigned char* px = two_colour_image(w, h, stride);
+  CHECK(px != NULL);
+  if (!px) return;
   dcv_vectorize_options vo;
   dcv_vectorize_options_init(&vo);
   CHECK(vo.scales == 30 && vo.min_lifetime == 0 && vo.despeckle == 5 && vo.blur == 1 && vo.threads == 0 &&

@@ -166,15 +166,9 @@ static void test_vectorize(void) {
   /* 64×48: orange left of x = 32, blue right; 8 bytes of row padding. */
   const int w = 64, h = 48;
   const size_t stride = 4 * 64 + 8;
-  unsigned char* px = calloc(stride * h, 1);
-  for (int i = 0; i < h; ++i)
-    for (int j = 0; j < w; ++j) {
-      unsigned char* p = px + i * stride + 4 * j;
-      p[0] = j < 32 ? 217 : 26;
-      p[1] = j < 32 ? 64 : 77;
-      p[2] = j < 32 ? 38 : 178;
-      p[3] = 255;
-    }
+  unsigned char* px = two_colour_image(w, h, stride);
+  CHECK(px != NULL);
+  if (!px) return;
   dcv_vectorize_options vo;
   dcv_vectorize_options_init(&vo);
   CHECK(vo.scales == 30 && vo.despeckle == 5 && vo.blur == 1 && vo.color_fit == 16);

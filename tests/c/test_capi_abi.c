@@ -41,18 +41,7 @@ static int all(const void* p, size_t n, unsigned char b) {
 }
 
 /* 32×24 RGBA, orange left of x = 16, blue right. */
-static unsigned char* two_colours(void) {
-  unsigned char* px = (unsigned char*)malloc(4 * 32 * 24);
-  for (int i = 0; i < 24; ++i)
-    for (int j = 0; j < 32; ++j) {
-      unsigned char* p = px + 4 * (32 * i + j);
-      p[0] = j < 16 ? 217 : 26;
-      p[1] = j < 16 ? 64 : 77;
-      p[2] = j < 16 ? 38 : 178;
-      p[3] = 255;
-    }
-  return px;
-}
+static unsigned char* two_colours(void) { return two_colour_image(32, 24, 4 * 32); }
 
 /* A struct_size below the first version's is refused, and nothing is read
  * beyond it or written. */
