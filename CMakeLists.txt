@@ -199,6 +199,9 @@ install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT do
 # cpack -G DEB: the Debian package (docs/PACKAGING.md).
 include(cmake/Packaging.cmake)
 
+# The browser build (web/, emscripten), before tests/ (its ctests).
+include(cmake/Web.cmake)
+
 if(DCURVES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -13,6 +13,7 @@ namespace dcurves {
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
+#ifdef __linux__
 #ifdef MADV_POPULATE_WRITE
 constexpr int kPopulateWrite = MADV_POPULATE_WRITE;
 #else
@@ -25,6 +26,7 @@ std::size_t map_length(std::size_t bytes) {
   const std::size_t huge = (bytes + kHugePage - 1) & ~(kHugePage - 1);
   return huge - bytes <= bytes / 16 ? huge : small;
 }
+#endif
 }  // namespace
 
 void* big_alloc(std::size_t bytes) {

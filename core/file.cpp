@@ -86,6 +86,7 @@ char g_temp_path[kTempSlots][kTempPathMax];
 // The files of a folder (not its subfolders) unlinked, then the folder:
 // open, getdents64, unlinkat, close and rmdir only (async-signal-safe).
 void remove_folder_in_handler(const char* path) {
+#if defined(__linux__)
   const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd >= 0) {
     alignas(8) char buf[4096];
@@ -101,6 +102,7 @@ void remove_folder_in_handler(const char* path) {
     }
     ::close(fd);
   }
+#endif  // elsewhere (WebAssembly: no signals) an empty folder only
   ::rmdir(path);
 }
 

@@ -212,6 +212,9 @@ Pool& pool() {
 }  // namespace
 
 int default_threads() {
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+  return 1;
+#endif
   static const int n = [] {
     if (const char* e = std::getenv("DCURVES_THREADS")) {
       char* end = nullptr;
@@ -264,6 +267,9 @@ namespace detail {
 int thread_setting() { return tl_setting; }
 
 int team_size(int threads, std::size_t tasks) {
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+  return 1;  // WebAssembly without threads (web/): every loop on the caller
+#endif
   if (tl_in_task) return 1;
   const int t = threads > 0 ? threads : max_threads();
   return int(std::min<std::size_t>(std::size_t(std::max(t, 1)), tasks));

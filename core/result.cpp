@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <dcurves/core/result.h>
 
+#include <dcurves/core/charconv.h>
+
 #include <cmath>
 #include <charconv>
 
@@ -26,7 +28,7 @@ std::string message_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   // Shortest text that reads back to v: "1e+300", "0.1", "268435456".
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  const auto r = dcurves::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 

@@ -20,5 +20,7 @@ dcurves_add_module(format
   strokes.cpp
   witness.cpp
 )
-find_package(ZLIB REQUIRED)
+if(NOT TARGET ZLIB::ZLIB)  # the web build (web/) brings its own
+  find_package(ZLIB REQUIRED)
+endif()
 target_link_libraries(dcurves_format PUBLIC dcurves::core glm::glm PRIVATE pugixml::pugixml ZLIB::ZLIB)

@@ -11,6 +11,9 @@
 #include <string>
 #include <sys/resource.h>
 #include <unistd.h>
+#if defined(__EMSCRIPTEN__)
+#include <emscripten/heap.h>
+#endif
 
 namespace dcurves {
 
@@ -89,6 +92,12 @@ std::uint64_t MemoryAvailable::bytes() const { return std::min({meminfo, address
 
 MemoryAvailable available_memory() {
   MemoryAvailable m;
+#if defined(__EMSCRIPTEN__)
+  // WebAssembly: no /proc, no rlimits; the memory's maximum
+  // (-sMAXIMUM_MEMORY) minus the heap's break stands for the address space.
+  m.address_space = less(emscripten_get_heap_max(), std::uint64_t(reinterpret_cast<std::uintptr_t>(::sbrk(0))));
+  return m;
+#endif
   {
     std::ifstream f("/proc/meminfo");
     std::string key;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "number.h"
 
+#include <dcurves/core/charconv.h>
+
 #include <charconv>
 #include <cmath>
 
@@ -30,7 +32,7 @@ bool parse_number(std::string_view s, std::size_t& pos, double& out) {
   std::size_t first = start;
   if (s[first] == '+') ++first;  // from_chars does not take '+'
   double v = 0;
-  auto r = std::from_chars(s.data() + first, s.data() + i, v, std::chars_format::general);
+  auto r = dcurves::from_chars(s.data() + first, s.data() + i, v);
   if (r.ec == std::errc::result_out_of_range) {
     // Underflow to a denormal/zero is harmless; overflow is an error.
     bool tiny = false;
@@ -80,7 +82,7 @@ void append_shortest(std::string& out, double v) {
   char buf[64];
   const double a = std::abs(v);
   const auto fmt = a >= 1e-6 && a < 0x1p53 ? std::chars_format::fixed : std::chars_format::scientific;
-  auto r = std::to_chars(buf, buf + sizeof buf, v, fmt);
+  auto r = dcurves::to_chars(buf, buf + sizeof buf, v, fmt);
   if (r.ec != std::errc()) {
     out.append("0");
     return;
@@ -96,7 +98,7 @@ void append_number(std::string& out, double v, int precision) {
   // Fixed notation of the largest double has 309 integer digits.
   char buf[309 + 64];
   if (precision > 40) precision = 40;
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
+  auto r = dcurves::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
   if (r.ec != std::errc()) {  // not reachable for finite v; keep the text valid anyway
     out.append("0");
     return;

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace dcurves {
 
@@ -136,7 +137,7 @@ Result<Curve> read_curve(const SourceMap& map, const pugi::xml_node& c, std::siz
   curve.id = "c";
   curve.id += std::to_string(index);
   // 3 x segments + 1 points; the cap keeps 3 x limit from overflowing.
-  const std::size_t max_points = 3 * std::min(lim.max_segments_per_curve, std::size_t(1) << 40) + 1;
+  const std::size_t max_points = 3 * std::min(lim.max_segments_per_curve, std::numeric_limits<std::size_t>::max() / 4) + 1;
   for (pugi::xml_node p = c.child("control_points_set").child("control_point"); p;
        p = p.next_sibling("control_point")) {
     if (curve.points.size() == max_points)

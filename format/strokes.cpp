@@ -15,8 +15,9 @@
 //     (kind, stroke colour, fixed value).
 // Writing: one <g> per run of strokes of one group, paths of M/L segments
 // with exact numbers. Coverage: see cover_strokes below.
-#include <dcurves/format/io.h>
 #include <dcurves/format/strokes.h>
+#include <dcurves/core/charconv.h>
+#include <dcurves/format/io.h>
 #include <dcurves/format/svg.h>
 
 #include "number.h"
@@ -683,7 +684,7 @@ std::string exact(double v) { return detail::format_shortest(v); }
 // rounded to float) as the same float, else its exact double's text.
 std::string exact_float(float v) {
   char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  auto [end, ec] = dcurves::to_chars(buf, buf + sizeof buf, v);
   if (ec == std::errc()) {
     const std::string_view text(buf, std::size_t(end - buf));
     std::size_t pos = 0;

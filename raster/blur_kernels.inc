@@ -16,7 +16,7 @@ namespace {
 // NaN (either sign) is above +inf in magnitude, negatives (and -0) have the
 // sign bit.
 inline float usable_sigma(float v) {
-  const std::int32_t b = std::bit_cast<std::int32_t>(v);
+  const std::int32_t b = __builtin_bit_cast(std::int32_t, v);  // std::bit_cast (not in the web build's libc++)
   const bool ok = b > 0 && b <= 0x7f800000;  // +0 < v <= +inf
   return ok ? v : 0.f;
 }

@@ -116,23 +116,29 @@ inline bool inside(int i, int j, int W, int H) { return i >= 0 && j >= 0 && i < 
 
 // Band claim of pixel o by claimant id (order-independent outcome: kNone,
 // the single claimant, or kBlock).
+// Relaxed atomic access to a plain int32 (std::atomic_ref; the GCC/Clang
+// builtins, since the browser build's libc++ has no atomic_ref).
+inline std::int32_t load_relaxed(const std::int32_t& o) { return __atomic_load_n(&o, __ATOMIC_RELAXED); }
+inline void store_relaxed(std::int32_t& o, std::int32_t v) { __atomic_store_n(&o, v, __ATOMIC_RELAXED); }
+inline bool cas_relaxed(std::int32_t& o, std::int32_t& expected, std::int32_t v) {
+  return __atomic_compare_exchange_n(&o, &expected, v, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+}
+
 inline void claim(std::int32_t& o, std::int32_t id) {
-  std::atomic_ref<std::int32_t> a(o);
-  std::int32_t cur = a.load(std::memory_order_relaxed);
+  std::int32_t cur = load_relaxed(o);
   while (cur != id && cur != kBlock) {
     const std::int32_t next = cur == kNone ? id : kBlock;
-    if (a.compare_exchange_weak(cur, next, std::memory_order_relaxed)) return;
+    if (cas_relaxed(o, cur, next)) return;
   }
 }
 
 // Source attempt of claimant id on pixel o; true when it turns the pixel
 // from another claimant's into kBlock (a dropped source, counted once).
 inline bool place(std::int32_t& o, std::int32_t id) {
-  std::atomic_ref<std::int32_t> a(o);
-  std::int32_t cur = a.load(std::memory_order_relaxed);
+  std::int32_t cur = load_relaxed(o);
   while (cur != id && cur != kBlock) {
     const std::int32_t next = cur == kNone ? id : kBlock;
-    if (a.compare_exchange_weak(cur, next, std::memory_order_relaxed)) return next == kBlock;
+    if (cas_relaxed(o, cur, next)) return next == kBlock;
   }
   return false;
 }
@@ -167,7 +173,7 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
   for (const Sample& p : out.samples) {
     const int i = ifloor(p.y), j = ifloor(p.x);
     if (inside(i, j, W, H))
-      std::atomic_ref<std::int32_t>(band[std::size_t(i) * W + j]).store(kBlock, std::memory_order_relaxed);
+      store_relaxed(band[std::size_t(i) * W + j], kBlock);
     const double nx = p.ty, ny = -p.tx;  // left normal
     if (nx == 0 && ny == 0) continue;
     for (int s = 1; s <= steps; ++s) {

@@ -2,6 +2,7 @@
 // The render pipeline (thesis ch. 3 §2.2): constraints -> diffusion -> blur,
 // and the viewport scheme of §2.2.4.
 #include <dcurves/raster/render.h>
+#include <dcurves/core/charconv.h>
 #include <dcurves/format/memory.h>
 
 #include "blur.h"
@@ -40,7 +41,7 @@ constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
 // A number for a message: the shortest text that reads back as v.
 std::string shortest(double v) {
   char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  auto r = dcurves::to_chars(buf, buf + sizeof buf, v);
   return r.ec == std::errc() ? std::string(buf, r.ptr) : std::string("?");
 }
 

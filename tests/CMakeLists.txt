@@ -208,3 +208,18 @@ if(TARGET test_cli_docs)
     target_compile_definitions(test_cli_docs PRIVATE DCURVES_DOCS_VISION)
   endif()
 endif()
+
+# The browser build (web/) in Debian's headless Chromium against the native
+# renderer and writer (tests/web/browser_test.py; exit 77: no Chromium).
+if(DCURVES_WEB)
+  if(Python_EXECUTABLE)
+    set(_web_python ${Python_EXECUTABLE})
+  else()
+    set(_web_python /usr/bin/python3)
+  endif()
+  foreach(case api viewer-samples viewer-zoom viewer-error element size)
+    add_test(NAME Web.${case} COMMAND ${_web_python} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py ${case}
+      --dist ${DCURVES_WEB_DIST} --dcurves $<TARGET_FILE:dcurves_cli>)
+    set_tests_properties(Web.${case} PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()

@@ -17,7 +17,8 @@ namespace dcurves {
 // The parts of the estimate; each is UINT64_MAX when there is no such limit.
 struct DCURVES_API MemoryAvailable {
   std::uint64_t meminfo = UINT64_MAX;       // /proc/meminfo MemAvailable
-  std::uint64_t address_space = UINT64_MAX; // RLIMIT_AS minus the current VmSize
+  std::uint64_t address_space = UINT64_MAX; // RLIMIT_AS minus the current VmSize (WebAssembly:
+                                            // the maximum memory minus the heap break)
   std::uint64_t data = UINT64_MAX;          // RLIMIT_DATA minus the current data size
   std::uint64_t cgroup = UINT64_MAX;        // cgroup memory.max minus memory.current (v2; v1 too)
   // The smallest of the four.
