@@ -7,8 +7,10 @@ native renderer on one thread, in the same run (docs/PERFORMANCE.md, "Browser").
 
 Both sides render with a reused renderer and no warm start, after one
 untimed render (bench_raster's render_fish); the native side runs with
-DCURVES_THREADS=1. Each pass runs native then browser; the figures are the
-medians over all passes. Also prints the wasm size (gzip -9).
+DCURVES_THREADS=1. The browser renders with dcurves.wasm (one thread) and
+dcurves-mt.wasm (WebAssembly threads; the page is cross-origin isolated).
+Each pass runs native then browser; the figures are the medians over all
+passes. Also prints the wasm sizes (gzip -9).
 """
 import argparse
 import gzip
@@ -43,7 +45,7 @@ def browser(build, dist, rounds):
                         '--dcurves', str(Path(build) / 'dcurves'), '--rounds', str(rounds), '--json', f.name],
                        check=True, stdout=subprocess.DEVNULL)
         r = json.load(open(f.name))
-    return {k: r[k]['all'] for k in ('noblur', 'blur')}, r['userAgent']
+    return {v: {k: r[v][k]['all'] for k in ('noblur', 'blur')} for v in ('st', 'mt')}, r['mt']['threads'], r['userAgent']
 
 
 def main():
@@ -56,22 +58,24 @@ def main():
     dist = a.dist or str(Path(a.build) / 'web' / 'dist')
     print('load:', os.getloadavg())
     nat = {'noblur': [], 'blur': []}
-    web = {'noblur': [], 'blur': []}
-    agent = ''
+    web = {v: {'noblur': [], 'blur': []} for v in ('st', 'mt')}
+    agent, mt_threads = '', 0
     for p in range(a.passes):
         n = native(a.build, a.rounds)
-        w, agent = browser(a.build, dist, a.rounds)
+        w, mt_threads, agent = browser(a.build, dist, a.rounds)
         for k in nat:
             nat[k] += n[k]
-            web[k] += w[k]
+            for v in web:
+                web[v][k] += w[v][k]
     print('load:', os.getloadavg())
     print(agent)
     for k in ('noblur', 'blur'):
-        mn, mw = statistics.median(nat[k]), statistics.median(web[k])
-        print(f'fish.xml 1024 px {k:6}: native 1 thread {mn:7.1f} ms, browser {mw:7.1f} ms '
-              f'(medians of {len(nat[k])} and {len(web[k])}): {mw / mn:.2f}x')
-    raw = (Path(dist) / 'dcurves.wasm').read_bytes()
-    print(f'dcurves.wasm: {len(raw)} bytes, {len(gzip.compress(raw, 9))} gzip -9')
+        mn, ms, mm = (statistics.median(x) for x in (nat[k], web['st'][k], web['mt'][k]))
+        print(f'fish.xml 1024 px {k:6}: native 1 thread {mn:7.1f} ms; browser 1 thread {ms:7.1f} ms '
+              f'({ms / mn:.2f}x), {mt_threads} threads {mm:7.1f} ms ({mm / mn:.2f}x); medians of {len(nat[k])}')
+    for name in ('dcurves.wasm', 'dcurves-mt.wasm'):
+        raw = (Path(dist) / name).read_bytes()
+        print(f'{name}: {len(raw)} bytes, {len(gzip.compress(raw, 9))} gzip -9')
 
 
 if __name__ == '__main__':

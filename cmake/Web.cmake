@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The browser build (web/, docs/WEB.md) inside the native one: web/ is its
-# own CMake project with emscripten's toolchain, built here as an external
-# project into build/web/ (dist/: dcurves.mjs, dcurves.wasm, the viewer and
-# <dc-image>), and tested in headless Chromium (tests/web/, ctest -L web).
+# own CMake project with emscripten's toolchain, built here twice as external
+# projects, build/web/ and build/web-mt/, into build/web/dist/ (dcurves.mjs,
+# dcurves.wasm, dcurves-mt.wasm, the viewer and <dc-image>), and tested in
+# headless Chromium (tests/web/, ctest -L web).
 #
 # DCURVES_WEB is on by default where Debian's emscripten (emcmake) and the
 # sources scripts/setup unpacks (pugixml, zlib in DCURVES_WEB_DEPS) are
@@ -35,13 +36,25 @@ if(DCURVES_WEB)
   endif()
   # Its sources are this tree's core/, format/, raster/ and web/: web/'s own
   # build decides what is out of date (BUILD_ALWAYS).
+  set(DCURVES_WEB_DIST ${PROJECT_BINARY_DIR}/web/dist CACHE INTERNAL "")
+  # Two builds into one dist/: dcurves.wasm (one thread; with the pages) and
+  # dcurves-mt.wasm (WebAssembly threads).
   ExternalProject_Add(dcurves_web
     SOURCE_DIR ${PROJECT_SOURCE_DIR}/web
     BINARY_DIR ${PROJECT_BINARY_DIR}/web
     CONFIGURE_COMMAND ${DCURVES_EMCMAKE} ${CMAKE_COMMAND} -S <SOURCE_DIR> -B <BINARY_DIR> ${_web_args}
+      -DDCURVES_WEB_DIST=${DCURVES_WEB_DIST}
     BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR>
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON
     CONFIGURE_HANDLED_BY_BUILD ON)
-  set(DCURVES_WEB_DIST ${PROJECT_BINARY_DIR}/web/dist CACHE INTERNAL "")
+  ExternalProject_Add(dcurves_web_mt
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/web
+    BINARY_DIR ${PROJECT_BINARY_DIR}/web-mt
+    CONFIGURE_COMMAND ${DCURVES_EMCMAKE} ${CMAKE_COMMAND} -S <SOURCE_DIR> -B <BINARY_DIR> ${_web_args}
+      -DDCURVES_WEB_DIST=${DCURVES_WEB_DIST} -DDCURVES_WEB_THREADS=ON -DDCURVES_WEB_PAGES=OFF
+    BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR>
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    CONFIGURE_HANDLED_BY_BUILD ON)
 endif()

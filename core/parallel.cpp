@@ -9,14 +9,20 @@
 // waiting thread spins kSpin, then sleeps on a futex.
 #include <dcurves/core/parallel.h>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <memory>
 #include <mutex>
 #include <thread>
 
+#if defined(__EMSCRIPTEN_PTHREADS__)
+#include <emscripten/threading.h>
+#endif
 #if defined(__linux__)
 #include <linux/futex.h>
 #include <sched.h>
@@ -45,14 +51,20 @@ inline void relax() {
 
 // Sleeps while *a == v (spurious returns allowed); wake_all wakes sleepers.
 void futex_wait(std::atomic<int>& a, int v) {
-#if defined(__linux__)
+#if defined(__EMSCRIPTEN_PTHREADS__)
+  // WebAssembly threads (web/, DCURVES_WEB_THREADS): Atomics.wait, or a
+  // spin on the browser's main thread, where waiting is not allowed.
+  emscripten_futex_wait(reinterpret_cast<int*>(&a), std::uint32_t(v), INFINITY);
+#elif defined(__linux__)
   syscall(SYS_futex, reinterpret_cast<int*>(&a), FUTEX_WAIT_PRIVATE, v, nullptr, nullptr, 0);
 #else
   a.wait(v);
 #endif
 }
 void futex_wake_all(std::atomic<int>& a) {
-#if defined(__linux__)
+#if defined(__EMSCRIPTEN_PTHREADS__)
+  emscripten_futex_wake(reinterpret_cast<int*>(&a), INT_MAX);
+#elif defined(__linux__)
   syscall(SYS_futex, reinterpret_cast<int*>(&a), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
 #else
   a.notify_all();
@@ -72,6 +84,10 @@ bool spin_until(P&& pred) {
     if (std::chrono::steady_clock::now() >= end) return pred();
   }
 }
+
+#if defined(__EMSCRIPTEN_PTHREADS__)
+constexpr int kWebMaxThreads = 8;  // = PTHREAD_POOL_SIZE's bound, web/CMakeLists.txt
+#endif
 
 thread_local int tl_setting = 0;     // set_max_threads
 thread_local bool tl_in_task = false;  // inside a task (workers: always)
@@ -216,6 +232,12 @@ int default_threads() {
   return 1;
 #endif
   static const int n = [] {
+#if defined(__EMSCRIPTEN_PTHREADS__)
+    // The module's pool of Web Workers is made at start-up (web/CMakeLists.txt,
+    // PTHREAD_POOL_SIZE: the same bound); a thread beyond it would start only
+    // after the caller returned to the event loop, which it does not.
+    return std::clamp(int(std::thread::hardware_concurrency()), 1, kWebMaxThreads);
+#endif
     if (const char* e = std::getenv("DCURVES_THREADS")) {
       char* end = nullptr;
       const long v = std::strtol(e, &end, 10);
@@ -271,7 +293,11 @@ int team_size(int threads, std::size_t tasks) {
   return 1;  // WebAssembly without threads (web/): every loop on the caller
 #endif
   if (tl_in_task) return 1;
+#if defined(__EMSCRIPTEN_PTHREADS__)
+  const int t = std::min(threads > 0 ? threads : max_threads(), default_threads());  // the worker pool's size
+#else
   const int t = threads > 0 ? threads : max_threads();
+#endif
   return int(std::min<std::size_t>(std::size_t(std::max(t, 1)), tasks));
 }
 

@@ -217,7 +217,7 @@ if(DCURVES_WEB)
   else()
     set(_web_python /usr/bin/python3)
   endif()
-  foreach(case api viewer-samples viewer-zoom viewer-error element size)
+  foreach(case api threads viewer-samples viewer-zoom viewer-error element size)
     add_test(NAME Web.${case} COMMAND ${_web_python} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py ${case}
       --dist ${DCURVES_WEB_DIST} --dcurves $<TARGET_FILE:dcurves_cli>)
     set_tests_properties(Web.${case} PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -7,6 +7,9 @@
 #   emcmake cmake -S web -B build-web -DDCURVES_WEB_DEPS=~/.cache/dcurves/web-src
 #   cmake --build build-web          # build-web/dist/: dcurves.mjs, dcurves_core.mjs,
 #                                    # dcurves.wasm, viewer.html, dc-image.mjs, …
+#   emcmake cmake -S web -B build-web-mt -DDCURVES_WEB_THREADS=ON \
+#     -DDCURVES_WEB_PAGES=OFF -DDCURVES_WEB_DIST=$PWD/build-web/dist
+#   cmake --build build-web-mt       # + dcurves-mt.wasm, dcurves_core_mt*.
 #
 # The top-level build does this itself when emcmake is found
 # (DCURVES_WEB, cmake/Web.cmake). pugixml and zlib have no wasm build in
@@ -33,7 +36,21 @@ endif()
 # -O3 everywhere (CMake's Release default), WebAssembly SIMD for the kernels
 # GCC/Clang vectorize natively (Chromium ≥ 91, Firefox ≥ 89, Safari ≥ 16.4).
 add_compile_options(-msimd128 -Wall -Wextra -Wno-unused-parameter)
-option(DCURVES_WEB_SIMD "WebAssembly SIMD (-msimd128)" ON)
+# Two builds of the same sources: one thread (dcurves.wasm, any page), and
+# with WebAssembly threads (dcurves-mt.wasm: SharedArrayBuffer, so only in
+# cross-origin-isolated pages; dcurves.mjs picks it there). Threads change
+# the code (atomics, shared memory): each is its own build folder.
+option(DCURVES_WEB_THREADS "Build the threaded module (dcurves-mt.wasm) instead of the single-thread one" OFF)
+set(DCURVES_WEB_DIST ${CMAKE_BINARY_DIR}/dist CACHE PATH "Where the module and the pages go")
+option(DCURVES_WEB_PAGES "Copy the ES module and the pages into DCURVES_WEB_DIST" ON)
+if(DCURVES_WEB_THREADS)
+  add_compile_options(-pthread)
+  set(_core_name dcurves_core_mt)
+  set(_wasm_name dcurves-mt.wasm)
+else()
+  set(_core_name dcurves_core)
+  set(_wasm_name dcurves.wasm)
+endif()
 
 set(DCURVES_WEB_DEPS "$ENV{HOME}/.cache/dcurves/web-src" CACHE PATH
   "Unpacked Debian sources of pugixml and zlib (scripts/setup)")
@@ -102,29 +119,38 @@ add_subdirectory(${DCURVES_ROOT}/raster raster)
 # dcurves.mjs wraps it in the documented API (docs/WEB.md).
 add_executable(dcurves_web dcurves_web.cpp)
 target_link_libraries(dcurves_web PRIVATE dcurves::raster dcurves::format dcurves::core)
-set_target_properties(dcurves_web PROPERTIES OUTPUT_NAME dcurves_core SUFFIX ".mjs"
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/dist)
+set_target_properties(dcurves_web PROPERTIES OUTPUT_NAME ${_core_name} SUFFIX ".mjs"
+  RUNTIME_OUTPUT_DIRECTORY ${DCURVES_WEB_DIST})
 target_link_options(dcurves_web PRIVATE
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=DCurvesCore
   -sENVIRONMENT=web,worker
   -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=32MB
   -sFILESYSTEM=0
-  -sEXPORTED_RUNTIME_METHODS=[UTF8ToString,HEAPU8,HEAP32,HEAPF32,HEAPF64]
+  -sEXPORTED_RUNTIME_METHODS=[UTF8ToString,HEAPU8,HEAP32,HEAPF32,HEAPF64,wasmMemory]
   -sEXPORTED_FUNCTIONS=[_malloc,_free]
   -sDISABLE_EXCEPTION_CATCHING=1
   --closure=0)
+if(DCURVES_WEB_THREADS)
+  # The pool of Web Workers is made at start-up (a thread started later
+  # would wait for the caller to return to the event loop): as many as the
+  # renderer uses, min(cores, 8) (core/parallel.cpp, kWebMaxThreads).
+  target_link_options(dcurves_web PRIVATE -pthread
+    "-sPTHREAD_POOL_SIZE=Math.min(navigator.hardwareConcurrency||1,8)" -Wno-pthreads-mem-growth)
+endif()
 # emcc names the .wasm after the loader; the module is dcurves.wasm.
 add_custom_command(TARGET dcurves_web POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E rename ${CMAKE_BINARY_DIR}/dist/dcurves_core.wasm ${CMAKE_BINARY_DIR}/dist/dcurves.wasm)
+  COMMAND ${CMAKE_COMMAND} -E rename ${DCURVES_WEB_DIST}/${_core_name}.wasm ${DCURVES_WEB_DIST}/${_wasm_name})
 # The page files travel with the module.
-set(_web_outputs)
-foreach(f dcurves.mjs dc-image.mjs viewer.html viewer.mjs viewer-worker.mjs viewer.css)
-  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/dist/${f}
-    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${CMAKE_BINARY_DIR}/dist/${f}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-  list(APPEND _web_outputs ${CMAKE_BINARY_DIR}/dist/${f})
-endforeach()
-add_custom_target(dcurves_web_files ALL DEPENDS ${_web_outputs})
+if(DCURVES_WEB_PAGES)
+  set(_web_outputs)
+  foreach(f dcurves.mjs dc-image.mjs viewer.html viewer.mjs viewer-worker.mjs viewer.css)
+    add_custom_command(OUTPUT ${DCURVES_WEB_DIST}/${f}
+      COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${DCURVES_WEB_DIST}/${f}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+    list(APPEND _web_outputs ${DCURVES_WEB_DIST}/${f})
+  endforeach()
+  add_custom_target(dcurves_web_files ALL DEPENDS ${_web_outputs})
+endif()
 # emcc's JS optimizer (-O2 and up) needs acorn: Debian's node-acorn, found
 # through NODE_PATH.
 set(DCURVES_WEB_NODE_PATH /usr/share/nodejs CACHE PATH "Where Node.js finds acorn (Debian: node-acorn)")

@@ -11,7 +11,6 @@
 // web/dcurves_web.cpp. Errors are thrown as DCurvesError, whose message is
 // the native tool's "file:line:column: error: message".
 
-import DCurvesCore from './dcurves_core.mjs';
 
 // A failure of the library: code is the error code's name ("Parse",
 // "Invalid", "Limit", "Argument", "Memory", ...), file/line/column where the
@@ -43,10 +42,11 @@ export const defaultRenderOptions = Object.freeze({
   background: [0, 0, 0],
   preview: false,
   warmStart: true, // start from the previous render of the same size (pan, zoom, animation)
+  threads: 0,      // 0: all the module has (instance.threads); the image does not depend on it
   format: 'rgba8', // or 'float32': RGB floats, sRGB-encoded, 3 per pixel
 });
 
-const kOptionCount = 16;
+const kOptionCount = 17;
 
 function packOptions(o) {
   const v = new Float64Array(kOptionCount);
@@ -69,16 +69,28 @@ function packOptions(o) {
   v[13] = bg[2];
   v[14] = o.preview ? 1 : 0;
   v[15] = o.warmStart ? 1 : 0;
+  v[16] = o.threads;
   return v;
 }
 
 const known = new Set(Object.keys(defaultRenderOptions));
 
+// Views of the module's memory, made afresh: in dcurves-mt.wasm a worker
+// thread may grow the memory, which leaves earlier views short.
+function buffer(m) { return m.wasmMemory ? m.wasmMemory.buffer : m.HEAPU8.buffer; }
+const u8 = (m) => new Uint8Array(buffer(m));
+const i32 = (m) => new Int32Array(buffer(m));
+const f64 = (m) => new Float64Array(buffer(m));
+
 class Instance {
-  constructor(core) {
+  constructor(core, variant) {
     this._m = core;
     this._broken = null;
     this.version = core.UTF8ToString(core._dcw_version());
+    // 'mt' (dcurves-mt.wasm, WebAssembly threads) or 'st' (one thread).
+    this.variant = variant;
+    // The threads a render uses by default.
+    this.threads = core._dcw_max_threads();
   }
 
   // Calls f(); a trap of the module (an abort) leaves it unusable.
@@ -117,8 +129,9 @@ class Instance {
       const p = m._malloc(Math.max(bytes.length, 1));
       const q = m._malloc(nameBytes.length);
       try {
-        m.HEAPU8.set(bytes, p);
-        m.HEAPU8.set(nameBytes, q);
+        const heap = u8(m);
+        heap.set(bytes, p);
+        heap.set(nameBytes, q);
         const h = m._dcw_load(p, bytes.length, q);
         const warnings = JSON.parse(m.UTF8ToString(m._dcw_warnings()));
         if (!h) throw this._error();
@@ -184,7 +197,7 @@ class Document {
     const v = packOptions(o);
     const p = m._malloc(8 * kOptionCount + 8);
     try {
-      m.HEAPF64.set(v, p >> 3);
+      f64(m).set(v, p >> 3);
       return f(m, p, p + 8 * kOptionCount);
     } finally {
       m._free(p);
@@ -196,7 +209,8 @@ class Document {
     const o = this._options(opts);
     return this._inst._guard(() => this._call(o, (m, p, out) => {
       if (!m._dcw_output_size(this._handle(), p, kOptionCount, out, out + 4)) throw this._inst._error();
-      return {width: m.HEAP32[out >> 2], height: m.HEAP32[(out >> 2) + 1]};
+      const h32 = i32(m);
+      return {width: h32[out >> 2], height: h32[(out >> 2) + 1]};
     }));
   }
 
@@ -209,12 +223,13 @@ class Document {
       const fmt = o.format === 'float32' ? 1 : 0;
       const px = m._dcw_render(this._handle(), p, kOptionCount, fmt, out, out + 4);
       if (!px) throw this._inst._error();
-      const width = m.HEAP32[out >> 2], height = m.HEAP32[(out >> 2) + 1];
+      const h32 = i32(m);
+      const width = h32[out >> 2], height = h32[(out >> 2) + 1];
       if (fmt === 1) {
-        const data = new Float32Array(m.HEAPF32.buffer, px, 3 * width * height).slice();
+        const data = new Float32Array(buffer(m), px, 3 * width * height).slice();
         return {width, height, data};
       }
-      const data = new Uint8ClampedArray(m.HEAPU8.buffer, px, 4 * width * height).slice();
+      const data = new Uint8ClampedArray(buffer(m), px, 4 * width * height).slice();
       return typeof ImageData !== 'undefined' ? new ImageData(data, width, height) : {width, height, data};
     }));
   }
@@ -228,14 +243,32 @@ class Document {
   }
 }
 
-// Loads dcurves.wasm (next to this file, or options.wasmUrl / wasmBinary)
-// and resolves to an instance with load() and version.
+// Whether this page may use WebAssembly threads: SharedArrayBuffer exists
+// only in cross-origin-isolated pages (COOP: same-origin, COEP:
+// require-corp) and their workers.
+export function threadsAvailable() {
+  return typeof SharedArrayBuffer !== 'undefined' && globalThis.crossOriginIsolated === true;
+}
+
+// Loads the module next to this file and resolves to an instance with
+// load(), version, variant and threads. options.threads: 'auto' (the
+// default: dcurves-mt.wasm where threadsAvailable(), else dcurves.wasm),
+// 1 (always the single-thread module) or 'mt' (threads, or an error).
+// options.wasmUrl / wasmBinary: the .wasm from elsewhere.
 export default async function DCurves(options = {}) {
-  const wasmUrl = options.wasmUrl ? String(options.wasmUrl) : new URL('dcurves.wasm', import.meta.url).href;
+  const want = options.threads === undefined ? 'auto' : options.threads;
+  if (want !== 'auto' && want !== 1 && want !== 'mt')
+    throw new TypeError("DCurves(): threads is 'auto', 1 or 'mt'");
+  if (want === 'mt' && !threadsAvailable())
+    throw new DCurvesError({codeName: 'unsupported', message: 'WebAssembly threads need a cross-origin-isolated page (COOP and COEP headers)'});
+  const mt = want === 'mt' || (want === 'auto' && threadsAvailable());
+  const wasmName = mt ? 'dcurves-mt.wasm' : 'dcurves.wasm';
+  const wasmUrl = options.wasmUrl ? String(options.wasmUrl) : new URL(wasmName, import.meta.url).href;
   const init = {locateFile: (path, prefix) => (path.endsWith('.wasm') ? wasmUrl : prefix + path)};
   if (options.wasmBinary) init.wasmBinary = options.wasmBinary;
-  const core = await DCurvesCore(init);
-  return new Instance(core);
+  const factory = mt ? (await import('./dcurves_core_mt.mjs')).default : (await import('./dcurves_core.mjs')).default;
+  const core = await factory(init);
+  return new Instance(core, mt ? 'mt' : 'st');
 }
 
 export {DCurves};

@@ -5,9 +5,11 @@
 //
 // Documents live in a table of handles (> 0) until dcw_free(); each keeps a
 // Renderer, so a re-render (pan, zoom, resize) reuses its buffers and its
-// warm start. One thread (the build has no threads); every call returns
-// before the next starts. Errors are values: a call that fails returns 0
+// warm start. Calls come from one thread (the module's) and each returns
+// before the next starts; dcurves-mt.wasm renders on its worker threads
+// meanwhile. Errors are values: a call that fails returns 0
 // and dcw_error() describes it; nothing throws across this boundary.
+#include <dcurves/core/parallel.h>
 #include <dcurves/core/result.h>
 #include <dcurves/format/document.h>
 #include <dcurves/format/io.h>
@@ -109,7 +111,8 @@ Entry* find(int h) {
 //   0 width  1 height  2 scale  3 has_viewport  4-7 viewport x y w h
 //   8 blur   9 tolerance  10 offset  11-13 background r g b  14 preview
 //   15 warm start (from the previous render of the same size)
-constexpr int kOptionCount = 16;
+//   16 threads (0: all the module has; the image does not depend on it)
+constexpr int kOptionCount = 17;
 
 Result<RenderOptions> unpack(const double* o, int n) {
   if (n != kOptionCount) return make_error(ErrorCode::Internal, "option block of the wrong size");
@@ -142,7 +145,9 @@ Result<RenderOptions> unpack(const double* o, int n) {
   }
   r.background = Rgb{float(o[11]), float(o[12]), float(o[13])};
   r.preview = o[14] != 0;
-  r.threads = 1;
+  if (!(o[16] >= 0 && o[16] <= 1024) || o[16] != std::floor(o[16]))
+    return make_error(ErrorCode::Argument, "threads must be a whole number in [0, 1024]");
+  r.threads = int(o[16]);
   return r;
 }
 
@@ -162,6 +167,10 @@ extern "C" {
 
 // "0.1.0"
 EMSCRIPTEN_KEEPALIVE const char* dcw_version() { return DCURVES_WEB_VERSION; }
+
+// The threads a render may use: 1 in the single-thread module, min(cores,
+// 8) in dcurves-mt.wasm.
+EMSCRIPTEN_KEEPALIVE int dcw_max_threads() { return default_threads(); }
 
 // JSON of the last failure: {code, codeName, file, line, column, message,
 // text} ("file:line:column: error: message"), or null.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The viewer's renderer, off the page's thread: one document, renders on
-// request; the pixels go back as a transferred buffer.
+// request; the pixels go back as a transferred buffer. In a cross-origin-
+// isolated page it gets dcurves-mt.wasm (every core; dcurves.mjs).
 import DCurves, {DCurvesError} from './dcurves.mjs';
 
 const ready = DCurves();
@@ -20,7 +21,8 @@ self.onmessage = async (ev) => {
       const next = dc.load(new Uint8Array(m.bytes), {name: m.name});
       if (doc) doc.free();
       doc = next;
-      self.postMessage({type: 'opened', id: m.id, info: doc.info(), warnings: doc.warnings, version: dc.version});
+      self.postMessage({type: 'opened', id: m.id, info: doc.info(), warnings: doc.warnings, version: dc.version,
+        variant: dc.variant, threads: dc.threads});
     } else if (m.type === 'render') {
       if (!doc) throw new DCurvesError({codeName: 'argument', message: 'no document open'});
       const t = performance.now();

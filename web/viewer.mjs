@@ -11,7 +11,7 @@
 // open(bytes, name), openUrl(url), fit(), zoomAt(x, y, factor),
 // panBy(dx, dy) (device px), setBlur(on), idle() (a promise: the frame on
 // screen is the exact render of the current view), and the state: info,
-// error, lastRender {viewport, width, height, x, y, ms, stats}.
+// error, variant, lastRender {viewport, width, height, x, y, ms, stats}.
 
 const canvas = document.getElementById('view');
 const ctx = canvas.getContext('2d', {alpha: false});
@@ -49,6 +49,8 @@ const state = {
   error: null,
   lastRender: null,   // the frame on screen: {viewport, x, y, width, height, ms, stats}
   generation: 0,      // bumps on every view change
+  variant: null,      // the module the worker got: 'mt' (threads) or 'st'
+  threads: 1,
 };
 let frame = null;       // an offscreen canvas with the last frame's pixels
 let frameRect = null;   // its rectangle in canvas px {x, y, w, h}
@@ -134,7 +136,8 @@ async function render() {
       ctx.putImageData(img, p.x, p.y);  // exact: the screen's own pixels
       state.lastRender = {viewport: p.options.viewport || null, x: p.x, y: p.y, width: r.width, height: r.height,
         blur: p.options.blur, ms: r.ms, stats: r.stats};
-      statusEl.textContent = `${r.width}×${r.height} px · zoom ${(100 * zoom / dpr()).toFixed(0)}% · ${r.ms.toFixed(0)} ms`;
+      statusEl.textContent = `${r.width}×${r.height} px · zoom ${(100 * zoom / dpr()).toFixed(0)}% · ` +
+        `${r.ms.toFixed(0)} ms, ${state.threads} thread${state.threads > 1 ? 's' : ''}`;
     } else {
       draw();
     }
@@ -202,6 +205,8 @@ async function open(bytes, name) {
     clearError();
     state.info = r.info;
     state.name = name;
+    state.variant = r.variant;
+    state.threads = r.threads;
     frame = null;
     frameRect = null;
     state.lastRender = null;
@@ -285,6 +290,7 @@ window.dcViewer = {
   get error() { return state.error; },
   get lastRender() { return state.lastRender; },
   get view() { return {zoom: state.zoom, ox: state.ox, oy: state.oy}; },
+  get variant() { return state.variant; },  // 'mt' or 'st' (dcurves.mjs)
   canvas,
 };
 

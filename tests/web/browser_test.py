@@ -14,7 +14,7 @@ errors against their expected file:line:column form, the wasm writer's SVG
 against the native `dcurves convert`. Exit 0: pass; 1: fail; 77: skipped
 (no Chromium).
 
-Cases: viewer-samples, viewer-zoom, viewer-error, element, api, size, bench.
+Cases: viewer-samples, viewer-zoom, viewer-error, element, api, threads, size, bench.
 """
 import argparse
 import gzip
@@ -44,9 +44,10 @@ TYPES = {'.mjs': 'text/javascript', '.js': 'text/javascript', '.wasm': 'applicat
 class Server(http.server.ThreadingHTTPServer):
     daemon_threads = True
 
-    def __init__(self, roots):
+    def __init__(self, roots, isolated):
         super().__init__(('127.0.0.1', 0), Handler)
         self.roots = roots        # url prefix -> folder
+        self.isolated = isolated  # send COOP and COEP
         self.images = []          # (label, width, height, bytes, meta)
         self.logs = []
         self.result = None
@@ -62,6 +63,9 @@ class Handler(http.server.BaseHTTPRequestHandler):
         self.send_header('Content-Type', ctype)
         self.send_header('Content-Length', str(len(body)))
         self.send_header('Cache-Control', 'no-store')
+        if self.server.isolated:  # cross-origin isolation: SharedArrayBuffer, dcurves-mt.wasm
+            self.send_header('Cross-Origin-Opener-Policy', 'same-origin')
+            self.send_header('Cross-Origin-Embedder-Policy', 'require-corp')
         self.end_headers()
         self.wfile.write(body)
 
@@ -89,10 +93,10 @@ class Handler(http.server.BaseHTTPRequestHandler):
         self._send(200, b'ok')
 
 
-def run_page(args, case, files, work, extra=''):
+def run_page(args, case, files, work, extra='', isolated=True):
     roots = {'/dist/': args.dist, '/tests/': str(HERE), '/peer/': args.peer,
              '/samples/': str(ROOT / 'samples'), '/work/': str(work)}
-    srv = Server(roots)
+    srv = Server(roots, isolated)
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     q = urllib.parse.urlencode({'case': case, 'files': ','.join(files)}) + extra
     url = f'http://127.0.0.1:{srv.server_address[1]}/tests/harness.html?{q}'
@@ -223,7 +227,10 @@ def main():
         gz = len(gzip.compress(raw, 9))
         js = sum(len(gzip.compress((Path(args.dist) / f).read_bytes(), 9)) for f in ('dcurves.mjs', 'dcurves_core.mjs'))
         print(f'dcurves.wasm: {len(raw)} bytes, {gz} gzip -9; the two modules {js} gzip -9')
-        return 0 if gz <= 1 << 20 else 1
+        mt = Path(args.dist) / 'dcurves-mt.wasm'
+        gz_mt = len(gzip.compress(mt.read_bytes(), 9))
+        print(f'dcurves-mt.wasm: {mt.stat().st_size} bytes, {gz_mt} gzip -9')
+        return 0 if gz <= 1 << 20 and gz_mt <= 1 << 20 else 1
     if not Path(args.chromium).exists():
         print(f'SKIP: no Chromium at {args.chromium} (scripts/setup installs it)')
         return 77
@@ -310,10 +317,29 @@ def main():
         subprocess.run([args.dcurves, 'convert', str(svgz), str(native_svg)], check=True)
         expect(res['svg'] == native_svg.read_text(), 'toSVG() of the .svgz is byte-identical to the native writer', failures)
         check_images(args, images, work, failures)
+    elif args.case == 'threads':
+        # A cross-origin-isolated page gets dcurves-mt.wasm and renders on
+        # every core, to the same bytes as the single-thread module.
+        res, images = run_page(args, args.case, ['/peer/fish.xml'], work)
+        print('isolated page:', {k: res[k] for k in ('variant', 'threads', 'hardwareConcurrency', 'same', 'stThreads')})
+        expect(res['variant'] == 'mt' and res['threads'] == min(res['hardwareConcurrency'], 8),
+               f"isolated: dcurves-mt.wasm with min(cores, 8) = {res['threads']} threads", failures)
+        expect(res['stVariant'] == 'st' and res['stThreads'] == 1, 'threads: 1 gives the single-thread module', failures)
+        expect(res['same'] is True, 'the threaded render is byte-identical to the single-thread one (blur and no blur, a viewport)', failures)
+        expect(res['viewerVariant'] == 'mt', f"the viewer's worker uses threads ({res['viewerVariant']})", failures)
+        check_images(args, images, work, failures)
+        res, _ = run_page(args, args.case, ['/peer/fish.xml'], work, isolated=False)
+        print('plain page:', {k: res[k] for k in ('variant', 'threads', 'mtError')})
+        expect(res['variant'] == 'st' and res['threads'] == 1, 'not isolated: the single-thread module', failures)
+        expect(res['mtError'] and res['mtError'].get('code') == 'unsupported',
+               "not isolated: threads: 'mt' is an 'unsupported' DCurvesError", failures)
+        expect(res['viewerVariant'] == 'st', "not isolated: the viewer's worker uses one thread", failures)
     elif args.case == 'bench':
         res, _ = run_page(args, args.case, ['/peer/fish.xml'], work, f'&rounds={args.rounds}')
-        for k in ('noblur', 'blur'):
-            print(f"browser fish.xml 1024 px {k}: median {res[k]['median']:.1f} ms, min {res[k]['min']:.1f} ms")
+        for v in ('st', 'mt'):
+            for k in ('noblur', 'blur'):
+                r = res[v][k]
+                print(f"browser ({v}, {res[v]['threads']} threads) fish.xml 1024 px {k}: median {r['median']:.1f} ms, min {r['min']:.1f} ms")
         print(res['userAgent'])
         if args.json:
             Path(args.json).write_text(json.dumps(res, indent=1))

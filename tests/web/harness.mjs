@@ -198,25 +198,57 @@ const cases = {
     return out;
   },
 
-  // fish at 1024 px wide, cold (no warm start), as bench_raster measures
-  // it; medians over the rounds.
-  async 'bench'() {
-    const dc = await DCurves();
-    const doc = dc.load(await (await fetch(files[0])).arrayBuffer(), {name: 'fish.xml'});
-    const rounds = Number(params.get('rounds') || 7);
-    const out = {};
-    for (const blur of [false, true]) {
-      doc.render({width: 1024, blur, warmStart: false});  // memory grown, code compiled
-      const ms = [];
-      for (let i = 0; i < rounds; ++i) {
-        const t = performance.now();
-        doc.render({width: 1024, blur, warmStart: false});
-        ms.push(performance.now() - t);
-      }
-      ms.sort((a, b) => a - b);
-      out[blur ? 'blur' : 'noblur'] = {median: ms[ms.length >> 1], min: ms[0], all: ms};
+  // The module a page gets: dcurves-mt.wasm where it is cross-origin
+  // isolated, else dcurves.wasm; the two render the same bytes.
+  async 'threads'() {
+    const bytes = await (await fetch(files[0])).arrayBuffer();
+    const auto = await DCurves();
+    const st = await DCurves({threads: 1});
+    const out = {variant: auto.variant, threads: auto.threads, stVariant: st.variant, stThreads: st.threads,
+      hardwareConcurrency: navigator.hardwareConcurrency};
+    try {
+      await DCurves({threads: 'mt'});
+      out.mtError = null;
+    } catch (e) {
+      out.mtError = {code: e.code, message: e.message};
     }
-    out.userAgent = navigator.userAgent;
+    const a = auto.load(bytes), b = st.load(bytes);
+    out.same = true;
+    for (const o of [{width: 600}, {width: 600, blur: false}, {width: 500, viewport: {x: 200, y: 150, width: 150, height: 100}}]) {
+      const x = a.render(o), y = b.render(o);
+      out.same &&= x.width === y.width && x.height === y.height && x.data.every((v, i) => v === y.data[i]);
+      if (o.viewport) await sendImage('threads-viewport', x.width, x.height, x.data, {file: files[0], width: 500, viewport: o.viewport, blur: true});
+    }
+    const v = await openViewer(500, 400);
+    await v.openUrl(files[0]);
+    await v.idle();
+    out.viewerVariant = v.variant;
+    return out;
+  },
+
+  // fish at 1024 px wide, cold (no warm start), as bench_raster measures
+  // it; medians over the rounds; both modules.
+  async 'bench'() {
+    const bytes = await (await fetch(files[0])).arrayBuffer();
+    const rounds = Number(params.get('rounds') || 7);
+    const out = {userAgent: navigator.userAgent};
+    for (const threads of [1, 'mt']) {
+      const dc = await DCurves({threads});
+      const doc = dc.load(bytes, {name: 'fish.xml'});
+      const r = {threads: dc.threads};
+      for (const blur of [false, true]) {
+        doc.render({width: 1024, blur, warmStart: false});  // memory grown, code compiled
+        const ms = [];
+        for (let i = 0; i < rounds; ++i) {
+          const t = performance.now();
+          doc.render({width: 1024, blur, warmStart: false});
+          ms.push(performance.now() - t);
+        }
+        ms.sort((a, b) => a - b);
+        r[blur ? 'blur' : 'noblur'] = {median: ms[ms.length >> 1], min: ms[0], all: ms};
+      }
+      out[dc.variant] = r;
+    }
     return out;
   },
 };
