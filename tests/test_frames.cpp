@@ -210,6 +210,10 @@ TEST(FrameWriter, SigintRemovesThePatternsTemporaryFolder) {
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
+    // As from a terminal: a run started in the background of a
+    // non-interactive shell inherits SIGINT ignored, which the handlers
+    // keep (nohup's contract, core/file.cpp).
+    ::signal(SIGINT, SIG_DFL);
     install_temp_cleanup_handlers();
     auto w = FrameWriter::open((dir / "f%03d.png").string(), 30, 20, 10);
     if (!w) ::_exit(3);

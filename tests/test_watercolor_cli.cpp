@@ -475,6 +475,10 @@ TEST(WatercolorCli, InterruptLeavesNothing) {
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
+    // As from a terminal: a test run started in the background of a
+    // non-interactive shell inherits SIGINT ignored, which the command keeps
+    // (nohup's contract, core/file.cpp).
+    ::signal(SIGINT, SIG_DFL);
     ::execl(cli_bin.c_str(), cli_bin.c_str(), "watercolor", in.c_str(), "-o", out.c_str(), "--tau", "2", "-q",
             static_cast<char*>(nullptr));
     ::_exit(127);
