@@ -82,18 +82,24 @@ void json_number(std::string& out, double v) {
   out += b;
 }
 
+// ,"file":…,"line":…,"column":…,"message":…,"text":…} (closes the object).
+void json_located(std::string& out, const std::string& file, int line, int column, const std::string& message,
+                  const std::string& text) {
+  out += ",\"file\":";
+  json_string(out, file);
+  out += ",\"line\":" + std::to_string(line) + ",\"column\":" + std::to_string(column) + ",\"message\":";
+  json_string(out, message);
+  out += ",\"text\":";
+  json_string(out, text);
+  out += '}';
+}
+
 void set_error(const Error& e) {
   std::string j = "{\"code\":";
   j += std::to_string(int(e.code));
   j += ",\"codeName\":";
   json_string(j, error_code_name(e.code));
-  j += ",\"file\":";
-  json_string(j, e.file);
-  j += ",\"line\":" + std::to_string(e.line) + ",\"column\":" + std::to_string(e.column) + ",\"message\":";
-  json_string(j, e.message);
-  j += ",\"text\":";
-  json_string(j, e.to_string());
-  j += '}';
+  json_located(j, e.file, e.line, e.column, e.message, e.to_string());
   g_error_json = std::move(j);
 }
 
@@ -176,7 +182,7 @@ EMSCRIPTEN_KEEPALIVE int dcw_max_threads() { return default_threads(); }
 // text} ("file:line:column: error: message"), or null.
 EMSCRIPTEN_KEEPALIVE const char* dcw_error() { return g_error_json.c_str(); }
 
-// JSON array of the last load's warnings: [{file, line, column, message, text}].
+// JSON array of the last load's warnings: [{kind, file, line, column, message, text}].
 EMSCRIPTEN_KEEPALIVE const char* dcw_warnings() { return g_warnings.c_str(); }
 
 // Parses n bytes (SVG, gzip-compressed SVG or the 2008 XML; sniffed) named
@@ -189,13 +195,8 @@ EMSCRIPTEN_KEEPALIVE int dcw_load(const char* bytes, int n, const char* name) {
   for (std::size_t i = 0; i < warnings.size(); ++i) {
     const ReadWarning& w = warnings[i];
     if (i) g_warnings += ',';
-    g_warnings += "{\"file\":";
-    json_string(g_warnings, w.file);
-    g_warnings += ",\"line\":" + std::to_string(w.line) + ",\"column\":" + std::to_string(w.column) + ",\"message\":";
-    json_string(g_warnings, w.message);
-    g_warnings += ",\"text\":";
-    json_string(g_warnings, w.to_string());
-    g_warnings += '}';
+    g_warnings += "{\"kind\":\"warning\"";
+    json_located(g_warnings, w.file, w.line, w.column, w.message, w.to_string());
   }
   g_warnings += ']';
   if (!doc) {
