@@ -68,7 +68,15 @@ const cases = {
     await v.openUrl(file);
     await v.idle();
     const r0 = v.lastRender;
+    // Until the new frame is rendered, the old one is shown scaled: right
+    // after the zoom (synchronously) the screen at the corner shows the old
+    // frame's corner pixel spread 8x, not the background.
+    const corner = v.canvas.getContext('2d').getImageData(r0.x + 1, r0.y + 1, 1, 1).data;
     v.zoomAt(r0.x, r0.y, 8);
+    const scaled = v.canvas.getContext('2d').getImageData(r0.x + 12, r0.y + 12, 1, 1).data;
+    check(v.lastRender === r0, 'the new frame is not there yet');
+    const dmax = Math.max(...[0, 1, 2].map((c) => Math.abs(scaled[c] - corner[c])));
+    check(dmax <= 3, `the old frame is shown scaled meanwhile (corner ${corner.slice(0, 3)}, scaled ${scaled.slice(0, 3)})`);
     await v.idle();
     let r = v.lastRender;
     check(r.viewport && Math.abs(r.viewport.x) < 1 && Math.abs(r.viewport.y) < 1, 'zoomed into the top-left corner');
