@@ -9,6 +9,7 @@ dcurves_add_module(core
   parallel.cpp
   big_alloc.cpp
   charconv.cpp
+  isa.cpp
 )
 target_link_libraries(dcurves_core PUBLIC glm::glm Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 target_compile_features(dcurves_core PUBLIC cxx_std_20)

@@ -5,6 +5,7 @@
 // parallel bands. Truncated data and CRC errors are decoder errors.
 #include "codecs.h"
 
+#include <dcurves/core/isa.h>
 #include <dcurves/core/parallel.h>
 
 #include <libdeflate.h>
@@ -55,11 +56,7 @@ void put32(std::uint8_t* p, std::uint32_t v) {
 // one runs where the CPU has it and DCURVES_ISA is not "0" (the switch the
 // raster kernels obey too): 2.7× faster there. The results are the same
 // bytes (integer arithmetic, and doubles that are exact).
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define DCURVES_PNG_AVX2 1
-#else
-#define DCURVES_PNG_AVX2 0
-#endif
+#define DCURVES_PNG_AVX2 DCURVES_HAVE_AVX2
 
 // to_u8 over a row of n samples.
 [[gnu::always_inline]] inline void quantize_row8_body(const float* __restrict src, std::uint8_t* __restrict dst,
@@ -98,19 +95,7 @@ void paeth_filter_base(const std::uint8_t* cur, const std::uint8_t* prev, std::u
 }
 #endif
 
-bool use_avx2() {
-#if DCURVES_PNG_AVX2
-  static const bool yes = [] {
-    const char* e = std::getenv("DCURVES_ISA");
-    if (e && e[0] == '0' && e[1] == 0) return false;
-    __builtin_cpu_init();
-    return bool(__builtin_cpu_supports("avx2"));
-  }();
-  return yes;
-#else
-  return false;
-#endif
-}
+bool use_avx2() { return cpu_runs_avx2(/*fma=*/false); }
 
 void quantize_row8(const float* src, std::uint8_t* dst, std::size_t n) {
 #if DCURVES_PNG_AVX2

@@ -22,7 +22,7 @@
 
 namespace dcurves::raster {
 
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
 namespace isa1 {
 // blur_avx2.cpp
 void variable_blur_isa(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
@@ -43,7 +43,7 @@ void gaussian_blur(int W, int H, std::vector<float>& plane, double sigma) {
 
 void variable_blur(int W, int H, float* const planes[3], const float* sigma, float* const work[6],
                    BlurScratch& sc) {
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
   if (Multigrid::best_isa() == 1) return isa1::variable_blur_isa(W, H, planes, sigma, work, sc);
 #endif
   isa0::variable_blur_isa(W, H, planes, sigma, work, sc);

@@ -16,10 +16,10 @@
 #include <limits>
 #include <vector>
 
-#if DCURVES_MG_HAVE_AVX2
-#include "avx2_begin.h"
+#if DCURVES_HAVE_AVX2
+#include <dcurves/core/avx2_begin.h>
 #define DCURVES_BLUR_NS isa1
 #include "blur_kernels.inc"
 #undef DCURVES_BLUR_NS
-#include "avx2_end.h"
+#include <dcurves/core/avx2_end.h>
 #endif

@@ -38,7 +38,7 @@ void Grid::resize(int w, int h, int ch) {
 
 namespace dcurves::raster {
 
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
 // Defined in multigrid_avx2.cpp.
 template <>
 void Multigrid::build_isa<1>(bool fmg_data);
@@ -46,28 +46,17 @@ template <>
 SolveReport Multigrid::solve_channel<1>(Work& w, int c, double tolerance, bool fmg, bool preview, int max_cycles);
 #endif
 
-int Multigrid::best_isa() {
-  static const int isa = [] {
-    const char* e = std::getenv("DCURVES_ISA");
-    if (e && e[0] == '0' && e[1] == 0) return 0;
-#if DCURVES_MG_HAVE_AVX2
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return 1;
-#endif
-    return 0;
-  }();
-  return isa;
-}
+int Multigrid::best_isa() { return cpu_runs_avx2() ? 1 : 0; }
 
 void Multigrid::build(bool fmg_data) {
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
   if (isa_ == 1) return build_isa<1>(fmg_data);
 #endif
   build_isa<0>(fmg_data);
 }
 
 SolveReport Multigrid::solve_one(Work& w, int c, double tolerance, bool fmg, bool preview, int max_cycles) {
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
   if (isa_ == 1) return solve_channel<1>(w, c, tolerance, fmg, preview, max_cycles);
 #endif
   return solve_channel<0>(w, c, tolerance, fmg, preview, max_cycles);

@@ -73,12 +73,8 @@
 #include <vector>
 
 // A second build of the kernels for AVX2 + FMA, chosen at run time
-// (multigrid_avx2.cpp): x86 with GCC or Clang.
-#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
-#define DCURVES_MG_HAVE_AVX2 1
-#else
-#define DCURVES_MG_HAVE_AVX2 0
-#endif
+// (multigrid_avx2.cpp; dcurves/core/isa.h).
+#include <dcurves/core/isa.h>
 
 namespace dcurves::raster {
 

@@ -17,10 +17,10 @@
 #include <cstring>
 #include <vector>
 
-#if DCURVES_MG_HAVE_AVX2
-#include "avx2_begin.h"
+#if DCURVES_HAVE_AVX2
+#include <dcurves/core/avx2_begin.h>
 #define DCURVES_MG_ISA 1
 #include "multigrid_kernels.inc"
 #undef DCURVES_MG_ISA
-#include "avx2_end.h"
+#include <dcurves/core/avx2_end.h>
 #endif

@@ -14,6 +14,7 @@ dcurves_add_module(scene
   scene_file.cpp
   solid.cpp
   stylize.cpp
+  stylize_avx2.cpp
 )
 target_link_libraries(dcurves_scene
   PUBLIC dcurves::core glm::glm
@@ -21,3 +22,6 @@ target_link_libraries(dcurves_scene
 if(NOT BUILD_SHARED_LIBS)
   target_link_libraries(dcurves_scene INTERFACE $<INSTALL_INTERFACE:gmp> $<INSTALL_INTERFACE:mpfr>)
 endif()
+# The AVX2 build's 8-float vectors pass between internal inline functions
+# only: the ABI note GCC gives for them does not apply (as raster/blur).
+set_source_files_properties(stylize_avx2.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>")

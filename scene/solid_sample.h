@@ -50,11 +50,11 @@ inline float dynamic(const SolidTexture& t, const glm::vec3& q, const ZoomCycle&
   return sum;
 }
 
-// A texture laid out for fast trilinear lookups: at texel (x, y, z) the four
-// values (x, y), (x+1, y), (x, y+1), (x+1, y+1) of slice z (wrapped), so one
-// octave's 8 corners are two 8-byte loads; 16-bit fixed point over the
-// texture's range (steps of range/65535), so a 32³ texture is 256 KB and
-// stays in a core's L2 (the lookups are bound by memory, not arithmetic).
+// A texture laid out for fast trilinear lookups: at texel (x, y, z) the eight
+// values (x, y), (x+1, y), (x, y+1), (x+1, y+1) of slice z and then of slice
+// z+1 (wrapped), so one octave's 8 corners are one 16-byte load; 16-bit
+// fixed point over the texture's range (steps of range/65535), so a 32³
+// texture is 512 KB and stays in a core's L2.
 struct Quads {
   const SolidTexture* source = nullptr;
   int shift = 0;
@@ -71,31 +71,40 @@ inline Quads make_quads(const SolidTexture& t) {
   q.lo = lo;
   q.step = hi > lo ? (hi - lo) / 65535.0f : 1.0f;
   const float inv = 1.0f / q.step;
-  q.v.resize(std::size_t(n) * n * n * 4);
+  q.v.resize(std::size_t(n) * n * n * 8);
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
-        std::uint16_t* d = &q.v[((std::size_t(z) * n + y) * n + x) * 4];
-        const auto at = [&](int xx, int yy) {
-          const float u = (t.v[(std::size_t(z) * n + (yy & m)) * n + (xx & m)] - lo) * inv;
+        std::uint16_t* d = &q.v[((std::size_t(z) * n + y) * n + x) * 8];
+        const auto at = [&](int xx, int yy, int zz) {
+          const float u = (t.v[(std::size_t(zz & m) * n + (yy & m)) * n + (xx & m)] - lo) * inv;
           return std::uint16_t(std::min(65535.0f, std::max(0.0f, u + 0.5f)));
         };
-        d[0] = at(x, y), d[1] = at(x + 1, y), d[2] = at(x, y + 1), d[3] = at(x + 1, y + 1);
+        for (int s = 0; s < 2; ++s)
+          d[4 * s] = at(x, y, z + s), d[4 * s + 1] = at(x + 1, y, z + s), d[4 * s + 2] = at(x, y + 1, z + s),
+          d[4 * s + 3] = at(x + 1, y + 1, z + s);
       }
   return q;
 }
 
-// dynamic() on the quad layout: the same value up to the 16-bit steps and
-// float rounding (Σα = 1 puts lo back). One SSE2 lane per octave
-// throughout: the two quads of each octave are loaded, converted and
-// transposed so that the 7 lerps run on all four octaves at once.
-[[gnu::always_inline]] inline float dynamic(const Quads& t, const glm::vec3& q, const ZoomCycle& zc) {
+// Whether the lookups of q at zc (all four octaves) stay within 2^27 texels
+// of the origin, where the fast lookups' 32-bit floors are exact: their
+// precondition. NaN is out of range.
+inline bool in_range(const Quads& t, const glm::vec3& q, const ZoomCycle& zc) {
+  constexpr float kLim = 134217728.0f / 8.0f;
+  const float scale = zc.rate * float(1 << t.shift);
+  return std::fabs(q.x * scale) < kLim && std::fabs(q.y * scale) < kLim && std::fabs(q.z * scale) < kLim;
+}
+
+// dynamic() on the quad layout, given in_range(t, q, zc): the same value up
+// to the 16-bit steps and float rounding (Σα = 1 puts lo back). One SSE2
+// lane per octave throughout: each octave's 8 corners are one load,
+// converted and transposed so that the 7 lerps run on all four octaves at
+// once. (solid_sample_avx2.inc: the same on 8 lanes.)
+[[gnu::always_inline]] inline float dynamic_unchecked(const Quads& t, const glm::vec3& q, const ZoomCycle& zc) {
 #if defined(__SSE2__)
   const int n = 1 << t.shift, m = n - 1;
   const float scale = zc.rate * float(n);
-  constexpr float kLim = 134217728.0f / 8.0f;
-  if (!(std::fabs(q.x * scale) < kLim && std::fabs(q.y * scale) < kLim && std::fabs(q.z * scale) < kLim))
-    return dynamic(*t.source, q, zc);
   const __m128 s4 = _mm_mul_ps(_mm_set1_ps(scale), _mm_set_ps(8.0f, 4.0f, 2.0f, 1.0f));
   const __m128 half = _mm_set1_ps(0.5f);
   const auto floor4 = [](__m128 a, __m128i& i) {
@@ -108,22 +117,18 @@ inline Quads make_quads(const SolidTexture& t) {
   const __m128 ay = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.y), s4), half), iy);
   const __m128 az = floor4(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(q.z), s4), half), iz);
   const __m128i mask = _mm_set1_epi32(m);
-  // Quad index ·4 (four u16 per quad) of (x, y, z0) and (x, y, z1).
+  // Index ·8 (eight u16 a texel) of (x, y, z0).
   const __m128i base = _mm_add_epi32(_mm_and_si128(ix, mask),
                                      _mm_sll_epi32(_mm_and_si128(iy, mask), _mm_cvtsi32_si128(t.shift)));
-  const __m128i sh2 = _mm_cvtsi32_si128(2 * t.shift);
-  const __m128i z0 = _mm_sll_epi32(_mm_and_si128(iz, mask), sh2);
-  const __m128i z1 = _mm_sll_epi32(_mm_and_si128(_mm_add_epi32(iz, _mm_set1_epi32(1)), mask), sh2);
-  alignas(16) int b0[4], b1[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(b0), _mm_slli_epi32(_mm_add_epi32(base, z0), 2));
-  _mm_store_si128(reinterpret_cast<__m128i*>(b1), _mm_slli_epi32(_mm_add_epi32(base, z1), 2));
+  const __m128i z0 = _mm_sll_epi32(_mm_and_si128(iz, mask), _mm_cvtsi32_si128(2 * t.shift));
+  alignas(16) int b0[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(b0), _mm_slli_epi32(_mm_add_epi32(base, z0), 3));
   const std::uint16_t* v = t.v.data();
   const __m128i zero = _mm_setzero_si128();
   // Octave o's quads of slices z0 and z1 in one register, then as floats.
   __m128 lo[4], hi[4];
   for (int o = 0; o < 4; ++o) {
-    const __m128i raw = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(v + b0[o])),
-                                           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(v + b1[o])));
+    const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + b0[o]));
     lo[o] = _mm_cvtepi32_ps(_mm_unpacklo_epi16(raw, zero));
     hi[o] = _mm_cvtepi32_ps(_mm_unpackhi_epi16(raw, zero));
   }
@@ -140,6 +145,11 @@ inline Quads make_quads(const SolidTexture& t) {
 #else
   return dynamic(*t.source, q, zc);
 #endif
+}
+
+// dynamic() on the quad layout, any q: the reference beyond the range.
+[[gnu::always_inline]] inline float dynamic(const Quads& t, const glm::vec3& q, const ZoomCycle& zc) {
+  return in_range(t, q, zc) ? dynamic_unchecked(t, q, zc) : dynamic(*t.source, q, zc);
 }
 
 // The fixed mapping's cycle (k = 0, s = 0): weights 0, ½, ⅓, ⅙.

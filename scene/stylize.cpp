@@ -7,6 +7,7 @@
 #include <dcurves/core/parallel.h>
 
 #include "solid_sample.h"
+#include "stylize_parts.h"
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -15,32 +16,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 namespace dcurves::scene {
 namespace {
 
 float srgb_decode(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float srgb_encode_exact(float c) {
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
 glm::vec3 decode(const glm::vec3& c) { return {srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z)}; }
-
-// sRGB encoding of linear values in [0, 1] by a table of 4097 entries
-// (linear interpolation: error < 1e-4 above 0.01, where 8-bit output steps by 4e-3).
-struct Encoder {
-  std::array<float, 4097> t;
-  Encoder() {
-    for (int i = 0; i <= 4096; ++i) t[i] = srgb_encode_exact(float(i) / 4096.0f);
-  }
-  float operator()(float v) const {
-    if (!(v > 0.0f)) return 0.0f;
-    if (v >= 1.0f) return 1.0f;
-    if (v < 0.01f) return srgb_encode_exact(v);
-    const float x = v * 4096.0f;
-    const int i = int(x);
-    return t[i] + (x - float(i)) * (t[i + 1] - t[i]);
-  }
-};
 // f(y) for every row, in parallel chunks of 4 rows.
 template <class F>
 void for_rows(int height, int threads, F&& f) {
@@ -48,23 +30,6 @@ void for_rows(int height, int threads, F&& f) {
     for (std::size_t y = b; y < e; ++y) f(long(y));
   }, threads);
 }
-
-const Encoder& encoder() {
-  static const Encoder e;
-  return e;
-}
-
-// One object's style, resolved for a frame.
-struct Resolved {
-  Style style = Style::Watercolor;
-  const SolidTexture* tex = nullptr;
-  const detail::Quads* quads = nullptr;  // tex in the fast layout
-  const Equalizer* eq = nullptr;
-  float sigma = 1;    // q = sigma · p (p object space): texture_scale / object radius
-  float inv_r = 1;    // 1 / world radius: z is measured in object radii
-  glm::vec3 lin{0.5f};  // linear base colour
-  std::array<const detail::Quads*, 16> tone_tex{};
-};
 
 bool check_style(const StyleOptions& o, std::string& why) {
   if (!(o.texture_scale >= 0.0f && o.texture_scale < 1e6f)) why = "texture scale must be positive (0: the style's)";
@@ -80,6 +45,26 @@ bool check_style(const StyleOptions& o, std::string& why) {
 }
 
 }  // namespace
+
+namespace {
+#define DC_DYNAMIC detail::dynamic_unchecked
+#include "stylize_shade.inc"
+#undef DC_DYNAMIC
+}  // namespace
+
+const detail::Encoder& detail::encoder() {
+  static const Encoder e;
+  return e;
+}
+
+void detail::shade_row_baseline(const ShadeFrame& f, long y) { shade_row_impl(f, y); }
+
+detail::ShadeRow detail::shade_rows() {
+#if DCURVES_HAVE_AVX2
+  if (cpu_runs_avx2()) return &shade_row_avx2;
+#endif
+  return &shade_row_baseline;
+}
 
 Result<Style> parse_style(const std::string& name) {
   static const std::pair<const char*, Style> kNames[] = {{"lambert", Style::Lambert}, {"toon", Style::Toon},
@@ -115,7 +100,7 @@ struct Stylizer::Impl {
   int paper_w = 0, paper_h = 0;
   std::vector<std::int32_t> label;  // collage: object·16 + tone, −1 background
   std::vector<std::uint8_t> border;
-  std::vector<Resolved> resolved;
+  std::vector<detail::Resolved> resolved;
 
   Result<const SolidTexture*> texture(const std::string& name, int variant) {
     const std::string key = name + "#" + std::to_string(variant);
@@ -197,7 +182,7 @@ struct Stylizer::Impl {
       if (obj.style.color.x >= 0) so.color = obj.style.color;
       std::string why;
       if (!check_style(so, why)) return make_error(ErrorCode::Argument, (obj.name.empty() ? "" : obj.name + ": ") + why);
-      Resolved& r = resolved[o];
+      detail::Resolved& r = resolved[o];
       r.style = so.style;
       // Radii: object space (of the texture coordinates) and world space.
       const std::vector<glm::vec3>& tc = obj.rest.empty() ? obj.mesh.positions : obj.rest;
@@ -223,6 +208,14 @@ struct Stylizer::Impl {
       if (!t) return t.error();
       r.tex = *t;
       r.quads = quad(r.tex);
+      {
+        // in_range() for every q = sigma·p, p in the box: |q|·rate·n < 2^24
+        // (half in_range's bound, for rounding).
+        const float pm = std::max({std::fabs(ob.lo.x), std::fabs(ob.lo.y), std::fabs(ob.lo.z),
+                                   std::fabs(ob.hi.x), std::fabs(ob.hi.y), std::fabs(ob.hi.z)});
+        const float qm = std::max(r.sigma * pm, 1e-30f);
+        r.max_rate = 16777216.0f / (qm * float(1 << r.quads->shift));
+      }
       if (so.style == Style::Binary) r.eq = equalize(r.tex, name + "#0");
       if (so.style == Style::Collage) {
         for (int m = 0; m < so.tones; ++m) {
@@ -258,83 +251,27 @@ Status Stylizer::render(const Scene& scene, const Camera& camera, int width, int
   if (Status st = m.resolve(scene); !st) return st;
   const StyleOptions& so = m.opt.style;
   bool any_watercolor = false, any_collage = false;
-  for (const Resolved& r : m.resolved) {
+  for (const detail::Resolved& r : m.resolved) {
     any_watercolor |= r.style == Style::Watercolor;
     any_collage |= r.style == Style::Collage;
   }
-  if (any_watercolor) m.make_paper(width, height);
+  // Paper strength 0: the grain is not read (nor made).
+  const bool paper = any_watercolor && so.paper > 0.0f;
+  if (paper) m.make_paper(width, height);
   const std::size_t npx = std::size_t(width) * height;
   out.width = width;
   out.height = height;
   out.rgb.resize(3 * npx);
   if (any_collage) m.label.assign(npx, -1);
   const glm::vec3 light = default_light(camera);
-  const Encoder& enc = encoder();
   const GBuffer& g = m.g;
   const bool fixed = so.mapping == Mapping::Fixed;
   const ZoomCycle fixed_c = so.fixed_depth > 0 ? zoom_cycle(so.fixed_depth) : detail::fixed_cycle();
-  const glm::vec3 bg = so.background;
-  for_rows(height, m.opt.threads, [&](long y) {
-    for (int x = 0; x < width; ++x) {
-      const std::size_t k = std::size_t(y) * width + x;
-      float* c = out.rgb.data() + 3 * k;
-      const int o = g.object[k];
-      if (o < 0) {
-        c[0] = bg.x, c[1] = bg.y, c[2] = bg.z;
-        continue;
-      }
-      const Resolved& r = m.resolved[std::size_t(o)];
-      const float t = lambert(g.normal[k], light, so.ambient);
-      glm::vec3 lin = r.lin * t;
-      // The texture coordinate and zoom cycle of the textured styles (§2.2).
-      const auto coords = [&](glm::vec3& q, ZoomCycle& zc) {
-        q = r.sigma * g.texcoord[k];
-        zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
-      };
-      glm::vec3 q;
-      ZoomCycle zc;
-      switch (r.style) {
-        case Style::Lambert: break;
-        case Style::Toon: {
-          const float tq = (std::min(std::floor(t * float(so.tones)), float(so.tones - 1)) + 0.5f) / float(so.tones);
-          lin = r.lin * tq;
-          break;
-        }
-        case Style::Watercolor: {
-          coords(q, zc);
-          // C' = C·(1 − (1 − C)·(d − 1)), d − 1 = pigment·D + paper·P (ch. 4 §1).
-          float d1 = so.pigment * detail::dynamic(*r.quads, q, zc) + so.paper * m.paper_term[k];
-          d1 = std::clamp(d1, -1.0f, 1.0f);
-          for (int ch = 0; ch < 3; ++ch) {
-            const float e = enc(lin[ch]);
-            c[ch] = e * (1.0f - (1.0f - e) * d1);
-          }
-          continue;
-        }
-        case Style::Binary: {
-          coords(q, zc);
-          const float h = (*r.eq)(detail::dynamic(*r.quads, q, zc));
-          const glm::vec3& col = h > t ? so.ink : bg;
-          c[0] = col.x, c[1] = col.y, c[2] = col.z;
-          continue;
-        }
-        case Style::Collage: {
-          coords(q, zc);
-          const float wob = so.wobble * detail::dynamic(*r.tone_tex[15], 0.5f * q, zc);
-          const int tone = std::clamp(int(std::floor((t + wob) * float(so.tones))), 0, so.tones - 1);
-          m.label[k] = o * 16 + tone;
-          const glm::vec3 strip = r.lin * ((float(tone) + 0.5f) / float(so.tones));
-          const float d1 = std::clamp(so.pigment * detail::dynamic(*r.tone_tex[tone], q, zc), -1.0f, 1.0f);
-          for (int ch = 0; ch < 3; ++ch) {
-            const float e = enc(strip[ch]);
-            c[ch] = e * (1.0f - (1.0f - e) * d1);
-          }
-          continue;
-        }
-      }
-      c[0] = enc(lin.x), c[1] = enc(lin.y), c[2] = enc(lin.z);
-    }
-  });
+  detail::ShadeFrame f{width, g, m.resolved, so, detail::encoder(), light, fixed, fixed_c, so.background, paper,
+                       paper ? m.paper_term.data() : nullptr, any_collage ? m.label.data() : nullptr,
+                       out.rgb.data()};
+  const auto shade = detail::shade_rows();
+  for_rows(height, m.opt.threads, [&](long y) { shade(f, y); });
   if (any_collage && so.border > 0.0f) {
     // White border: a pixel whose disk of radius `border` holds another label
     // (object, tone) than its own, where its own is a collage strip.
@@ -381,7 +318,7 @@ Status Stylizer::texture_image(const Scene& scene, std::vector<float>& out, std:
   for (std::size_t k = 0; k < out.size(); ++k) {
     const int o = g.object[k];
     if (o < 0) continue;
-    const Resolved& r = m.resolved[std::size_t(o)];
+    const detail::Resolved& r = m.resolved[std::size_t(o)];
     if (!r.tex) continue;
     const ZoomCycle zc = fixed ? fixed_c : zoom_cycle(g.depth[k] * r.inv_r);
     out[k] = detail::dynamic(*r.quads, r.sigma * g.texcoord[k], zc);
@@ -392,7 +329,7 @@ Status Stylizer::texture_image(const Scene& scene, std::vector<float>& out, std:
     for (std::size_t k = 0; k < out.size(); ++k) {
       const int o = g.object[k];
       if (o < 0 || !m.resolved[std::size_t(o)].tex) continue;
-      const Resolved& r = m.resolved[std::size_t(o)];
+      const detail::Resolved& r = m.resolved[std::size_t(o)];
       std::vector<float>& t = tables[r.tex];
       if (t.empty()) {
         t.resize(65);

@@ -12,8 +12,6 @@
 
 #include <tuple>
 
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdint>
@@ -192,15 +190,7 @@ TEST(ImagePng, IsaChild) {
 // baseline one (DCURVES_ISA=0 forces it): both write the same bytes.
 TEST(ImagePng, BaselineAndAvx2KernelsWriteTheSameBytes) {
   const fs::path out = temp_dir() / "isa0-";
-  std::string a0 = "/proc/self/exe", a1 = "--gtest_filter=ImagePng.IsaChild";
-  char* argv[] = {a0.data(), a1.data(), nullptr};
-  std::string e1 = "DCURVES_ISA=0", e2 = "DCURVES_PNG_ISA_OUT=" + out.string();
-  char* envp[] = {e1.data(), e2.data(), nullptr};
-  pid_t pid;
-  ASSERT_EQ(posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, envp), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ASSERT_EQ(run_self("ImagePng.IsaChild", {"DCURVES_ISA=0", "DCURVES_PNG_ISA_OUT=" + out.string()}), 0);
   for (int bits : {8, 16}) {
     auto b = encode_png(noisy(257, 300), bits, 1);
     ASSERT_TRUE(b);

@@ -14,6 +14,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <set>
 
 namespace {
@@ -49,6 +51,67 @@ Scene ball(float r = 1.0f) {
   o.name = "ball";
   s.objects.push_back(o);
   return s;
+}
+
+// A ball and a wall in each textured style: what the instruction-set test renders.
+std::vector<Image> isa_frames() {
+  std::vector<Image> out;
+  for (Style style : {Style::Watercolor, Style::Binary, Style::Collage, Style::Lambert}) {
+    Scene s = ball(0.8f);
+    Scene w = wall();
+    w.objects[0].model = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -1.5f)) * w.objects[0].model;
+    s.objects.push_back(w.objects[0]);
+    StylizeOptions o;
+    o.style.style = style;
+    Stylizer st(o);
+    Image img;
+    EXPECT_TRUE(st.render(s, facing(), 200, 150, img));
+    out.push_back(std::move(img));
+  }
+  return out;
+}
+
+// Run by BaselineAndAvx2ShadingAgree in a child process with DCURVES_ISA=0.
+TEST(Stylize, IsaChild) {
+  const char* out = std::getenv("DCURVES_STYLIZE_ISA_OUT");
+  if (!out) GTEST_SKIP() << "run by Stylize.BaselineAndAvx2ShadingAgree";
+  std::ofstream f(out, std::ios::binary);
+  for (const Image& img : isa_frames())
+    f.write(reinterpret_cast<const char*>(img.rgb.data()), std::streamsize(img.rgb.size() * sizeof(float)));
+}
+
+// The shading loop has an AVX2 + FMA build (stylize_avx2.cpp) beside the
+// baseline one (DCURVES_ISA=0 forces it): every style gives the same image
+// up to float rounding (and the binary style's threshold, exactly hit).
+TEST(Stylize, BaselineAndAvx2ShadingAgree) {
+  const std::filesystem::path out = dcurves::testing::temp_dir() / "stylize-isa0.f32";
+  ASSERT_EQ(dcurves::testing::run_self("Stylize.IsaChild",
+                                       {"DCURVES_ISA=0", "DCURVES_STYLIZE_ISA_OUT=" + out.string()}),
+            0);
+  std::ifstream f(out, std::ios::binary);
+  const char* names[] = {"watercolor", "binary", "collage", "lambert"};
+  int i = 0;
+  double any = 0;
+  for (const Image& img : isa_frames()) {
+    std::vector<float> base(img.rgb.size());
+    ASSERT_TRUE(f.read(reinterpret_cast<char*>(base.data()), std::streamsize(base.size() * sizeof(float))));
+    double worst = 0;
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < base.size(); ++k) {
+      const double d = std::fabs(double(base[k]) - img.rgb[k]);
+      worst = std::max(worst, d);
+      differ += d > 1e-4;
+    }
+    if (i == 1) EXPECT_LE(differ, base.size() / 1000) << names[i];  // ink or paper at the threshold
+    else EXPECT_LT(worst, 1e-4) << names[i];
+    any = std::max(any, worst);
+    ++i;
+  }
+  EXPECT_EQ(i, 4);
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    EXPECT_GT(any, 0.0) << "the same bits: was the AVX2 build used?";
+  }
 }
 
 // C' = C·(1 − (1 − C)·pigment·D) with C the Lambert-shaded colour (ch. 4 §1).

@@ -12,6 +12,7 @@
 #include <thread>
 #include <fstream>
 #include <sstream>
+#include <spawn.h>
 #include <sys/wait.h>
 
 namespace dcurves::testing {
@@ -44,6 +45,20 @@ fs::path temp_dir() {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+int run_self(const std::string& gtest_filter, const std::vector<std::string>& env) {
+  std::string a0 = "/proc/self/exe", a1 = "--gtest_filter=" + gtest_filter;
+  char* argv[] = {a0.data(), a1.data(), nullptr};
+  std::vector<std::string> e = env;
+  std::vector<char*> envp;
+  for (std::string& v : e) envp.push_back(v.data());
+  envp.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, envp.data()) != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
 }
 
 fs::path cli_path() {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace dcurves::testing {
 
@@ -27,6 +28,11 @@ fs::path temp_dir();
 fs::path cli_path();
 // Runs a shell command line; returns its exit status, stdout+stderr in *output.
 int run_command(const std::string& command, std::string* output = nullptr);
+// Runs this test program again in a child process, only the tests that
+// `gtest_filter` names, with exactly the environment `env` ("NAME=value"
+// each; nothing else inherited). Returns its exit status (-1 when it could
+// not start or did not exit).
+int run_self(const std::string& gtest_filter, const std::vector<std::string>& env);
 // True when `program` is on PATH.
 bool have_program(const std::string& program);
 std::string read_text(const fs::path& p);

@@ -5,7 +5,7 @@
 // AVX2 and the inline functions and templates of the headers keep the
 // baseline: a copy of them that the linker keeps is safe on any CPU.
 // No include guard: the pragma is wanted at each inclusion.
-#if DCURVES_MG_HAVE_AVX2
+#if DCURVES_HAVE_AVX2
 #if defined(__clang__)
 #pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
 #else
