@@ -81,7 +81,7 @@ ColorModel::ColorModel(const Document& doc, int W, int H, const ColorFitOptions&
       if (S[v].tx == 0 && S[v].ty == 0) continue;
       for (int side = 0; side < 2; ++side) {
         std::size_t q;
-        if (source_pixel(S[v], side, d_, W_, H_, 0, &q) && sc_.src[q] == std::int32_t(2 * c + side)) {
+        if (source_pixel(S[v], side, d_, W_, H_, fr_, &q) && sc_.src[q] == std::int32_t(2 * c + side)) {
           count_[q] += 1.f;
           kept_[c].push_back({std::uint32_t(v), std::uint32_t(side), q});
         }

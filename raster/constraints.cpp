@@ -151,13 +151,13 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
   out.jumps.clear();
   out.aa.clear();
   out.sources.clear();
-  const int ring = fr.ring;
+  const int rx = fr.ring_left(), ry = fr.ring_top();
   Flattener f{double(W), double(H), d + 2, fr.sx, fr.sy, &out.samples};
   for (std::size_t sgi = 0; sgi < cv.segment_count(); ++sgi) {
     Bez b;
     for (int m = 0; m < 4; ++m) {
       const Vec2& p = cv.points[3 * sgi + m];
-      b[m] = Vec2((p.x - fr.x0) * fr.sx + ring, (p.y - fr.y0) * fr.sy + ring);
+      b[m] = Vec2((p.x - fr.x0) * fr.sx + rx, (p.y - fr.y0) * fr.sy + ry);
     }
     f.piece(b, 0);
   }
@@ -243,10 +243,8 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   RasterResult res;
   const int W = g.W, H = g.H;
   const std::size_t N = g.size();
-  const int ring = fr.ring;
-  auto on_ring = [&](int i, int j) {
-    return ring && (i == 0 || j == 0 || i == H - 1 || j == W - 1);
-  };
+  const bool ring = fr.ring != 0;
+  auto on_ring = [&](int i, int j) { return ring && fr.on_ring(i, j, W, H); };
   const double d = std::max(0.0, offset);
   const std::size_t nc = doc.curves.size();
   const bool par = N > kParallelMin;
@@ -260,9 +258,9 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
     std::fill_n(sc.band.data() + o, W, kNone);
     std::fill_n(sc.src.data() + o, W, kNone);
     for (int c = 0; c < 3; ++c) std::fill_n(g.b[c].data() + o, W, 0.f);
-    const int j0 = ring && i > 0 && i < H - 1 ? 1 : 0;
-    const int j1 = ring && i > 0 && i < H - 1 ? W - 1 : W;
-    if (ring && (i == 0 || i == H - 1)) return;
+    const int j0 = fr.ring_left();
+    const int j1 = fr.ring & Frame::kRingRight ? W - 1 : W;
+    if ((i == 0 && (fr.ring & Frame::kRingTop)) || (i == H - 1 && (fr.ring & Frame::kRingBottom))) return;
     for (int c = 0; c < 3; ++c) std::fill(g.u[c].data() + o + j0, g.u[c].data() + o + j1, 0.f);
     std::fill(g.a.data() + o + j0, g.a.data() + o + j1, 0.f);
     if (blur) {
@@ -271,8 +269,10 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
       std::fill(blur->a.data() + o + j0, blur->a.data() + o + j1, 0.f);
     }
   });
-  if (ring && blur)  // the ring rows' b (skipped above)
-    for (int i : {0, H - 1}) std::fill_n(blur->b[0].data() + std::size_t(i) * W, W, 0.f);
+  if (blur) {  // the ring rows' b (skipped above)
+    if (fr.ring & Frame::kRingTop) std::fill_n(blur->b[0].data(), W, 0.f);
+    if (fr.ring & Frame::kRingBottom) std::fill_n(blur->b[0].data() + std::size_t(H - 1) * W, W, 0.f);
+  }
 
   // 1. Per curve: samples, band claims and blocks, jumps.
   if (sc.curves.size() < nc) sc.curves.resize(nc);
@@ -282,7 +282,7 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
 
   // 2. Colour-source placement at distance d (stencil test).
   auto target = [&](const Sample& p, int side, std::size_t* q) {
-    return source_pixel(p, side, d, W, H, ring, q);
+    return source_pixel(p, side, d, W, H, fr, q);
   };
   struct Counts {
     std::size_t dropped = 0, outside = 0, in_grid = 0;
@@ -370,7 +370,7 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
   // in curve order; a counts them until resolved.
   if (blur) {
     Grid& bg = *blur;
-    const double cap = kBlurCap * saturation_sigma(W, H);
+    const double cap = kBlurCap * (fr.image_w > 0 ? saturation_sigma(fr.image_w, fr.image_h) : saturation_sigma(W, H));
     auto value = [&](double sigma) { return float(std::min(sigma * blur_scale, cap)); };
     for (std::size_t k = 0; k < nc; ++k) {
       const Curve& cv = doc.curves[k];

@@ -15,12 +15,26 @@
 
 namespace dcurves::raster {
 
-// Canvas -> grid mapping: grid x = (canvas x - x0)·sx + ring, likewise y.
-// Grid pixel (i, j) covers [j, j+1] x [i, i+1] in grid coordinates.
+// Canvas -> grid mapping: grid x = (canvas x - x0)·sx + ring_left(),
+// likewise y. Grid pixel (i, j) covers [j, j+1] x [i, i+1] in grid
+// coordinates.
 struct Frame {
+  // Sides whose outermost pixel row or column is a preset Dirichlet ring
+  // (a window solve, §2.2.4): bits of kRingLeft.. kRingBottom. A side
+  // without a ring is the image's own border (no flux across it).
+  enum : unsigned { kRingLeft = 1, kRingTop = 2, kRingRight = 4, kRingBottom = 8, kRingAll = 15 };
   double x0 = 0, y0 = 0;
   double sx = 1, sy = 1;  // grid px per canvas px
-  int ring = 0;           // 1: the outermost pixel ring is preset Dirichlet
+  unsigned ring = 0;
+  // The full image's size where the grid is a part of it (a tile), else 0:
+  // the blur cap (kBlurCap) is the full image's.
+  int image_w = 0, image_h = 0;
+  int ring_left() const { return ring & kRingLeft ? 1 : 0; }
+  int ring_top() const { return ring & kRingTop ? 1 : 0; }
+  bool on_ring(int i, int j, int W, int H) const {
+    return ((ring & kRingLeft) && j == 0) || ((ring & kRingTop) && i == 0) || ((ring & kRingRight) && j == W - 1) ||
+           ((ring & kRingBottom) && i == H - 1);
+  }
 };
 
 // Blur values are capped at this multiple of saturation_sigma(W, H)
@@ -79,13 +93,13 @@ struct RasterScratch {
 
 // The pixel a colour source of sample p lands on: p + d·N (side 0, left) or
 // p - d·N (side 1); false outside the grid or on a preset ring.
-inline bool source_pixel(const Sample& p, int side, double d, int W, int H, int ring,
+inline bool source_pixel(const Sample& p, int side, double d, int W, int H, const Frame& fr,
                          std::size_t* q) {
   const double sgn = side == 0 ? 1.0 : -1.0;
   const double y = p.y - sgn * d * p.tx, x = p.x + sgn * d * p.ty;
   const int i = int(y) - (y < double(int(y))), j = int(x) - (x < double(int(x)));
   if (i < 0 || j < 0 || i >= H || j >= W) return false;
-  if (ring && (i == 0 || j == 0 || i == H - 1 || j == W - 1)) return false;
+  if (fr.ring && fr.on_ring(i, j, W, H)) return false;
   *q = std::size_t(i) * W + j;
   return true;
 }
@@ -96,8 +110,8 @@ inline bool source_pixel(const Sample& p, int side, double d, int W, int H, int 
 // crosses most): u_p += max(0, 1/2 - t)·g, u_q -= max(0, t - 1/2)·g.
 DCURVES_TEST_API void antialias(Grid& g, const RasterScratch& sc);
 
-// Fills `color` (sized by the caller, 3 channels; with ring = 1 its border
-// ring must already hold Dirichlet values with a = 0):
+// Fills `color` (sized by the caller, 3 channels; the pixels of the frame's
+// rings must already hold Dirichlet values with a = 0):
 //  - colour sources: at each curve sample p (≤ 0.5 px apart), cl(s) at
 //    p + d·N and cr(s) at p - d·N (N the left normal, d = offset px; s the
 //    arc-length fraction, Gauss-Legendre on each flattened piece);

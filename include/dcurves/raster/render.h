@@ -26,6 +26,19 @@ struct Viewport {
   double x = 0, y = 0, width = 0, height = 0;
 };
 
+// One tile of a render cut into cols x rows equal parts (RenderOptions::tile).
+// Of the W x H image the same options give without a tile, tile (col, row)
+// holds the output pixels [col·W/cols, (col+1)·W/cols) x [row·H/rows,
+// (row+1)·H/rows) (integer division). Rendered alone, in any order, on any
+// machine, the tiles stitch into that full render: every pixel within the
+// tolerance of it, blur included (docs/SCALE.md).
+struct Tile {
+  int col = 0, row = 0;
+  int cols = 1, rows = 1;
+};
+
+struct RenderPlan;
+
 enum class Solver { Multigrid, Direct };
 // The direct solver's size limit, output pixels (W·H): its sparse LDLᵀ
 // factor grows faster than the pixel count (docs/PERFORMANCE.md, "Memory").
@@ -41,6 +54,15 @@ struct RenderOptions {
   int height = 0;
   double scale = 0;                 // output px per canvas px
   std::optional<Viewport> viewport; // render only this window (§2.2.4)
+  // Render only this tile of the full image (not with a viewport). The
+  // image is the tile; width/height/scale give the full image's size, up to
+  // 65536 px a side (any area; the tile itself obeys the usual limit).
+  std::optional<Tile> tile;
+  // What the tiles share (make_plan): the coarse solve of the whole canvas
+  // and the blur map. Null: each tile render makes it itself (the same
+  // result, at the cost of the coarse solve per tile). A plan made for
+  // another document or other options is an Argument error.
+  std::shared_ptr<const RenderPlan> plan;
   // Apply the blur of §2.2.3. A sigma beyond the image (about 2-3 times its
   // longer side, in output px: a huge blur or a huge zoom) averages the
   // whole image; every larger one gives that same result.
@@ -121,8 +143,37 @@ class DCURVES_API Renderer {
 // One-shot render.
 DCURVES_API Result<Image> render(const Document& doc, const RenderOptions& options = {});
 
-// Output size for a document and options (the size render() produces), or an
-// Argument error.
+// The shared part of a tiled render (RenderOptions::tile; thesis §2.2.4
+// applied to tiles): the colour diffusion and blur map of the whole canvas on
+// a coarse grid of at most kPlanMaxSide px a side, from which every tile
+// takes the Dirichlet values on its ring. A few MB whatever the output size.
+inline constexpr int kPlanMaxSide = 1024;
+struct RenderPlan {
+  std::uint64_t key = 0;       // plan_key() of the document and options it was made for
+  int width = 0, height = 0;   // the full image's size, output px
+  int coarse_width = 0, coarse_height = 0;
+  std::vector<float> color[3]; // coarse solution, row-major, sRGB-encoded
+  std::vector<float> sigma;    // coarse blur map, canvas px; empty without blur
+};
+// The hash a plan is checked against: the document's curves and canvas, the
+// full output size and every option that changes the pixels (offset,
+// tolerance, blur, solver, preview, background); not threads, tile or progress.
+DCURVES_API Result<std::uint64_t> plan_key(const Document& doc, const RenderOptions& options);
+// The plan of a tiled render (options.tile and options.plan are ignored).
+DCURVES_API Result<RenderPlan> make_plan(const Document& doc, const RenderOptions& options = {});
+// A plan as bytes (a small binary format with a magic, a version and the
+// key; floats little-endian) and back. Bad bytes: a Parse error.
+DCURVES_API std::vector<std::uint8_t> plan_bytes(const RenderPlan& plan);
+DCURVES_API Result<RenderPlan> plan_from_bytes(const std::uint8_t* data, std::size_t size);
+// The pixel rectangle of a tile in the full W x H image: [x0, x1) x [y0, y1),
+// or an Argument error (an index out of range, more tiles than pixels).
+struct TileRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+DCURVES_API Result<TileRect> tile_rect(const Tile& tile, int width, int height);
+
+// Output size for a document and options (the size render() produces; with
+// a tile, the full image's), or an Argument error.
 struct OutputSize {
   int width = 0, height = 0;
 };
