@@ -155,8 +155,8 @@ struct Renderer::Impl {
       for (int i = 0; i < GH; ++i) {
         const int step = i == 0 || i == GH - 1 ? 1 : GW - 1;
         for (int j = 0; j < GW; j += step) {
-          const double x = fr.x0 + (j - fr.ring + 0.5) / fr.sx;
-          const double y = fr.y0 + (i - fr.ring + 0.5) / fr.sy;
+          const double x = fr.x0 + (j - fr.ring_left() + 0.5) / fr.sx;
+          const double y = fr.y0 + (i - fr.ring_top() + 0.5) / fr.sy;
           const std::size_t q = std::size_t(i) * GW + j;
           for (int c = 0; c < 3; ++c) g.u[c][q] = ring->sample(ring->c[c], x, y);
           g.a[q] = 0.f;
@@ -357,7 +357,7 @@ struct Renderer::Impl {
       GH = H + 2 * off;
       fr.x0 = r.x - margin / fr.sx;
       fr.y0 = r.y - margin / fr.sy;
-      fr.ring = 1;
+      fr.ring = Frame::kRingAll;
       ring = &coarse;
     }
     bool have_blur = false;
