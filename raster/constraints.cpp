@@ -23,31 +23,33 @@ inline double norm(Vec2 d) { return std::sqrt(d.x * d.x + d.y * d.y); }
 
 // Adaptive flattening of one curve into grid-coordinate samples.
 struct Flattener {
-  double W, H, margin, sx, sy;
+  double x0, y0, x1, y1, margin, sx, sy;  // the grid's box, image coordinates
   std::vector<Sample>* out;
-  double cum = 0;  // canvas arc length so far
+  // The current segment in canvas coordinates and the canvas arc length
+  // before it: a sample's arc length is base + seg_length(canvas, t), from
+  // the canvas curve and the sample's parameter only, so any grid (a tile,
+  // the full image) gives the same value to the bit.
+  std::array<Vec2, 4> canvas{};
+  double base = 0;
   bool need_start = true;
 
-  // Arc length in canvas units of a grid-coordinate cubic, n-point
-  // Gauss-Legendre (n = 3 on flattened pieces, 5 on culled ones).
-  template <int n>
-  double canvas_length(const Bez& b) const {
-    static constexpr double x3[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
-    static constexpr double w3[3] = {0.5555555555555556, 0.8888888888888888, 0.5555555555555556};
-    static constexpr double x5[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                     0.5384693101056831, 0.9061798459386640};
-    static constexpr double w5[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                     0.4786286704993665, 0.2369268850561891};
-    const double* xs = n == 3 ? x3 : x5;
-    const double* ws = n == 3 ? w3 : w5;
-    const Vec2 d0 = 3.0 * (b[1] - b[0]), d1 = 3.0 * (b[2] - b[1]), d2 = 3.0 * (b[3] - b[2]);
+  // Canvas arc length of the canvas cubic c over [0, t]: 8-point
+  // Gauss-Legendre.
+  static double seg_length(const std::array<Vec2, 4>& c, double t) {
+    static constexpr double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                     -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                     0.7966664774136267,  0.9602898564975363};
+    static constexpr double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                     0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                     0.2223810344533745, 0.1012285362903763};
+    const Vec2 d0 = 3.0 * (c[1] - c[0]), d1 = 3.0 * (c[2] - c[1]), d2 = 3.0 * (c[3] - c[2]);
     double len = 0;
-    for (int k = 0; k < n; ++k) {
-      const double t = 0.5 * (xs[k] + 1), m = 1 - t;
-      const Vec2 d = m * m * d0 + 2 * m * t * d1 + t * t * d2;
-      len += ws[k] * std::sqrt(d.x * d.x / (sx * sx) + d.y * d.y / (sy * sy));
+    for (int k = 0; k < 8; ++k) {
+      const double u = 0.5 * t * (x8[k] + 1), m = 1 - u;
+      const Vec2 d = m * m * d0 + 2 * m * u * d1 + u * u * d2;
+      len += w8[k] * std::sqrt(d.x * d.x + d.y * d.y);
     }
-    return 0.5 * len;
+    return 0.5 * t * len;
   }
 
   static Vec2 unit_or_zero(Vec2 d) {
@@ -65,14 +67,14 @@ struct Flattener {
     return {0, 0};
   }
 
-  void piece(const Bez& b, int depth) {
+  // Piece b of the current segment, its parameters [t0, t1].
+  void piece(const Bez& b, int depth, double t0, double t1) {
     const double minx = std::min({b[0].x, b[1].x, b[2].x, b[3].x});
     const double maxx = std::max({b[0].x, b[1].x, b[2].x, b[3].x});
     const double miny = std::min({b[0].y, b[1].y, b[2].y, b[3].y});
     const double maxy = std::max({b[0].y, b[1].y, b[2].y, b[3].y});
-    if (maxx < -margin || minx > W + margin || maxy < -margin || miny > H + margin) {
-      cum += canvas_length<5>(b);  // outside the grid: only its length counts
-      need_start = true;
+    if (maxx < x0 - margin || minx > x1 + margin || maxy < y0 - margin || miny > y1 + margin) {
+      need_start = true;  // outside the grid
       return;
     }
     const double poly = norm(b[1] - b[0]) + norm(b[2] - b[1]) + norm(b[3] - b[2]);
@@ -91,18 +93,18 @@ struct Flattener {
       // de Casteljau split at t = 1/2.
       const Vec2 p01 = 0.5 * (b[0] + b[1]), p12 = 0.5 * (b[1] + b[2]), p23 = 0.5 * (b[2] + b[3]);
       const Vec2 p012 = 0.5 * (p01 + p12), p123 = 0.5 * (p12 + p23), m = 0.5 * (p012 + p123);
-      piece({b[0], p01, p012, m}, depth + 1);
-      piece({m, p123, p23, b[3]}, depth + 1);
+      const double tm = 0.5 * (t0 + t1);
+      piece({b[0], p01, p012, m}, depth + 1, t0, tm);
+      piece({m, p123, p23, b[3]}, depth + 1, tm, t1);
       return;
     }
     if (need_start) {
       const Vec2 t = start_tangent(b);
-      out->push_back({float(b[0].x), float(b[0].y), float(t.x), float(t.y), float(cum), 0});
+      out->push_back({float(b[0].x), float(b[0].y), float(t.x), float(t.y), float(base + seg_length(canvas, t0)), 0});
       need_start = false;
     }
-    cum += canvas_length<3>(b);
     const Vec2 t = end_tangent(b);
-    out->push_back({float(b[3].x), float(b[3].y), float(t.x), float(t.y), float(cum), 1});
+    out->push_back({float(b[3].x), float(b[3].y), float(t.x), float(t.y), float(base + seg_length(canvas, t1)), 1});
   }
 };
 
@@ -151,27 +153,29 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
   out.jumps.clear();
   out.aa.clear();
   out.sources.clear();
-  const int rx = fr.ring_left(), ry = fr.ring_top();
-  Flattener f{double(W), double(H), d + 2, fr.sx, fr.sy, &out.samples};
+  const int ox = fr.ox, oy = fr.oy;
+  Flattener f{double(ox), double(oy), double(ox + W), double(oy + H), d + 2, fr.sx, fr.sy, &out.samples};
   for (std::size_t sgi = 0; sgi < cv.segment_count(); ++sgi) {
     Bez b;
     for (int m = 0; m < 4; ++m) {
       const Vec2& p = cv.points[3 * sgi + m];
-      b[m] = Vec2((p.x - fr.x0) * fr.sx + rx, (p.y - fr.y0) * fr.sy + ry);
+      f.canvas[m] = p;
+      b[m] = Vec2((p.x - fr.x0) * fr.sx, (p.y - fr.y0) * fr.sy);
     }
-    f.piece(b, 0);
+    f.piece(b, 0, 0.0, 1.0);
+    f.base += Flattener::seg_length(f.canvas, 1.0);
   }
-  const double total = f.cum;
+  const double total = f.base;
   for (Sample& v : out.samples) v.s = total > 0 ? float(std::clamp(v.s / total, 0.0, 1.0)) : 0.f;
 
   const int steps = ifloor((d - 0.5) / 0.5 + 1e-9);  // t = 0.5 .. d - 0.5
   const std::int32_t idl = std::int32_t(2 * k), idr = idl + 1;
   auto claim_at = [&](double x, double y, std::int32_t id) {
-    const int i = ifloor(y), j = ifloor(x);
+    const int i = ifloor(y) - oy, j = ifloor(x) - ox;
     if (inside(i, j, W, H)) claim(band[std::size_t(i) * W + j], id);
   };
   for (const Sample& p : out.samples) {
-    const int i = ifloor(p.y), j = ifloor(p.x);
+    const int i = ifloor(p.y) - oy, j = ifloor(p.x) - ox;
     if (inside(i, j, W, H))
       store_relaxed(band[std::size_t(i) * W + j], kBlock);
     const double nx = p.ty, ny = -p.tx;  // left normal
@@ -202,7 +206,7 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
       // Row lines y = i + 0.5: edges (i, j)-(i, j+1), jump (cl-cr)·sign(dy).
       if (ay != by) {
         const double lo = std::min(ay, by), hi = std::max(ay, by);
-        const int i0 = std::max(0, int(std::ceil(lo - 0.5))), i1 = std::min(H - 1, ifloor(hi - 0.5));
+        const int i0 = std::max(oy, int(std::ceil(lo - 0.5))), i1 = std::min(oy + H - 1, ifloor(hi - 0.5));
         const double sgn = by > ay ? 1.0 : -1.0;
         for (int i = i0; i <= i1; ++i) {
           const double cy = i + 0.5;
@@ -210,15 +214,15 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
           const double t = (cy - ay) / (by - ay);
           const double x = ax + t * (bx - ax);
           const int j = ifloor(x - 0.5);
-          if (j < 0 || j >= W - 1) continue;
-          const std::size_t p = std::size_t(i) * W + j;
+          if (j < ox || j >= ox + W - 1) continue;
+          const std::size_t p = std::size_t(i - oy) * W + (j - ox);
           push(p, p + 1, x - (j + 0.5), t, sgn, (jprev + (jb - jprev) * t) * sgn, ydom);
         }
       }
       // Column lines x = j + 0.5: edges (i, j)-(i+1, j), jump -(cl-cr)·sign(dx).
       if (ax != bx) {
         const double lo = std::min(ax, bx), hi = std::max(ax, bx);
-        const int j0 = std::max(0, int(std::ceil(lo - 0.5))), j1 = std::min(W - 1, ifloor(hi - 0.5));
+        const int j0 = std::max(ox, int(std::ceil(lo - 0.5))), j1 = std::min(ox + W - 1, ifloor(hi - 0.5));
         const double sgn = bx > ax ? -1.0 : 1.0;
         for (int j = j0; j <= j1; ++j) {
           const double cx = j + 0.5;
@@ -226,8 +230,8 @@ void raster_curve(const Curve& cv, std::size_t k, const Frame& fr, double d, int
           const double t = (cx - ax) / (bx - ax);
           const double y = ay + t * (by - ay);
           const int i = ifloor(y - 0.5);
-          if (i < 0 || i >= H - 1) continue;
-          const std::size_t p = std::size_t(i) * W + j;
+          if (i < oy || i >= oy + H - 1) continue;
+          const std::size_t p = std::size_t(i - oy) * W + (j - ox);
           push(p, p + W, y - (i + 0.5), t, sgn, (jprev + (jb - jprev) * t) * sgn, !ydom);
         }
       }
@@ -291,7 +295,7 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
     Counts n;
     for (std::size_t k = k0; k < k1; ++k)
       for (const Sample& p : sc.curves[k].samples) {
-        n.in_grid += inside(ifloor(p.y), ifloor(p.x), W, H);
+        n.in_grid += inside(ifloor(p.y) - fr.oy, ifloor(p.x) - fr.ox, W, H);
         if (p.tx == 0 && p.ty == 0) continue;
         for (int side = 0; side < 2; ++side) {
           std::size_t q;
@@ -377,7 +381,7 @@ RasterResult rasterize(const Document& doc, const Frame& fr, double offset, Grid
       const bool constant = cv.blur.size() <= 1;
       const float s0 = value(cv.blur_sigma(0));
       for (const Sample& p : sc.curves[k].samples) {
-        const int i = ifloor(p.y), j = ifloor(p.x);
+        const int i = ifloor(p.y) - fr.oy, j = ifloor(p.x) - fr.ox;
         if (!inside(i, j, W, H) || on_ring(i, j)) continue;
         const std::size_t q = std::size_t(i) * W + j;
         bg.u[0][q] += constant ? s0 : value(cv.blur_sigma(p.s));

@@ -15,9 +15,11 @@
 
 namespace dcurves::raster {
 
-// Canvas -> grid mapping: grid x = (canvas x - x0)·sx + ring_left(),
-// likewise y. Grid pixel (i, j) covers [j, j+1] x [i, i+1] in grid
-// coordinates.
+// Canvas -> image mapping: image x = (canvas x - x0)·sx, likewise y; image
+// pixel (i, j) covers [j, j+1] x [i, i+1]. The grid is the image's pixels
+// from (oy, ox) on: grid pixel (i, j) is image pixel (i + oy, j + ox). Curve
+// samples stay in image coordinates, so a tile's grid (x0 = y0 = 0, integer
+// ox, oy) sees the same floating-point values as the full image's.
 struct Frame {
   // Sides whose outermost pixel row or column is a preset Dirichlet ring
   // (a window solve, §2.2.4): bits of kRingLeft.. kRingBottom. A side
@@ -25,6 +27,7 @@ struct Frame {
   enum : unsigned { kRingLeft = 1, kRingTop = 2, kRingRight = 4, kRingBottom = 8, kRingAll = 15 };
   double x0 = 0, y0 = 0;
   double sx = 1, sy = 1;  // grid px per canvas px
+  int ox = 0, oy = 0;     // image pixel of grid pixel (0, 0)
   unsigned ring = 0;
   // The full image's size where the grid is a part of it (a tile), else 0:
   // the blur cap (kBlurCap) is the full image's.
@@ -97,7 +100,7 @@ inline bool source_pixel(const Sample& p, int side, double d, int W, int H, cons
                          std::size_t* q) {
   const double sgn = side == 0 ? 1.0 : -1.0;
   const double y = p.y - sgn * d * p.tx, x = p.x + sgn * d * p.ty;
-  const int i = int(y) - (y < double(int(y))), j = int(x) - (x < double(int(x)));
+  const int i = int(y) - (y < double(int(y))) - fr.oy, j = int(x) - (x < double(int(x))) - fr.ox;
   if (i < 0 || j < 0 || i >= H || j >= W) return false;
   if (fr.ring && fr.on_ring(i, j, W, H)) return false;
   *q = std::size_t(i) * W + j;

@@ -130,6 +130,8 @@ class DCURVES_API Renderer {
   Renderer& operator=(Renderer&&) noexcept;
 
   Result<Image> render(const Document& doc, const RenderOptions& options);
+  // make_plan() on this renderer's buffers.
+  Result<RenderPlan> plan(const Document& doc, const RenderOptions& options);
   const RenderStats& stats() const;
   // Forget the previous solution (the next render starts cold).
   void reset();
@@ -145,9 +147,14 @@ DCURVES_API Result<Image> render(const Document& doc, const RenderOptions& optio
 
 // The shared part of a tiled render (RenderOptions::tile; thesis §2.2.4
 // applied to tiles): the colour diffusion and blur map of the whole canvas on
-// a coarse grid of at most kPlanMaxSide px a side, from which every tile
-// takes the Dirichlet values on its ring. A few MB whatever the output size.
-inline constexpr int kPlanMaxSide = 1024;
+// a coarse grid of at most kPlanMaxSide px a side (the output's resolution
+// below that), its colour sources at the output's canvas distance, from
+// which every tile takes the Dirichlet values on its ring. At most 64 MB
+// whatever the output size. Tiles are exact (within the tolerance of the
+// untiled render) up to twice kPlanMaxSide; beyond, where the coarse grid
+// cannot hold sources that close to the curves, they are an approximation
+// whose measured error docs/SCALE.md gives.
+inline constexpr int kPlanMaxSide = 2048;
 struct RenderPlan {
   std::uint64_t key = 0;       // plan_key() of the document and options it was made for
   int width = 0, height = 0;   // the full image's size, output px
