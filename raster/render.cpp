@@ -356,13 +356,9 @@ struct Renderer::Impl {
   // The coarse solve of the whole canvas (§2.2.4) at most max_side px a
   // side and at most the output's scale, colour-source offset in coarse px:
   // the ring values of a viewport or a tile. Blur map in canvas px.
-  Status coarse_solve(const Document& doc, const RenderOptions& o, bool want_blur, double max_side, Coarse& out) {
-    RenderOptions full = o;
-    full.viewport.reset();
-    full.tile = Tile{};
-    auto fsz = output_size(doc, full);
-    if (!fsz) return fsz.error();
-    const double k = std::sqrt(fsz->width / doc.canvas.width * (fsz->height / doc.canvas.height));
+  // k: the output's px per canvas px.
+  Status coarse_solve(const Document& doc, const RenderOptions& o, double k, bool want_blur, double max_side,
+                      Coarse& out) {
     const double cs = std::min(k, max_side / std::max(doc.canvas.width, doc.canvas.height));
     RenderOptions co = o;
     co.viewport.reset();
@@ -410,7 +406,8 @@ struct Renderer::Impl {
     Coarse c;
     const bool want_blur = o.blur && max_document_sigma(doc) > 0;
     t.tolerance = o.tolerance * kTileTolerance;  // as the tiles (run_tile)
-    if (Status s = coarse_solve(doc, t, want_blur, kPlanMaxSide, c); !s) return s.error();
+    const double k = std::sqrt(sz->width / doc.canvas.width * (sz->height / doc.canvas.height));
+    if (Status s = coarse_solve(doc, t, k, want_blur, kPlanMaxSide, c); !s) return s.error();
     RenderPlan p;
     p.key = *key;
     p.width = sz->width;
@@ -472,7 +469,7 @@ struct Renderer::Impl {
       // §2.2.4: coarse solve of the whole canvas, then the window with a
       // Dirichlet ring from it. A margin around the window keeps the ring's
       // smoothing and the blur's border away from the visible pixels.
-      if (Status s = coarse_solve(doc, o, want_blur, kCoarseMaxSide, coarse); !s) return s.error();
+      if (Status s = coarse_solve(doc, o, k, want_blur, kCoarseMaxSide, coarse); !s) return s.error();
       // In double: 3·sigma·k overflows an int at a huge zoom (a 1e-9 px
       // viewport, or a blur of 8e8 px).
       double wide = 8;
