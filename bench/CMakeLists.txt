@@ -61,6 +61,8 @@ if(TARGET dcurves_raster)
   # Not a Google Benchmark: warm against cold starts (docs/PERFORMANCE.md).
   add_executable(study_warm study_warm.cpp)
   target_link_libraries(study_warm PRIVATE dcurves::raster dcurves::format)
+  add_executable(study_tiles study_tiles.cpp)
+  target_link_libraries(study_tiles PRIVATE dcurves::raster dcurves::format)
   add_executable(study_warm_local study_warm_local.cpp)
   target_include_directories(study_warm_local PRIVATE ${PROJECT_SOURCE_DIR}/raster)
   target_link_libraries(study_warm_local PRIVATE dcurves::raster dcurves::format dcurves::core)

@@ -356,15 +356,17 @@ struct Renderer::Impl {
   // The coarse solve of the whole canvas (§2.2.4) at most max_side px a
   // side and at most the output's scale, colour-source offset in coarse px:
   // the ring values of a viewport or a tile. Blur map in canvas px.
-  // k: the output's px per canvas px.
+  // k: the output's px per canvas px; width: the output's width, where the
+  // coarse grid may be the output's own (a plan), else 0.
   Status coarse_solve(const Document& doc, const RenderOptions& o, double k, bool want_blur, double max_side,
-                      Coarse& out) {
+                      Coarse& out, int width = 0) {
     const double cs = std::min(k, max_side / std::max(doc.canvas.width, doc.canvas.height));
     RenderOptions co = o;
     co.viewport.reset();
     co.tile.reset();
     co.width = co.height = 0;
     co.scale = cs;
+    if (width > 0 && cs >= k) co.width = width, co.scale = 0;  // exactly the output's grid
     co.blur = false;
     // A plan's coarse problem is the output's: colour sources at the same
     // canvas distance (while the coarse grid can hold them: at least
@@ -407,7 +409,7 @@ struct Renderer::Impl {
     const bool want_blur = o.blur && max_document_sigma(doc) > 0;
     t.tolerance = o.tolerance * kTileTolerance;  // as the tiles (run_tile)
     const double k = std::sqrt(sz->width / doc.canvas.width * (sz->height / doc.canvas.height));
-    if (Status s = coarse_solve(doc, t, k, want_blur, kPlanMaxSide, c); !s) return s.error();
+    if (Status s = coarse_solve(doc, t, k, want_blur, kPlanMaxSide, c, sz->width); !s) return s.error();
     RenderPlan p;
     p.key = *key;
     p.width = sz->width;
