@@ -28,7 +28,7 @@ if(_dcurves_plugins)
 endif()
 
 # The pure-Python files, copied beside the extension at build time.
-set(DCURVES_PYTHON_FILES __init__.py _errors.py __init__.pyi py.typed)
+set(DCURVES_PYTHON_FILES __init__.py _errors.py __init__.pyi py.typed dask.py)
 set(_copied "")
 foreach(f ${DCURVES_PYTHON_FILES})
   add_custom_command(OUTPUT ${DCURVES_PYTHON_PACKAGE_DIR}/${f}

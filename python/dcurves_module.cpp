@@ -14,6 +14,7 @@
 //    the C++ calls then touch no Python object (they get a snapshot of the
 //    document: edits made meanwhile copy it first, copy-on-write).
 #include <dcurves/core/result.h>
+#include <dcurves/format/animation.h>
 #include <dcurves/format/document.h>
 #include <dcurves/format/io.h>
 #include <dcurves/format/memory.h>
@@ -341,7 +342,17 @@ struct RenderArgs {
   int threads = 0;
   bool fast = false;
   std::array<double, 3> background{0, 0, 0};
+  std::optional<std::array<int, 4>> tile;    // (col, row, cols, rows)
+  std::shared_ptr<const RenderPlan> plan;    // may be null
 };
+
+// A plan of a tiled render (make_plan()), immutable once made: tiles of any
+// thread share it.
+struct PyPlan {
+  std::shared_ptr<const RenderPlan> plan;
+};
+
+Tile tile_of(const std::array<int, 4>& t) { return Tile{t[0], t[1], t[2], t[3]}; }
 
 RenderOptions render_options(const RenderArgs& a) {
   RenderOptions o;
@@ -371,6 +382,13 @@ RenderOptions render_options(const RenderArgs& a) {
   o.threads = a.threads;
   o.preview = a.fast;
   o.background = Rgb(a.background[0], a.background[1], a.background[2]);
+  if (a.tile) {
+    if (o.viewport) raise(ErrorCode::Argument, "tile and viewport cannot be combined");
+    o.tile = tile_of(*a.tile);
+  }
+  if (a.plan && !a.tile) raise(ErrorCode::Argument, "plan is used only with tile=(col, row, cols, rows)");
+  o.plan = a.plan;
+  if (a.tile && a.renderer == "fem") raise(ErrorCode::Argument, "the 'fem' renderer does not render tiles");
   return o;
 }
 
@@ -637,6 +655,14 @@ offset: colour-source distance from the curve, output px, in [0, 1000].
 threads: 0 = all cores (or $DCURVES_THREADS); the image does not depend on it.
 fast: full-multigrid start + 2 steps, no convergence test.
 background: the colour (sRGB-encoded, [0,1]) of an image no curve reaches.
+tile: (col, row, cols, rows): render only that tile of the full image cut
+  into cols x rows parts (multigrid; not with a viewport); width, height or
+  scale give the full image's size, the result is the tile's pixels
+  (dcurves.tile_rect gives its rectangle). Tiles rendered alone, anywhere,
+  stitch into the untiled render within the tolerance, blur included.
+plan: a dcurves.Plan (Document.make_plan) made with the same options: the
+  coarse solve the tiles share, made once instead of per tile. One made for
+  another document or other options raises ArgumentError.
 
 The GIL is released while rendering. Errors: dcurves.Error subclasses.
 )";
@@ -676,6 +702,64 @@ flags as X=False; unknown ones raise TypeError):
 
 The GIL is released while vectorizing. Errors: dcurves.Error subclasses.
 )";
+
+// ---------------------------------------------------------------- animation
+
+// An animation file read once; immutable (frames are made from it without
+// the GIL).
+struct PyAnimation {
+  std::shared_ptr<const Animation> anim;
+};
+
+// The CLI's frame rule (cli/cmd_animate.cpp): frame k at t0 + k/fps, from
+// the first keyframe to the last inclusive.
+constexpr double kMaxFrames = 1e6;
+long frame_count(const Animation& a, double fps) {
+  if (!(fps >= 1e-3 && fps <= 1000)) raise(ErrorCode::Argument, "fps must be in [0.001, 1000]");
+  const double span = (a.keyframes.back().time - a.keyframes.front().time) * fps;
+  if (!(span < kMaxFrames)) raise(ErrorCode::Limit, "more than 1000000 frames");
+  return long(std::floor(span + 1e-9)) + 1;
+}
+double frame_time(const Animation& a, long k, double fps) {
+  const long n = frame_count(a, fps);
+  if (k < 0 || k >= n)
+    raise(ErrorCode::Argument, "frame " + std::to_string(k) + " out of range: the animation has " +
+                                   std::to_string(n) + " frames at this fps");
+  return a.keyframes.front().time + double(k) / fps;
+}
+
+PyAnimation load_animation(py::object source) {
+  Result<Animation> anim = Animation{};
+  if (is_bytes_like(source)) {
+    const std::string text = bytes_of(source);
+    py::gil_scoped_release unlocked;
+    anim = guarded([&] { return read_animation(text); });
+  } else {
+    const std::string p = path_of(source);
+    py::gil_scoped_release unlocked;
+    anim = guarded([&] { return read_animation_file(p); });
+  }
+  return PyAnimation{std::make_shared<const Animation>(unwrap(std::move(anim)))};
+}
+
+PyPlan plan_of_bytes(py::handle b) {
+  const std::string data = bytes_of(b);
+  Result<RenderPlan> plan = RenderPlan{};
+  {
+    py::gil_scoped_release unlocked;
+    plan = guarded([&] { return plan_from_bytes(reinterpret_cast<const std::uint8_t*>(data.data()), data.size()); });
+  }
+  return PyPlan{std::make_shared<const RenderPlan>(unwrap(std::move(plan)))};
+}
+
+py::bytes bytes_of_plan(const PyPlan& p) {
+  std::vector<std::uint8_t> b;
+  {
+    py::gil_scoped_release unlocked;
+    b = guarded([&] { return plan_bytes(*p.plan); });
+  }
+  return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+}
 
 }  // namespace
 
@@ -884,16 +968,52 @@ document is next rendered or written: an invalid one raises InvalidError.)")
           "render",
           [](DocHolder& h, std::optional<int> width, std::optional<int> height, std::optional<double> scale, bool blur,
              std::optional<std::array<double, 4>> viewport, std::string renderer, double tolerance, double offset,
-             int threads, bool fast, std::array<double, 3> background) {
+             int threads, bool fast, std::array<double, 3> background, std::optional<std::array<int, 4>> tile,
+             std::optional<PyPlan> plan) {
             RenderArgs a{width, height, scale, blur, viewport, std::move(renderer), tolerance, offset, threads, fast,
-                         background};
+                         background, tile, plan ? plan->plan : nullptr};
             return render_snapshot(h.snapshot(), a, nullptr);
           },
           py::kw_only(), py::arg("width") = py::none(), py::arg("height") = py::none(),
           py::arg("scale") = py::none(), py::arg("blur") = true, py::arg("viewport") = py::none(),
           py::arg("renderer") = "multigrid", py::arg("tolerance") = RenderOptions{}.tolerance,
           py::arg("offset") = RenderOptions{}.offset, py::arg("threads") = 0, py::arg("fast") = false,
-          py::arg("background") = std::array<double, 3>{0, 0, 0}, kRenderDoc)
+          py::arg("background") = std::array<double, 3>{0, 0, 0}, py::arg("tile") = py::none(),
+          py::arg("plan") = py::none(), kRenderDoc)
+      .def(
+          "output_size",
+          [](DocHolder& h, std::optional<int> width, std::optional<int> height, std::optional<double> scale) {
+            RenderArgs a;
+            a.width = width, a.height = height, a.scale = scale;
+            const OutputSize s = unwrap(output_size(*h.snapshot(), render_options(a)));
+            return py::make_tuple(s.width, s.height);
+          },
+          py::kw_only(), py::arg("width") = py::none(), py::arg("height") = py::none(),
+          py::arg("scale") = py::none(),
+          "The (width, height) in px that render() gives for these size options (with a tile: the full image's).")
+      .def(
+          "make_plan",
+          [](DocHolder& h, std::optional<int> width, std::optional<int> height, std::optional<double> scale, bool blur,
+             double tolerance, double offset, int threads, bool fast, std::array<double, 3> background) {
+            RenderArgs a{width, height, scale, blur, std::nullopt, "multigrid", tolerance, offset, threads, fast,
+                         background, std::nullopt, nullptr};
+            const RenderOptions o = render_options(a);
+            auto snap = h.snapshot();
+            Result<RenderPlan> plan = RenderPlan{};
+            {
+              py::gil_scoped_release unlocked;
+              plan = guarded([&] { return make_plan(*snap, o); });
+            }
+            return PyPlan{std::make_shared<const RenderPlan>(unwrap(std::move(plan)))};
+          },
+          py::kw_only(), py::arg("width") = py::none(), py::arg("height") = py::none(),
+          py::arg("scale") = py::none(), py::arg("blur") = true, py::arg("tolerance") = RenderOptions{}.tolerance,
+          py::arg("offset") = RenderOptions{}.offset, py::arg("threads") = 0, py::arg("fast") = false,
+          py::arg("background") = std::array<double, 3>{0, 0, 0},
+          R"(The shared part of a tiled render (a dcurves.Plan): the coarse colour solve of the whole canvas
+and the blur map, a few MB whatever the output size. Pass it as render(tile=..., plan=...) with
+the same options (width/height/scale, blur, tolerance, offset, fast, background; threads may
+differ) so each tile skips that solve. The GIL is released while it is made.)")
       .def(
           "to_svg",
           [](DocHolder& h, bool preview, int preview_size) {
@@ -979,9 +1099,9 @@ the same output size (animation). One render at a time per Renderer.)")
           [](PyRenderer& r, DocHolder& h, std::optional<int> width, std::optional<int> height,
              std::optional<double> scale, bool blur, std::optional<std::array<double, 4>> viewport,
              std::string renderer, double tolerance, double offset, int threads, bool fast,
-             std::array<double, 3> background) {
+             std::array<double, 3> background, std::optional<std::array<int, 4>> tile, std::optional<PyPlan> plan) {
             RenderArgs a{width, height, scale, blur, viewport, std::move(renderer), tolerance, offset, threads, fast,
-                         background};
+                         background, tile, plan ? plan->plan : nullptr};
             auto snap = h.snapshot();
             auto lock = r.lock();
             return render_snapshot(snap, a, &r.r);
@@ -990,7 +1110,8 @@ the same output size (animation). One render at a time per Renderer.)")
           py::arg("scale") = py::none(), py::arg("blur") = true, py::arg("viewport") = py::none(),
           py::arg("renderer") = "multigrid", py::arg("tolerance") = RenderOptions{}.tolerance,
           py::arg("offset") = RenderOptions{}.offset, py::arg("threads") = 0, py::arg("fast") = false,
-          py::arg("background") = std::array<double, 3>{0, 0, 0}, "As Document.render(), reusing this renderer.")
+          py::arg("background") = std::array<double, 3>{0, 0, 0}, py::arg("tile") = py::none(),
+          py::arg("plan") = py::none(), "As Document.render(), reusing this renderer.")
       .def(
           "reset",
           [](PyRenderer& r) {
@@ -1020,7 +1141,95 @@ the same output size (animation). One render at a time per Renderer.)")
           "What the last render did (multigrid and direct solvers): cycles, error_estimate, rho, converged,\n"
           "blur_cycles, sources, dropped, seconds_raster, seconds_solve, seconds_blur, seconds_blur_map.");
 
+  // -- Plan
+  py::class_<PyPlan>(m, "Plan", R"(The shared part of a tiled render (Document.make_plan): the coarse colour
+solve of the whole canvas and the blur map, checked by key against the
+document and options of each tile render it is passed to. Immutable;
+to_bytes()/from_bytes() (and pickle, through them) move it between
+processes and machines.)")
+      .def_property_readonly(
+          "width", [](const PyPlan& p) { return p.plan->width; }, "The full image's width, output px.")
+      .def_property_readonly(
+          "height", [](const PyPlan& p) { return p.plan->height; }, "The full image's height, output px.")
+      .def_property_readonly(
+          "key", [](const PyPlan& p) { return p.plan->key; },
+          "The hash of the document and options it was made for (64-bit int).")
+      .def("to_bytes", &bytes_of_plan, "The plan as bytes (little-endian floats; a magic, a version and the key).")
+      .def_static("from_bytes", &plan_of_bytes, py::arg("data"),
+                  "The plan from to_bytes()'s bytes; ParseError for other bytes.")
+      .def("__reduce__",
+           [](const PyPlan& p) {
+             return py::make_tuple(py::module_::import("dcurves").attr("Plan").attr("from_bytes"),
+                                   py::make_tuple(bytes_of_plan(p)));
+           })
+      .def("__repr__", [](const PyPlan& p) {
+        return "<dcurves.Plan " + std::to_string(p.plan->width) + "x" + std::to_string(p.plan->height) + ", coarse " +
+               std::to_string(p.plan->coarse_width) + "x" + std::to_string(p.plan->coarse_height) + ">";
+      });
+
+  // -- Animation
+  py::class_<PyAnimation>(m, "Animation", R"(A keyframe animation (spec/format.md "Animation"; dcurves.load_animation).
+
+Frame k of an animation at fps frames per second is at time
+start + k/fps, from the first keyframe to the last inclusive, as
+`dcurves animate` numbers them (frame_count, frame_time); frame_at(t)
+resolves any time to a Document. Immutable.)")
+      .def_property_readonly(
+          "width", [](const PyAnimation& a) { return a.anim->canvas.width; }, "Canvas width, canvas pixels.")
+      .def_property_readonly(
+          "height", [](const PyAnimation& a) { return a.anim->canvas.height; }, "Canvas height, canvas pixels.")
+      .def_property_readonly(
+          "times",
+          [](const PyAnimation& a) {
+            std::vector<double> t;
+            for (const Keyframe& k : a.anim->keyframes) t.push_back(k.time);
+            return t;
+          },
+          "The keyframes' times, seconds, increasing.")
+      .def_property_readonly(
+          "duration",
+          [](const PyAnimation& a) { return a.anim->keyframes.back().time - a.anim->keyframes.front().time; },
+          "Last keyframe's time minus the first's, seconds.")
+      .def(
+          "frame_count", [](const PyAnimation& a, double fps) { return frame_count(*a.anim, fps); }, py::arg("fps"),
+          "The number of frames at fps (`dcurves animate --fps`): floor(duration * fps) + 1.")
+      .def(
+          "frame_time", [](const PyAnimation& a, long k, double fps) { return frame_time(*a.anim, k, fps); },
+          py::arg("frame"), py::arg("fps"), "The time of frame k at fps: start + k/fps; ArgumentError out of range.")
+      .def(
+          "frame_at",
+          [](const PyAnimation& a, double t) {
+            if (!std::isfinite(t)) raise(ErrorCode::Argument, "frame_at: t must be finite");
+            Document d;
+            {
+              py::gil_scoped_release unlocked;
+              d = guarded([&] { return frame_at(*a.anim, t); });
+            }
+            return make_holder(std::move(d), false);
+          },
+          py::arg("t"),
+          "The animation as a Document at time t, seconds (exact at keyframes; interpolated between).")
+      .def("__repr__", [](const PyAnimation& a) {
+        return "<dcurves.Animation " + message_number(a.anim->canvas.width) + "x" +
+               message_number(a.anim->canvas.height) + ", " + std::to_string(a.anim->keyframes.size()) +
+               " keyframes>";
+      });
+
   // -- functions
+  m.def("load_animation", &load_animation, py::arg("source"),
+        R"(Reads an animation file (format 1.1 with keyframe groups, .svg or .svgz; a path or the file's
+bytes). A drawing without keyframe groups reads as one keyframe at time 0. Errors: IoError,
+ParseError, InvalidError, LimitError.)");
+  m.def(
+      "tile_rect",
+      [](std::array<int, 4> tile, int width, int height) {
+        const TileRect r = unwrap(tile_rect(tile_of(tile), width, height));
+        return py::make_tuple(r.x0, r.y0, r.x1, r.y1);
+      },
+      py::arg("tile"), py::arg("width"), py::arg("height"),
+      R"(The pixel rectangle (x0, y0, x1, y1), [x0, x1) x [y0, y1), of tile (col, row, cols, rows) of a
+width x height image: x0 = col*width//cols, x1 = (col+1)*width//cols, likewise y. ArgumentError
+for an index out of range or more tiles than pixels.)");
   m.def("load", &load, py::arg("source"), py::arg("format") = py::none(),
         R"(Reads a diffusion-curve document: the dcurves SVG (.svg, .svgz) or the 2008 prototype's XML.
 

@@ -9,17 +9,19 @@ and blur; pixels come from solving a Poisson equation (Orzan et al. 2008).
     doc2.save("photo.svg", preview=True)
     for c in doc.curves: c.id, c.points, c.left, c.right, c.blur
     dcurves.write_image(img, "x.png")
+    import dcurves.dask                        # tiles, photo folders, frames on Dask
 
 See docs/PYTHON.md in the dcurves sources.
 """
 
 from ._errors import (ArgumentError, Error, ErrorCode, InternalError, InvalidError, IoError,
                       LimitError, OutOfMemoryError, ParseError, ReadWarning, UnsupportedError)
-from ._dcurves import (Curve, CurveList, Document, Renderer, __version__, load, read_image,
-                       vectorize, write_image)
+from ._dcurves import (Animation, Curve, CurveList, Document, Plan, Renderer, __version__, load,
+                       load_animation, read_image, tile_rect, vectorize, write_image)
 
 __all__ = [
-    "ArgumentError", "Curve", "CurveList", "Document", "Error", "ErrorCode", "InternalError",
-    "InvalidError", "IoError", "LimitError", "OutOfMemoryError", "ParseError", "ReadWarning",
-    "Renderer", "UnsupportedError", "load", "read_image", "vectorize", "write_image",
+    "Animation", "ArgumentError", "Curve", "CurveList", "Document", "Error", "ErrorCode",
+    "InternalError", "InvalidError", "IoError", "LimitError", "OutOfMemoryError", "ParseError",
+    "Plan", "ReadWarning", "Renderer", "UnsupportedError", "load", "load_animation", "read_image",
+    "tile_rect", "vectorize", "write_image",
 ]

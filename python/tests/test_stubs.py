@@ -7,6 +7,7 @@ import ast
 import inspect
 import pathlib
 import re
+import types
 
 import pytest
 
@@ -14,7 +15,7 @@ import dcurves
 
 STUB = pathlib.Path(dcurves.__file__).with_name("__init__.pyi")
 TREE = ast.parse(STUB.read_text())
-PYBIND_CLASSES = ("Curve", "CurveList", "Document", "Renderer")
+PYBIND_CLASSES = ("Curve", "CurveList", "Document", "Renderer", "Plan", "Animation")
 ERROR_CLASSES = [n for n in dcurves.__all__ if isinstance(getattr(dcurves, n), type)
                  and issubclass(getattr(dcurves, n), (Exception, Warning))]
 
@@ -42,7 +43,9 @@ def stub_members(cls_node):
 
 
 def test_public_names_both_ways():
-    public = {n for n in dir(dcurves) if not n.startswith("_")} | {"__version__"}
+    # Submodules (dcurves.dask once imported) have their own names.
+    public = {n for n in dir(dcurves) if not n.startswith("_")
+              and not isinstance(getattr(dcurves, n), types.ModuleType)} | {"__version__"}
     assert set(stub_top()) == public
     assert set(dcurves.__all__) | {"__version__"} == public
 
@@ -143,6 +146,8 @@ def callables():
         elif name in PYBIND_CLASSES:
             for member, sub in stub_members(node).items():
                 value = vars(getattr(dcurves, name))[member]
+                if isinstance(value, staticmethod):
+                    value = value.__func__
                 if isinstance(sub, ast.FunctionDef) and not isinstance(value, property) and \
                         (not member.startswith("__") or member == "__init__"):
                     yield f"{name}.{member}", value, sub
