@@ -37,12 +37,6 @@ import dcurves
 
 __all__ = ["ItemResult", "animate", "chunk_ranges", "render_tiles", "vectorize_many"]
 
-# The render options that render_tiles passes to make_plan and to every
-# tile (they must agree: the plan's key covers them).
-_PLAN_OPTIONS = ("width", "height", "scale", "blur", "tolerance", "offset", "fast", "background",
-                 "threads")
-
-
 @dataclasses.dataclass
 class ItemResult:
     """What one item of a batch did. item: the photo's path, or 'frames A-B'
@@ -137,7 +131,7 @@ def render_tiles(doc_or_path, width: Optional[int] = None, tiles: Tuple[int, int
                  out: Union[None, str, "os.PathLike[str]"] = None, bits: int = 8,
                  plan: bool = True, retries: int = 2,
                  progress: Union[None, bool, Callable[[int, int], None]] = None,
-                 _task: Optional[Callable] = None):
+                 _task: Optional[Callable] = None):  # _task: the tile task (tests: fault injection)
     """Renders a document cut into tiles=(cols, rows), one task per tile,
     and stitches them: the (H, W, 3) float32 image of doc.render(width=...,
     ...) with every pixel within the tolerance of it, blur included; with

@@ -118,17 +118,15 @@ def test_worker_killed_mid_tile(client, tmp_path):
     path = SAMPLES / "portrait.svg"
     marker = tmp_path / "killed"
     reference = dd.render_tiles(path, 256, tiles=(2, 2))
-    dead = []
 
+    # A closure: cloudpickle sends it by value; it calls killing_tile_task by reference.
     def task(doc_bytes, plan_bytes, tile, options):
         return killing_tile_task(doc_bytes, plan_bytes, tile, dict(options, _marker=str(marker)))
 
-    # The closure goes by value (cloudpickle); it calls killing_tile_task by reference.
     img = dd.render_tiles(path, 256, tiles=(2, 2), client=client, _task=task)
-    dead.append(marker.read_text())
-    assert dead and int(dead[0]) not in (os.getpid(),)
+    assert marker.exists() and int(marker.read_text()) != os.getpid()  # a worker died
     assert np.array_equal(img, reference)
-    client.wait_for_workers(2, timeout=60)  # the nanny restarted it
+    client.wait_for_workers(2, timeout=60)  # its nanny started a new one
 
 
 # ---------------------------------------------------------------- photos

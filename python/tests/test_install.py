@@ -30,6 +30,7 @@ def test_installed_package_imports_and_renders(tmp_path):
     shutil.move(prefix, moved)
     package = moved / site / "dcurves"
     assert (package / "__init__.pyi").exists() and (package / "py.typed").exists()
+    assert (package / "dask.py").exists()
     script = ("import dcurves, sys; assert dcurves.__file__.startswith(sys.argv[1]), dcurves.__file__; "
               "img = dcurves.load(sys.argv[2]).render(width=32); print(img.shape)")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "LD_LIBRARY_PATH")}
