@@ -1157,11 +1157,8 @@ processes and machines.)")
       .def("to_bytes", &bytes_of_plan, "The plan as bytes (little-endian floats; a magic, a version and the key).")
       .def_static("from_bytes", &plan_of_bytes, py::arg("data"),
                   "The plan from to_bytes()'s bytes; ParseError for other bytes.")
-      .def("__reduce__",
-           [](const PyPlan& p) {
-             return py::make_tuple(py::module_::import("dcurves").attr("Plan").attr("from_bytes"),
-                                   py::make_tuple(bytes_of_plan(p)));
-           })
+      .def(py::pickle([](const PyPlan& p) { return bytes_of_plan(p); },
+                      [](const py::bytes& b) { return plan_of_bytes(b); }))
       .def("__repr__", [](const PyPlan& p) {
         return "<dcurves.Plan " + std::to_string(p.plan->width) + "x" + std::to_string(p.plan->height) + ", coarse " +
                std::to_string(p.plan->coarse_width) + "x" + std::to_string(p.plan->coarse_height) + ">";

@@ -106,10 +106,16 @@ def _document_bytes(doc_or_path) -> bytes:
     return doc.to_svg().encode()
 
 
+def _identity(data):
+    return data
+
+
 def _ship(client, data):
-    """data as it goes into tasks: a future of it scattered once to the
-    cluster, or itself in-process."""
-    return data if client is None else client.scatter(data, hash=False)
+    """data as it goes into tasks: in-process itself; with a client the
+    future of a task that returns it, sent once. Not client.scatter(): a
+    scattered value lost with its worker is not recomputed, a task's is."""
+    return data if client is None else client.submit(_identity, data, pure=False,
+                                                     key=f"_input-{_token()}")
 
 
 # ---------------------------------------------------------------- tiles
