@@ -219,8 +219,12 @@ def vectorize_many(paths: Sequence[Union[str, "os.PathLike[str]"]], out_dir, *, 
         if o in seen:
             raise dcurves.ArgumentError(f"{p} and {seen[o]} would both be written to {o}")
         seen[o] = p
-    results = _run(client, [(k, _vectorize_task, (p, o, options, preview))
+    # Absolute: a worker's working directory need not be ours.
+    results = _run(client, [(k, _vectorize_task, (os.path.abspath(p), os.path.abspath(o), options, preview))
                             for k, (p, o) in enumerate(zip(items, outs))], progress, retries)
+    for k, r in results.items():
+        if isinstance(r, ItemResult):  # named as given
+            r.item, r.outputs = items[k], [outs[k]] if r.outputs else []
     return [r if isinstance(r, ItemResult) else ItemResult(items[k], [], _describe(r))
             for k, r in sorted(results.items())]
 
@@ -287,6 +291,7 @@ def animate(anim_path, out_pattern: str, fps: float = 24, *, width: Optional[int
         chunks = 1 if client is None else max(1, sum(
             w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()))
     options = dict(width=width, height=height, threads=threads)
+    out_pattern = os.path.abspath(out_pattern)  # a worker's working directory need not be ours
     shipped = _ship(client, anim_bytes)
     ranges = chunk_ranges(frames, chunks)
     results = _run(client, [(k, _animate_task, (shipped, out_pattern, a, b, fps, options, cold))
