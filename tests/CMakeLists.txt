@@ -20,7 +20,7 @@ foreach(lib core image raster structure vectorize convert mesh scene)
   endif()
 endforeach()
 
-set(DCURVES_SLOW_TESTS test_viewers test_inkscape_ext)
+set(DCURVES_SLOW_TESTS test_viewers test_inkscape_ext test_tiles_peer)
 file(GLOB DCURVES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${DCURVES_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
