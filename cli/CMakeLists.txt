@@ -7,7 +7,7 @@
 # the plugin, the manual generator (dcurves_docgen) and test_progress.
 add_library(dcurves_cli_common OBJECT common.cpp files.cpp color_option.cpp progress.cpp)
 target_link_libraries(dcurves_cli_common PUBLIC dcurves::format dcurves::raster dcurves::image CLI11::CLI11)
-add_library(dcurves_cli_commands OBJECT cmd_document.cpp cmd_render.cpp cmd_animate.cpp)
+add_library(dcurves_cli_commands OBJECT cmd_document.cpp cmd_render.cpp render_stream.cpp cmd_animate.cpp)
 target_compile_definitions(dcurves_cli_commands PRIVATE DCURVES_HAVE_raster)
 target_link_libraries(dcurves_cli_commands PUBLIC dcurves_cli_common)
 if(TARGET dcurves_mesh)

@@ -19,13 +19,14 @@ inline constexpr const char* kDescription =
 inline constexpr const char* kVersionHelp =
     "Print the version, the format versions, the libraries and the plugins, and exit";
 
-// info, validate, convert, keyframe, render, animate, in --help's order.
+// info, validate, convert, keyframe, render, plan, animate, in --help's order.
 inline void add_core_commands(CLI::App& app, int& status) {
   add_info(app, status);
   add_validate(app, status);
   add_convert(app, status);
   add_keyframe(app, status);
   add_render(app, status);
+  add_plan(app, status);
   add_animate(app, status);
 }
 

@@ -65,6 +65,8 @@ void add_validate(CLI::App& app, int& status);
 void add_convert(CLI::App& app, int& status);
 void add_keyframe(CLI::App& app, int& status);
 void add_render(CLI::App& app, int& status);
+// plan: the shared coarse solve of a tiled render (cmd_render.cpp).
+void add_plan(CLI::App& app, int& status);
 void add_animate(CLI::App& app, int& status);
 }  // namespace dcurves::cli
 #include <dcurves/raster/render.h>

@@ -58,6 +58,13 @@ inline constexpr Example kExamples[] = {
     {"render", "dcurves render --jobs 4 samples/*.svg -o 'out/{name}.jpg'", "Four at a time, named by a pattern"},
     {"render", "cat in.svg | dcurves render - --format png -o - > out.png", "From stdin to stdout"},
     {"render", "dcurves render in.svg --update-preview", "Refresh the embedded preview in place"},
+    {"render", "dcurves render -w 32768 in.svg -o poster.tif", "1 Gpx, tile by tile, in bounded memory"},
+    {"render", "dcurves render -w 16384 in.svg -o poster.dzi", "A Deep Zoom pyramid for web viewers"},
+    {"render", "dcurves render -w 8192 --tiles 4,4 --tile 1,2 in.svg -o t_1_2.png", "One tile of 16"},
+
+    {"plan", "dcurves plan -w 8192 in.svg -o in.plan", "The tiles' shared coarse solve"},
+    {"plan", "dcurves render -w 8192 --plan in.plan --tiles 4,4 --tile 0,0 in.svg -o t.png",
+     "A tile that reads it"},
 
     {"animate", "dcurves animate anim.svg -o frames/%04d.png", "One PNG per frame, 24 frames a second"},
     {"animate", "dcurves animate --fps 30 -w 1280 anim.svg -o clip.mp4", "A video, 1280 px wide"},

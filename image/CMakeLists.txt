@@ -9,6 +9,7 @@ find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 dcurves_add_module(image
   image_io.cpp
+  image_stream.cpp
   png.cpp
   jpeg.cpp
   video.cpp

@@ -85,8 +85,22 @@ struct OiioPlugin {
   const char* (*version)();  // "OpenImageIO 2.4.8"
 };
 
+// The plugin's streamed TIFF writer (image_stream.h), entry
+// dcurves_oiio_stream_v1(): a tiled TIFF (kStreamTiffTile px square tiles,
+// zip-compressed; BigTIFF beyond 2 GiB of pixel data) fed with full-width
+// rows in order, 3 samples a pixel, 8 or 16 bits (host order). On failure
+// each returns null/false and sets *error.
+inline constexpr int kStreamTiffTile = 256;
+struct OiioStream {
+  void* (*open)(const char* file, int width, int height, int bits, double dpi, std::string* error);
+  bool (*rows)(void* handle, const void* rows, int y0, int n, std::string* error);
+  // ok false: abandon (close and free only; the caller removes the file).
+  bool (*close)(void* handle, bool ok, std::string* error);
+};
+
 }  // namespace dcurves::image_detail
 
 extern "C" {
 using DcurvesOiioPluginFn = const dcurves::image_detail::OiioPlugin* (*)();
+using DcurvesOiioStreamFn = const dcurves::image_detail::OiioStream* (*)();
 }

@@ -123,7 +123,99 @@ const char* plugin_version() {
   return v.c_str();
 }
 
+// The streamed TIFF: rows gathered into one row of TIFF tiles, written
+// with write_tiles() when it is full (the last one when the image ends).
+struct TiffStream {
+  std::unique_ptr<OIIO::ImageOutput> out;
+  int w = 0, h = 0, bits = 8;
+  int y0 = 0;                       // first row of the tile row being filled
+  std::vector<std::uint8_t> rows;   // its rows so far
+};
+
+void* stream_open(const char* file, int width, int height, int bits, double dpi, std::string* error) {
+  auto t = std::make_unique<TiffStream>();
+  t->w = width, t->h = height, t->bits = bits;
+  OIIO::ImageSpec spec(width, height, 3, bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  spec.tile_width = spec.tile_height = kStreamTiffTile;
+  spec.tile_depth = 1;
+  spec.attribute("compression", "zip:2");
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  // Classic TIFF offsets are 32-bit: BigTIFF once the raw pixels pass 2 GiB
+  // (compressed data is smaller, but a noisy image need not be).
+  if (double(width) * height * 3 * (bits / 8) > double(1u << 31)) spec.attribute("tiff:bigtiff", 1);
+  if (dpi > 0) {
+    spec.attribute("ResolutionUnit", "in");
+    spec.attribute("XResolution", float(dpi));
+    spec.attribute("YResolution", float(dpi));
+  }
+  t->out = OIIO::ImageOutput::create("x.tif");
+  if (!t->out) {
+    *error = "no TIFF writer: " + OIIO::geterror();
+    return nullptr;
+  }
+  if (!t->out->supports("tiles")) {
+    *error = "the TIFF writer does not write tiles";
+    return nullptr;
+  }
+  if (!t->out->open(file, spec)) {
+    *error = t->out->geterror();
+    return nullptr;
+  }
+  return t.release();
+}
+
+bool flush_tiles(TiffStream& t, std::string* error) {
+  const std::size_t row = std::size_t(t.w) * 3 * (t.bits / 8);
+  const int n = int(t.rows.size() / row);
+  if (n == 0) return true;
+  const OIIO::TypeDesc type = t.bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
+  if (!t.out->write_tiles(0, t.w, t.y0, t.y0 + n, 0, 1, type, t.rows.data())) {
+    *error = t.out->geterror();
+    if (error->empty()) *error = "TIFF tile write failed";
+    return false;
+  }
+  t.y0 += n;
+  t.rows.clear();
+  return true;
+}
+
+bool stream_rows(void* handle, const void* data, int y0, int n, std::string* error) {
+  auto& t = *static_cast<TiffStream*>(handle);
+  const std::size_t row = std::size_t(t.w) * 3 * (t.bits / 8);
+  if (y0 != t.y0 + int(t.rows.size() / row)) {
+    *error = "TIFF stream: rows out of order";
+    return false;
+  }
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  for (int i = 0; i < n; ++i) {
+    t.rows.insert(t.rows.end(), p + row * i, p + row * (i + 1));
+    const int held = int(t.rows.size() / row);
+    if ((held == kStreamTiffTile || t.y0 + held == t.h) && !flush_tiles(t, error)) return false;
+  }
+  return true;
+}
+
+bool stream_close(void* handle, bool ok, std::string* error) {
+  std::unique_ptr<TiffStream> t(static_cast<TiffStream*>(handle));
+  if (!ok) {
+    t->out->close();
+    (void)t->out->geterror();
+    return true;
+  }
+  if (!flush_tiles(*t, error)) {
+    t->out->close();
+    return false;
+  }
+  if (!t->out->close()) {
+    *error = t->out->geterror();
+    if (error->empty()) *error = "TIFF close failed";
+    return false;
+  }
+  return true;
+}
+
 const OiioPlugin kPlugin{plugin_read, plugin_write, plugin_version};
+const OiioStream kStream{stream_open, stream_rows, stream_close};
 
 }  // namespace
 
@@ -134,4 +226,9 @@ DCURVES_DEFINE_PLUGIN_ABI()
 extern "C" __attribute__((visibility("default"))) const dcurves::image_detail::OiioPlugin*
 dcurves_oiio_plugin_v1() {
   return &dcurves::image_detail::kPlugin;
+}
+
+extern "C" __attribute__((visibility("default"))) const dcurves::image_detail::OiioStream*
+dcurves_oiio_stream_v1() {
+  return &dcurves::image_detail::kStream;
 }

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Streamed renders (render_stream.h).
+#include "render_stream.h"
+
+#include <dcurves/image/image_stream.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace dcurves::cli {
+
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot);
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// Tiles of at most about `side` px a side.
+Tile grid(int w, int h, int side) { return Tile{0, 0, std::max(1, (w + side - 1) / side), std::max(1, (h + side - 1) / side)}; }
+
+// Renders the W x H image of `ro` tile by tile, band by band, each tile to
+// `put(tile, x0, y0)`.
+template <class Put>
+Status render_tiles(Renderer& r, const Document& doc, RenderOptions ro, int w, int h, int side,
+                    std::shared_ptr<const RenderPlan> plan, ProgressReporter* progress, long long& done,
+                    Put&& put) {
+  const Tile g = grid(w, h, side);
+  ro.progress = progress ? progress->render_fn() : nullptr;
+  if (g.cols * g.rows == 1) {
+    auto img = r.render(doc, ro);
+    if (!img) return img.error();
+    if (img->width != w || img->height != h)
+      return make_error(ErrorCode::Internal, "render: a " + std::to_string(img->width) + "x" + std::to_string(img->height) +
+                                                 " image where " + std::to_string(w) + "x" + std::to_string(h) + " was planned");
+    if (Status s = put(*img, 0, 0); !s) return s;
+    if (progress) progress->group_update(++done);
+    return Ok{};
+  }
+  if (!plan) {
+    auto p = make_plan(doc, ro);
+    if (!p) return p.error();
+    plan = std::make_shared<const RenderPlan>(std::move(*p));
+  }
+  ro.plan = plan;
+  for (int row = 0; row < g.rows; ++row)
+    for (int col = 0; col < g.cols; ++col) {
+      ro.tile = Tile{col, row, g.cols, g.rows};
+      auto rect = tile_rect(*ro.tile, w, h);
+      if (!rect) return rect.error();
+      auto img = r.render(doc, ro);
+      if (!img) return img.error();
+      if (Status s = put(*img, rect->x0, rect->y0); !s) return s;
+      if (progress) progress->group_update(++done);
+    }
+  return Ok{};
+}
+
+long long tile_count(int w, int h, int side) {
+  const Tile g = grid(w, h, side);
+  return (long long)g.cols * g.rows;
+}
+
+// The box-filtered image (factor f, partial boxes at the right and bottom).
+Image shrink(const Image& src, int f, int w, int h) {
+  Image d;
+  d.width = w, d.height = h;
+  d.rgb.assign(std::size_t(w) * h * 3, 0.f);
+  for (int i = 0; i < h; ++i)
+    for (int j = 0; j < w; ++j) {
+      double s[3] = {0, 0, 0};
+      int n = 0;
+      for (int y = i * f; y < std::min(src.height, (i + 1) * f); ++y)
+        for (int x = j * f; x < std::min(src.width, (j + 1) * f); ++x, ++n)
+          for (int c = 0; c < 3; ++c) s[c] += src.rgb[(std::size_t(y) * src.width + x) * 3 + c];
+      for (int c = 0; c < 3; ++c) d.rgb[(std::size_t(i) * w + j) * 3 + c] = float(s[c] / std::max(1, n));
+    }
+  return d;
+}
+
+// The options that render a w x h level of the image of `ro` (whose full
+// size is W x H): the side whose rounding gives the level's size.
+Result<RenderOptions> level_options(const Document& doc, RenderOptions ro, int w, int h, bool top) {
+  if (top) return ro;
+  ro.width = w, ro.height = 0, ro.scale = 0;
+  auto s = output_size(doc, ro);
+  if (!s) return s.error();
+  if (s->height == h) return ro;
+  ro.width = 0, ro.height = h;
+  s = output_size(doc, ro);
+  if (!s) return s.error();
+  if (s->width == w) return ro;
+  return make_error(ErrorCode::Internal, "Deep Zoom: no render size gives the level's " + std::to_string(w) + "x" +
+                                             std::to_string(h));
+}
+
+Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, const std::string& path,
+                               const ImageWriteOptions& wo, int side, std::shared_ptr<const RenderPlan> plan,
+                               ProgressReporter* progress, int W, int H) {
+  auto writer = DeepZoomWriter::create(path, W, H, {}, wo.force);
+  if (!writer) return writer.error();
+  const auto levels = deep_zoom_levels(W, H);
+  const int top = int(levels.size()) - 1;
+  // Levels under kMinLevel px a side are too small for the colour sources
+  // of the default offset (3 px); where their own render fails they are
+  // box-filtered from the smallest level rendered.
+  constexpr int kMinLevel = 64;
+  long long total = 0;
+  for (const auto& L : levels) total += tile_count(L.width, L.height, side);
+  if (progress) progress->group("tile", total, "tile");
+  StreamStats st{W, H, 0};
+  long long done = 0;
+  Renderer r;
+  r.warm_start = false;
+  // Top level first (the largest, and its plan may be given), then down.
+  std::optional<Image> small_base;  // the smallest rendered level below kMinLevel·2
+  int small_level = -1;
+  for (int l = top; l >= 0; --l) {
+    const DeepZoomLevel& L = levels[std::size_t(l)];
+    if (Status s = (*writer)->begin_level(l); !s) return s.error();
+    auto lo = level_options(doc, ro, L.width, L.height, l == top);
+    Status s = lo ? Status(Ok{}) : Status(lo.error());
+    const bool keep = std::max(L.width, L.height) < 2 * kMinLevel;
+    if (s) {
+      if (keep) {
+        // Small: rendered whole, kept for the levels below that cannot be.
+        RenderOptions one = *lo;
+        one.progress = progress ? progress->render_fn() : nullptr;
+        auto img = r.render(doc, one);
+        if (img) {
+          if (img->width != L.width || img->height != L.height)
+            return make_error(ErrorCode::Internal, "Deep Zoom: level size mismatch");
+          if (Status w = (*writer)->write(*img, 0, 0); !w) return w.error();
+          if (progress) progress->group_update(++done);
+          small_base = std::move(*img);
+          small_level = l;
+          ++st.tiles;
+          continue;
+        }
+        s = img.error();
+      } else {
+        s = render_tiles(r, doc, *lo, L.width, L.height, side, l == top ? plan : nullptr, progress, done,
+                         [&](const Image& t, int x, int y) { return (*writer)->write(t, x, y); });
+        st.tiles += tile_count(L.width, L.height, side);
+        if (s) continue;
+      }
+    }
+    if (!(std::max(L.width, L.height) < kMinLevel && small_base)) return s.error();
+    const Image img = shrink(*small_base, 1 << (small_level - l), L.width, L.height);
+    if (Status w = (*writer)->write(img, 0, 0); !w) return w.error();
+    if (progress) progress->group_update(++done);
+  }
+  if (Status s = (*writer)->commit(); !s) return s.error();
+  return st;
+}
+
+}  // namespace
+
+bool can_stream(const std::string& path) {
+  const std::string e = lower_ext(path);
+  return e == ".png" || e == ".tif" || e == ".tiff" || e == ".dzi";
+}
+
+Result<StreamStats> render_streamed(const Document& doc, const RenderOptions& ro, const std::string& path,
+                                    const ImageWriteOptions& wo, int side, std::shared_ptr<const RenderPlan> plan,
+                                    ProgressReporter* progress) {
+  auto size = output_size(doc, ro);
+  if (!size) return size.error();
+  const int W = size->width, H = size->height;
+  if (lower_ext(path) == ".dzi") return render_dzi(doc, ro, path, wo, side, std::move(plan), progress, W, H);
+  auto writer = ImageStreamWriter::create(path, W, H, wo);
+  if (!writer) return writer.error();
+  if (progress) progress->group("tile", tile_count(W, H, side), "tile");
+  Renderer r;
+  r.warm_start = false;
+  long long done = 0;
+  Status s = render_tiles(r, doc, ro, W, H, side, std::move(plan), progress, done,
+                          [&](const Image& t, int x, int y) { return (*writer)->write(t, x, y); });
+  if (!s) return s.error();
+  if (Status c = (*writer)->commit(); !c) return c.error();
+  return StreamStats{W, H, done};
+}
+
+}  // namespace dcurves::cli
