@@ -83,20 +83,42 @@ Image shrink(const Image& src, int f, int w, int h) {
   return d;
 }
 
-// The options that render a w x h level of the image of `ro` (whose full
-// size is W x H): the side whose rounding gives the level's size.
-Result<RenderOptions> level_options(const Document& doc, RenderOptions ro, int w, int h, bool top) {
-  if (top) return ro;
-  ro.width = w, ro.height = 0, ro.scale = 0;
+// The options that render a w x h level of the image of `ro`: its longer
+// side given, the other from the aspect ratio (rounded, so it may differ
+// from the level's ceil(H / 2^k) by 1 px; fit() crops or repeats that
+// edge). *rw, *rh: the size they render.
+Result<RenderOptions> level_options(const Document& doc, RenderOptions ro, int w, int h, bool top, int* rw,
+                                    int* rh) {
+  if (!top) {
+    ro.scale = 0;
+    ro.width = w >= h ? w : 0;
+    ro.height = w >= h ? 0 : h;
+  }
   auto s = output_size(doc, ro);
   if (!s) return s.error();
-  if (s->height == h) return ro;
-  ro.width = 0, ro.height = h;
-  s = output_size(doc, ro);
-  if (!s) return s.error();
-  if (s->width == w) return ro;
-  return make_error(ErrorCode::Internal, "Deep Zoom: no render size gives the level's " + std::to_string(w) + "x" +
-                                             std::to_string(h));
+  if (std::abs(s->width - w) > 1 || std::abs(s->height - h) > 1)
+    return make_error(ErrorCode::Internal, "Deep Zoom: the render size " + std::to_string(s->width) + "x" +
+                                               std::to_string(s->height) + " is not the level's " + std::to_string(w) +
+                                               "x" + std::to_string(h));
+  *rw = s->width, *rh = s->height;
+  return ro;
+}
+
+// A tile at (x0, y0) of a rw x rh render, made to fit a w x h level: the
+// right and bottom edges cropped, or their last column/row repeated.
+Image fit(const Image& t, int x0, int y0, int rw, int rh, int w, int h) {
+  const bool right = x0 + t.width == rw, bottom = y0 + t.height == rh;
+  const int tw = right ? w - x0 : t.width, th = bottom ? h - y0 : t.height;
+  if (tw == t.width && th == t.height) return t;
+  Image d;
+  d.width = tw, d.height = th;
+  d.rgb.resize(std::size_t(tw) * th * 3);
+  for (int i = 0; i < th; ++i)
+    for (int j = 0; j < tw; ++j)
+      for (int c = 0; c < 3; ++c)
+        d.rgb[(std::size_t(i) * tw + j) * 3 + c] =
+            t.rgb[(std::size_t(std::min(i, t.height - 1)) * t.width + std::min(j, t.width - 1)) * 3 + c];
+  return d;
 }
 
 Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, const std::string& path,
@@ -111,7 +133,7 @@ Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, con
   // box-filtered from the smallest level rendered.
   constexpr int kMinLevel = 64;
   long long total = 0;
-  for (const auto& L : levels) total += tile_count(L.width, L.height, side);
+  for (const auto& L : levels) total += tile_count(L.width, L.height, side);  // (±1 px: the same grid)
   if (progress) progress->group("tile", total, "tile");
   StreamStats st{W, H, 0};
   long long done = 0;
@@ -123,7 +145,13 @@ Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, con
   for (int l = top; l >= 0; --l) {
     const DeepZoomLevel& L = levels[std::size_t(l)];
     if (Status s = (*writer)->begin_level(l); !s) return s.error();
-    auto lo = level_options(doc, ro, L.width, L.height, l == top);
+    int rw = 0, rh = 0;
+    auto lo = level_options(doc, ro, L.width, L.height, l == top, &rw, &rh);
+    auto put = [&](const Image& t, int x, int y) -> Status {
+      if (x + t.width == rw && rw > L.width && t.width <= rw - L.width) return Ok{};  // nothing left of it
+      if (y + t.height == rh && rh > L.height && t.height <= rh - L.height) return Ok{};
+      return (*writer)->write(fit(t, x, y, rw, rh, L.width, L.height), x, y);
+    };
     Status s = lo ? Status(Ok{}) : Status(lo.error());
     const bool keep = std::max(L.width, L.height) < 2 * kMinLevel;
     if (s) {
@@ -133,9 +161,7 @@ Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, con
         one.progress = progress ? progress->render_fn() : nullptr;
         auto img = r.render(doc, one);
         if (img) {
-          if (img->width != L.width || img->height != L.height)
-            return make_error(ErrorCode::Internal, "Deep Zoom: level size mismatch");
-          if (Status w = (*writer)->write(*img, 0, 0); !w) return w.error();
+          if (Status w = put(*img, 0, 0); !w) return w.error();
           if (progress) progress->group_update(++done);
           small_base = std::move(*img);
           small_level = l;
@@ -144,9 +170,8 @@ Result<StreamStats> render_dzi(const Document& doc, const RenderOptions& ro, con
         }
         s = img.error();
       } else {
-        s = render_tiles(r, doc, *lo, L.width, L.height, side, l == top ? plan : nullptr, progress, done,
-                         [&](const Image& t, int x, int y) { return (*writer)->write(t, x, y); });
-        st.tiles += tile_count(L.width, L.height, side);
+        s = render_tiles(r, doc, *lo, rw, rh, side, l == top ? plan : nullptr, progress, done, put);
+        st.tiles += tile_count(rw, rh, side);
         if (s) continue;
       }
     }

@@ -151,7 +151,7 @@ struct ImageStreamWriter::Impl {
   Status fail(const Error& e) {
     failed = true;
     discard();
-    if (e.file == path) return e;
+    if (e.message.rfind("cannot write", 0) == 0) return make_error(e.code, e.message, path);
     return make_error(e.code, "cannot write '" + path + "': " + e.message, path);
   }
 
@@ -319,14 +319,14 @@ Status write_plain_file(const std::string& path, const std::vector<std::uint8_t>
   const int e1 = errno;
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed)
-    return make_error(ErrorCode::Io, std::string("cannot write: ") + std::strerror(ok ? errno : e1), path);
+    return make_error(ErrorCode::Io, std::strerror(ok ? errno : e1), path);
   return Ok{};
 }
 
 }  // namespace
 
 struct DeepZoomWriter::Impl {
-  std::string path, files_name, temp_dir;
+  std::string path, files_name, temp_dir, temp_dir_was;
   int w = 0, h = 0;
   bool force = false, failed = false, committed = false;
   DeepZoomOptions o;
@@ -353,7 +353,11 @@ struct DeepZoomWriter::Impl {
   Status fail(const Error& e) {
     failed = true;
     discard();
-    return make_error(e.code, "cannot write '" + path + "': " + e.message, e.file.empty() ? path : e.file);
+    // A tile's name in the temporary folder means little: name it by level.
+    std::string m = e.message;
+    if (!e.file.empty() && !temp_dir_was.empty() && e.file.rfind(temp_dir_was, 0) == 0)
+      m = "tile " + e.file.substr(temp_dir_was.size() + 1) + ": " + m;
+    return make_error(e.code, "cannot write '" + path + "': " + m, path);
   }
 
   // Cuts every row of tiles whose rows are all in buf.
@@ -419,7 +423,7 @@ Result<std::unique_ptr<DeepZoomWriter>> DeepZoomWriter::create(const std::string
   std::string tmpl = (dir / ("." + m->files_name + ".tmp-XXXXXX")).string();
   if (!::mkdtemp(tmpl.data()))
     return make_error(ErrorCode::Io, std::string("cannot make a temporary folder: ") + std::strerror(errno), path);
-  m->temp_dir = tmpl;
+  m->temp_dir = m->temp_dir_was = tmpl;
   // mkdtemp makes it 0700; a pyramid is for serving: 0755 less the umask.
   const mode_t mask = ::umask(0);
   ::umask(mask);

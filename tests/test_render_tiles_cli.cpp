@@ -191,18 +191,20 @@ TEST(RenderTilesCli, StreamedPngAndTiffEqualTheInMemoryRender) {
 }
 
 TEST(RenderTilesCli, AWriteErrorWhileStreamingLeavesNoFile) {
-  // RLIMIT_FSIZE: the kernel refuses writes beyond 64 KiB (EFBIG) as a full
-  // disk refuses them (ENOSPC); SIGXFSZ ignored so the write fails instead.
+  // RLIMIT_FSIZE (ulimit -f, in blocks of 512 bytes or 1 KiB by shell): the
+  // kernel refuses writes beyond it (EFBIG) as a full disk does (ENOSPC);
+  // SIGXFSZ is ignored so that the write fails instead of killing.
   if (!have_program("sh")) GTEST_SKIP();
   const fs::path dir = temp_dir();
   for (const char* name : {"big.png", "big.tif", "big.dzi"}) {
     const fs::path p = dir / name;
     std::string out;
-    const int rc = run_command("sh -c " + quote("trap '' XFSZ; ulimit -f 64; exec " + cli_path().string() + " render " +
+    const int rc = run_command("sh -c " + quote("trap '' XFSZ; ulimit -f " + std::string(fs::path(name).extension() == ".dzi" ? "1" : "64") + "; exec " + cli_path().string() + " render " +
                                                 sample() + " -w 1024 --tile-size 256 --no-blur -q -o " + quote(p.string())),
                                &out);
     EXPECT_EQ(rc, 1) << name << "\n" << out;
-    EXPECT_NE(out.find("error"), std::string::npos) << out;
+    EXPECT_NE(out.find("cannot write '" + p.string() + "'"), std::string::npos) << out;
+    EXPECT_NE(out.find("File too large"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(p)) << name;
   }
   EXPECT_TRUE(fs::is_empty(dir)) << "no temporary left";
@@ -236,11 +238,12 @@ TEST(RenderTilesCli, DeepZoomLevelsAreRenderedAtTheirSize) {
   const fs::path direct = dir / "l9.png";
   ASSERT_EQ(run("render " + sample() + " -w 300 -q -o " + quote(direct.string()), &out), 0) << out;
   const Raw d = raw(direct);
-  ASSERT_EQ(d.h, L9.height);
+  // (the direct render's height is rounded, the level's ceil(H / 2): ±1 row)
+  ASSERT_LE(std::abs(d.h - L9.height), 1);
   const Raw t = raw(dir / "poster_files" / "9" / "1_0.png");
   ASSERT_EQ(t.w, 300 - 253);
   int m = 0;
-  for (int i = 0; i < t.h; ++i)
+  for (int i = 0; i < std::min(t.h, d.h); ++i)
     for (int k = 0; k < t.w * 3; ++k)
       m = std::max(m, std::abs(t.v[(std::size_t(i) * t.w) * 3 + k] - d.v[(std::size_t(i) * 300 + 253) * 3 + k]));
   EXPECT_LE(m, 1);
