@@ -261,10 +261,11 @@ Status render_one(const RenderOpts& o, const BatchJob& job, RenderOptions ro, Im
   if (!o.parsed_tile && o.renderer != "fem" && can_stream(target.path)) {
     auto size = output_size(*doc, ro);
     if (!size) return size.error();
-    const bool big = (long long)size->width * size->height > kStreamPixels;
+    // (-o - is spooled whole anyway: a big image to stdout renders in memory)
+    const bool big = (long long)size->width * size->height > kStreamPixels && !target.to_stdout;
     if (dzi || o.tile_size > 0 || plan || big) {
       if (target.to_stdout)
-        return make_error(ErrorCode::Argument, "a streamed render (--tile-size, --plan or beyond 64 Mpx) cannot go to -o -");
+        return make_error(ErrorCode::Argument, "a streamed render (--tile-size, --plan) cannot go to -o -");
       auto st = render_streamed(*doc, ro, target.path, wo, o.tile_size > 0 ? o.tile_size : kStreamTileSide, plan,
                                 progress);
       if (!st) return st.error();
@@ -349,7 +350,7 @@ void add_render(CLI::App& app, int& status) {
       ".ppm, .bmp, .tga. Default size: the canvas size in pixels (CSS px, 96 per inch).\n"
       "Several inputs: -o FOLDER/ or -o 'out/{name}.png' (also {dir}, {ext}, {index}).\n"
       "- is standard input (as an input) or standard output (as -o, with --format).\n"
-      "Big images: beyond 64 Mpx (or with --tile-size) a .png, .tif or .tiff output is\n"
+      "Big images: beyond 16 Mpx (or with --tile-size) a .png, .tif or .tiff output is\n"
       "rendered tile by tile and streamed to the file (PNG row by row; tiled, compressed\n"
       "BigTIFF), in bounded memory whatever the size; -o NAME.dzi writes a Deep Zoom\n"
       "pyramid (NAME.dzi + NAME_files/) for web viewers, every level rendered at its size.\n"
@@ -403,7 +404,7 @@ void add_render(CLI::App& app, int& status) {
                   "tile makes its own (same pixels, more time). For --tile or streamed renders");
   sub->add_option("--tile-size", o->tile_size,
                   "PX: render tile by tile, tiles of about PX x PX, streamed to the output (.png,\n"
-                  ".tif, .tiff, .dzi); the default beyond 64 Mpx (then 2048). Memory: one band of\n"
+                  ".tif, .tiff, .dzi); the default beyond 16 Mpx (then 2048). Memory: one band of\n"
                   "tiles at a time")
       ->check(range(16, kMaxOutputSide));
   sub->add_option("--bits", o->bits,

@@ -17,8 +17,10 @@
 
 namespace dcurves::cli {
 
-// A full image beyond this many pixels streams (.png, .tif, .tiff): 64 Mpx.
-inline constexpr long long kStreamPixels = 1LL << 26;
+// A full image beyond this many pixels streams (.png, .tif, .tiff): 16 Mpx
+// (4096²), where an in-memory render needs ~2 GB (120 B/px with the blur,
+// docs/PERFORMANCE.md "Memory"); a streamed one stays near its tiles' ~0.6 GB.
+inline constexpr long long kStreamPixels = 1LL << 24;
 // The side of a streamed render's tiles unless --tile-size gives it.
 inline constexpr int kStreamTileSide = 2048;
 
