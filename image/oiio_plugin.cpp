@@ -6,6 +6,8 @@
 #include "codecs.h"
 
 #include <OpenImageIO/filesystem.h>
+#include <cerrno>
+#include <cstring>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
@@ -169,9 +171,12 @@ bool flush_tiles(TiffStream& t, std::string* error) {
   const int n = int(t.rows.size() / row);
   if (n == 0) return true;
   const OIIO::TypeDesc type = t.bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
+  errno = 0;
   if (!t.out->write_tiles(0, t.w, t.y0, t.y0 + n, 0, 1, type, t.rows.data())) {
+    const int e = errno;  // libtiff's message omits the system's (a full disk)
     *error = t.out->geterror();
     if (error->empty()) *error = "TIFF tile write failed";
+    if (e) *error += std::string(": ") + std::strerror(e);
     return false;
   }
   t.y0 += n;
