@@ -121,7 +121,7 @@ Result<std::shared_ptr<const RenderPlan>> load_plan(const std::string& path, con
     return e;
   }
   RenderOptions full = ro;
-  full.tile.reset();
+  full.tile = Tile{};  // the whole image's size, with a tiled image's limit
   full.plan.reset();
   auto size = output_size(doc, full);
   if (!size) return size.error();
@@ -259,7 +259,9 @@ Status render_one(const RenderOpts& o, const BatchJob& job, RenderOptions ro, Im
   }
   // Streamed: tile by tile to the file (render_stream.h).
   if (!o.parsed_tile && o.renderer != "fem" && can_stream(target.path)) {
-    auto size = output_size(*doc, ro);
+    RenderOptions tiled = ro;
+    if (!tiled.viewport) tiled.tile = Tile{};  // a tiled image's limit: any area
+    auto size = output_size(*doc, tiled);
     if (!size) return size.error();
     // (-o - is spooled whole anyway: a big image to stdout renders in memory)
     const bool big = (long long)size->width * size->height > kStreamPixels && !target.to_stdout;
@@ -404,7 +406,7 @@ void add_render(CLI::App& app, int& status) {
                   "tile makes its own (same pixels, more time). For --tile or streamed renders");
   sub->add_option("--tile-size", o->tile_size,
                   "PX: render tile by tile, tiles of about PX x PX, streamed to the output (.png,\n"
-                  ".tif, .tiff, .dzi); the default beyond 16 Mpx (then 2048). Memory: one band of\n"
+                  ".tif, .tiff, .dzi); the default beyond 16 Mpx (then 1024). Memory: one band of\n"
                   "tiles at a time")
       ->check(range(16, kMaxOutputSide));
   sub->add_option("--bits", o->bits,

@@ -94,7 +94,9 @@ Result<RenderOptions> level_options(const Document& doc, RenderOptions ro, int w
     ro.width = w >= h ? w : 0;
     ro.height = w >= h ? 0 : h;
   }
-  auto s = output_size(doc, ro);
+  RenderOptions tiled = ro;
+  if (!tiled.viewport) tiled.tile = Tile{};  // a tiled image's limit: any area
+  auto s = output_size(doc, tiled);
   if (!s) return s.error();
   if (std::abs(s->width - w) > 1 || std::abs(s->height - h) > 1)
     return make_error(ErrorCode::Internal, "Deep Zoom: the render size " + std::to_string(s->width) + "x" +
@@ -194,7 +196,9 @@ bool can_stream(const std::string& path) {
 Result<StreamStats> render_streamed(const Document& doc, const RenderOptions& ro, const std::string& path,
                                     const ImageWriteOptions& wo, int side, std::shared_ptr<const RenderPlan> plan,
                                     ProgressReporter* progress) {
-  auto size = output_size(doc, ro);
+  RenderOptions tiled = ro;
+  if (!tiled.viewport) tiled.tile = Tile{};  // a tiled image's limit: any area
+  auto size = output_size(doc, tiled);
   if (!size) return size.error();
   const int W = size->width, H = size->height;
   if (lower_ext(path) == ".dzi") return render_dzi(doc, ro, path, wo, side, std::move(plan), progress, W, H);

@@ -22,7 +22,7 @@ namespace dcurves::cli {
 // docs/PERFORMANCE.md "Memory"); a streamed one stays near its tiles' ~0.6 GB.
 inline constexpr long long kStreamPixels = 1LL << 24;
 // The side of a streamed render's tiles unless --tile-size gives it.
-inline constexpr int kStreamTileSide = 2048;
+inline constexpr int kStreamTileSide = 1024;
 
 // Whether `path`'s format can be streamed (.png, .tif, .tiff, .dzi).
 bool can_stream(const std::string& path);

@@ -41,6 +41,10 @@ double since(Clock::time_point t) {
 
 constexpr int kCoarseMaxSide = 1024;     // viewport: coarse solve's long side
 constexpr double kTileMargin = 64;       // tile: px of margin beyond the tile (before the blur's)
+constexpr double kTileMaxMargin = 512;   // tile: the most of it
+// tile: the most of the blur's margin (6 sigma); a tile's grid is then at most
+// its side + 2·(512 + 768) px a side (docs/SCALE.md: the memory bound).
+constexpr double kTileMaxBlurMargin = 768;
 constexpr double kPlanMinOffset = 1.5;   // plan: the smallest colour-source offset, coarse px
 constexpr double kTileTolerance = 0.25;  // tile and plan: their solves' share of the tolerance
 
@@ -421,6 +425,25 @@ struct Renderer::Impl {
     return p;
   }
 
+  // The direct solver's size limit and the memory check for a W x H grid
+  // (what: how the message names it). Buffers of an earlier render of the
+  // same size are reused: checked once per size.
+  Status check_grid(const RenderOptions& o, int W, int H, bool want_blur, const char* what) {
+    if (o.solver == Solver::Direct && double(W) * H > double(kMaxDirectPixels))
+      return make_error(ErrorCode::Limit,
+                        "the direct solver takes at most " + message_number(double(kMaxDirectPixels)) + " pixels (" +
+                            what + std::to_string(W) + "x" + std::to_string(H) + " asked); use the multigrid renderer");
+    if (W != checkedW || H != checkedH) {
+      const double bpp = o.solver == Solver::Direct ? kDirectBytesPerPixel
+                         : want_blur               ? kRenderBlurBytesPerPixel
+                                                   : kRenderBytesPerPixel;
+      if (Status m = check_memory(estimate_bytes(bpp, W, H), W, H, "render"); !m) return m.error();
+      checkedW = W;
+      checkedH = H;
+    }
+    return Ok{};
+  }
+
   static Status check_options(const Document& doc, const RenderOptions& o) {
     if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
       return make_error(ErrorCode::Argument, "tolerance must be positive");
@@ -444,21 +467,8 @@ struct Renderer::Impl {
     auto rr = render_rect(doc, o);
     const Rect r = *rr;
     const int W = sz->width, H = sz->height;
-    if (o.solver == Solver::Direct && double(W) * H > double(kMaxDirectPixels))
-      return make_error(ErrorCode::Limit,
-                        "the direct solver takes at most " + message_number(double(kMaxDirectPixels)) +
-                            " pixels (" + std::to_string(W) + "x" + std::to_string(H) +
-                            " asked); use the multigrid renderer");
     const bool want_blur = o.blur && max_document_sigma(doc) > 0;
-    if (W != checkedW || H != checkedH) {
-      // Buffers of an earlier render of the same size are reused: checked once per size.
-      const double bpp = o.solver == Solver::Direct ? kDirectBytesPerPixel
-                         : want_blur               ? kRenderBlurBytesPerPixel
-                                                   : kRenderBytesPerPixel;
-      if (Status m = check_memory(estimate_bytes(bpp, W, H), W, H, "render"); !m) return m.error();
-      checkedW = W;
-      checkedH = H;
-    }
+    if (Status c = check_grid(o, W, H, want_blur, ""); !c) return c.error();
     Frame fr;
     fr.sx = W / r.w;
     fr.sy = H / r.h;
@@ -589,14 +599,14 @@ struct Renderer::Impl {
     // decimation factor doubles with sigma (blur.h), so a power of two at
     // least the largest sigma in px keeps every level on the same samples.
     // The margin grows with the square of the plan's coarseness: 64 px where
-    // the plan has the output's resolution, 256 px at half of it (measured:
-    // docs/SCALE.md).
+    // the plan has the output's resolution, 256 px at half of it, at most
+    // kTileMaxMargin, which bounds a tile's memory (measured: docs/SCALE.md).
     const double coarseness = std::max(1.0, double(W) / plan->coarse_width);
-    double wide = std::min(kTileMargin * coarseness * coarseness, 4096.0);
+    double wide = std::min(kTileMargin * coarseness * coarseness, kTileMaxMargin);
     std::int64_t align = 1;
     if (want_blur) {
       const double smax = std::min(max_document_sigma(doc) * k, 4.0 * std::max(W, H));
-      wide += std::ceil(6 * smax);
+      wide += std::min(std::ceil(6 * smax), kTileMaxBlurMargin);
       while (align < smax && align < 65536) align *= 2;
     }
     const std::int64_t margin = std::int64_t(std::min(wide, 1e6));
@@ -614,19 +624,7 @@ struct Renderer::Impl {
     const auto [cx0, cx1] = span(t.x0, t.x1, W, rl, rr);
     const auto [cy0, cy1] = span(t.y0, t.y1, H, rt, rb);
     const int GW = cx1 - cx0, GH = cy1 - cy0;
-    if (o.solver == Solver::Direct && double(GW) * GH > double(kMaxDirectPixels))
-      return make_error(ErrorCode::Limit,
-                        "the direct solver takes at most " + message_number(double(kMaxDirectPixels)) +
-                            " pixels (a tile's grid of " + std::to_string(GW) + "x" + std::to_string(GH) +
-                            "); use the multigrid renderer or smaller tiles");
-    if (GW != checkedW || GH != checkedH) {
-      const double bpp = o.solver == Solver::Direct ? kDirectBytesPerPixel
-                         : want_blur               ? kRenderBlurBytesPerPixel
-                                                   : kRenderBytesPerPixel;
-      if (Status m = check_memory(estimate_bytes(bpp, GW, GH), GW, GH, "render"); !m) return m.error();
-      checkedW = GW;
-      checkedH = GH;
-    }
+    if (Status c = check_grid(o, GW, GH, want_blur, "a tile's grid of "); !c) return c.error();
     Frame fr;
     fr.sx = sx;
     fr.sy = sy;
