@@ -461,12 +461,13 @@ TEST(Memory, RenderRefusedUnderAddressSpaceLimit) {
   SKIP_UNDER_ASAN();
   const fs::path dir = temp_dir();
   std::string out;
-  // 16384x16384 with blur needs ~31 GB: refused at once under 2 GB (ulimit -v in KiB).
+  // 16384x16384 with blur in memory (a JPEG: not streamed tile by tile)
+  // needs ~31 GB: refused at once under 2 GB (ulimit -v in KiB).
   const std::string big = "ulimit -v 2000000; " + cli() + " render " + quote(portrait().string()) + " -o " +
-                          quote((dir / "big.png").string()) + " --width 16384";
+                          quote((dir / "big.jpg").string()) + " --width 16384";
   EXPECT_EQ(run_command("bash -c " + quote(big), &out), 1) << out;
   EXPECT_NE(out.find("not enough memory for 16384x16384 render (needs ~"), std::string::npos) << out;
-  EXPECT_FALSE(fs::exists(dir / "big.png"));
+  EXPECT_FALSE(fs::exists(dir / "big.jpg"));
   EXPECT_EQ(others(dir, {}), 0);
   // A size that fits still renders under the same limit.
   const std::string small = "ulimit -v 2000000; " + cli() + " render " + quote(portrait().string()) + " -o " +
