@@ -115,8 +115,7 @@ Result<std::shared_ptr<const RenderPlan>> load_plan(const std::string& path, con
   if (!bytes) return bytes.error();
   auto plan = plan_from_bytes(reinterpret_cast<const std::uint8_t*>(bytes->data()), bytes->size());
   if (!plan) {
-    Error e = plan.error();
-    e.message = "not a dcurves render plan: " + e.message;
+    Error e = plan.error();  // "not a dcurves render plan: …"
     e.file = path;
     return e;
   }
